@@ -1,0 +1,40 @@
+#include "commands.h"
+
+#include <iostream>
+#include <map>
+#include <utility>
+
+#include "lpvfe/error.h"
+
+namespace lpvfe::cli {
+namespace {
+std::map<CLI::App*, std::function<int()>>& runners() {
+  static std::map<CLI::App*, std::function<int()>> table;
+  return table;
+}
+}  // namespace
+
+void addCommand(CLI::App* subcommand, std::function<int()> run) { runners()[subcommand] = std::move(run); }
+
+int runSelected(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands()) {
+    auto it = runners().find(sub);
+    if (it != runners().end()) return it->second();
+  }
+  std::cerr << "lpvfe: no subcommand given (see lpvfe --help)\n";
+  return 2;
+}
+
+int guarded(const std::string& command, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& error) {
+    std::cerr << "lpvfe " << command << ": " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "lpvfe " << command << ": error: " << error.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace lpvfe::cli

@@ -1,0 +1,21 @@
+#pragma once
+// Registry of the subcommands. Each command_*.cpp registers its options and a run function.
+// Exit codes (DESIGN.md section 4): 0 success, 2 bad input (InputError), 1 any other failure.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace lpvfe::cli {
+
+// Adds one subcommand; `run` is called if it was selected and returns the exit code.
+void addCommand(CLI::App* subcommand, std::function<int()> run);
+
+void registerCommands(CLI::App& app);
+int runSelected(CLI::App& app);
+
+// Wraps a command body: maps lpvfe::InputError to exit 2 and other exceptions to exit 1, with the
+// message on stderr prefixed by "lpvfe <command>: ".
+int guarded(const std::string& command, const std::function<int()>& body);
+
+}  // namespace lpvfe::cli

@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+# One benchmark executable per bench/*_bench.cpp; each names the libraries it needs in LPVFE_BENCH_LIBS_<name>.
+set(LPVFE_BENCH_LIBS_simulation_bench lpvfe_sim)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source ${sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${LPVFE_BENCH_LIBS_${name}} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE LPVFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,42 @@
+#pragma once
+// A simulation scenario: what `lpvfe simulate SCENARIO` reads from a scenario file (DESIGN.md section 4).
+// Pure data; io/scenario_file.h parses it from TOML and validates it; sim/ runs it.
+// Units: SI, time in seconds, duty cycles as fractions in [0, 1].
+#include <array>
+
+#include "lpvfe/vehicle/signal_specs.h"
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lpvfe::sim {
+
+enum class PlantModel { kQuarterCarLinear, kQuarterCarNonlinear, kFullVehicle };
+
+using vehicle::FaultSpec;
+using vehicle::PwmSpec;
+using vehicle::RoadSpec;
+using vehicle::SensorSpec;
+
+struct Scenario {
+  std::string source;        // the file it came from, for messages
+  double duration = 80.0;    // s
+  double dt = 0.001;         // estimator / output sample time, s
+  std::string vehicle = "soben-car";  // built-in vehicle name or a path
+  PlantModel plant = PlantModel::kQuarterCarNonlinear;
+  RoadSpec road;
+  PwmSpec pwm;
+  // One fault for a quarter-car; for a full vehicle `corner_faults` may give one per corner
+  // (front-left, front-right, rear-left, rear-right); empty means every corner uses `fault`.
+  FaultSpec fault;
+  std::vector<FaultSpec> corner_faults;
+  std::vector<PwmSpec> corner_pwm;  // same rule as corner_faults
+  SensorSpec sensors;
+  double road_frequency_error = 0.15;  // relative error of the observer's road model frequency
+  std::vector<std::string> estimators = {"lpv"};
+  std::array<double, 2> metrics_window = {5.0, 80.0};  // s
+};
+
+}  // namespace lpvfe::sim

@@ -1,0 +1,60 @@
+#pragma once
+// Pure-data descriptions of the signals that drive a simulation: road, PWM duty cycle, fault, sensors.
+// Parsed from scenario files by io/scenario_file.h; turned into time functions by road.h, pwm.h,
+// fault_profile.h and sensors.h. Units: SI, time in s, duty cycles and alpha as fractions in [0, 1].
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lpvfe::vehicle {
+
+// Road profile z_r(t) (m). For the full vehicle the front wheels see it at time t and the rear wheels at
+// t - wheelbase / speed; `right_track_*` lets the right track differ from the left one.
+struct RoadSpec {
+  enum class Kind { kSine, kIso8608, kBump, kFile } kind = Kind::kSine;
+  // sine: z_r = amplitude * sin(2 pi frequency t + phase)
+  double amplitude = 0.005;  // m
+  double frequency = 5.0;    // Hz
+  double phase = 0.0;        // rad
+  // iso8608: random road of class A..H driven at `speed` (m/s), reproducible from `seed`
+  char iso_class = 'C';
+  double speed = 10.0;       // m/s; also the vehicle speed used for the rear-wheel delay
+  unsigned seed = 1;
+  // bump: a single (1 - cos) bump of `bump_height` (m) and `bump_length` (m) met at `bump_time` (s)
+  double bump_height = 0.01;
+  double bump_length = 0.5;
+  double bump_time = 1.0;
+  // file: a CSV with columns t, z_r (linear interpolation; held at the end values outside)
+  std::string file;
+  // Right track relative to the left one (full vehicle only): scale and extra time delay.
+  double right_track_scale = 1.0;
+  double right_track_delay = 0.0;  // s
+};
+
+// PWM duty cycle d_c(t), a fraction in [0, 1]: a constant, a series of steps [time, duty], or a file.
+struct PwmSpec {
+  enum class Kind { kConstant, kSteps, kFile } kind = Kind::kConstant;
+  double constant = 0.3;
+  std::vector<std::pair<double, double>> steps;  // (t, d_c), held from t until the next step
+  std::string file;                              // CSV with columns t, d_c
+};
+
+// Loss-of-effectiveness fault alpha(t) in [0, 1]; 1 is healthy.
+struct FaultSpec {
+  enum class Kind { kNone, kStep, kRamp, kFirstOrder, kFile } kind = Kind::kNone;
+  double t_start = 0.0;    // s: onset
+  double t_end = 0.0;      // s: end of the ramp
+  double alpha_end = 1.0;  // final alpha
+  double time_constant = 1.0;  // s: first-order response time constant
+  std::string file;        // CSV with columns t, alpha
+};
+
+struct SensorSpec {
+  double z_def_noise = 1e-4;    // standard deviation of white noise on z_def, m
+  double zs_ddot_noise = 0.05;  // standard deviation of white noise on z_s_ddot, m/s^2
+  double z_def_quantum = 0.0;   // quantisation step of z_def, m (0: none)
+  double zs_ddot_quantum = 0.0; // quantisation step of z_s_ddot, m/s^2 (0: none)
+  unsigned seed = 1;
+};
+
+}  // namespace lpvfe::vehicle

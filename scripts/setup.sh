@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs every Debian package lpvfe needs. Idempotent and quick when all is present.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config gfortran
+  libeigen3-dev libsdp-dev libslicot-dev liblapack-dev libblas-dev libboost-dev
+  libceres-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmatio-dev
+  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+  gcc-arm-none-eabi libnewlib-arm-none-eabi
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages present" >&2
+  exit 0
+fi
+echo "setup: installing ${missing[*]}" >&2
+sudo_cmd=""
+[ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo_cmd apt-get update -qq
+$sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done" >&2

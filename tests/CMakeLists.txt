@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test executable per module folder: tests/<module>/*_test.cpp.
+function(lpvfe_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${module}_tests ${sources})
+  target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
+  target_include_directories(${module}_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${module}_tests PRIVATE
+    LPVFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LPVFE_CLI="$<TARGET_FILE:lpvfe>")
+  if(module STREQUAL "cli")
+    add_dependencies(${module}_tests lpvfe)  # the CLI tests run the built executable
+  endif()
+  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+lpvfe_module_tests(vehicle lpvfe_vehicle)
+lpvfe_module_tests(lti lpvfe_lti)
+lpvfe_module_tests(lmi lpvfe_lmi lpvfe_lti)
+lpvfe_module_tests(estimation lpvfe_estimation)
+lpvfe_module_tests(io lpvfe_io)
+lpvfe_module_tests(sim lpvfe_sim)
+lpvfe_module_tests(cli lpvfe_io)
