@@ -3,8 +3,8 @@
 //
 // Frame: x forward, y left, z up. Corner order everywhere: front-left, front-right, rear-left, rear-right.
 // The body point above corner i moves as z_s_i = z + x_i * theta - y_i * phi  (small angles), with
-// x_i = +a (front) or -b (rear), y_i = +track/2 (left) or -track/2 (right); theta is pitch (nose down
-// positive with this sign choice: a positive theta raises the front), phi roll.
+// x_i = +a (front) or -b (rear), y_i = +track/2 (left) or -track/2 (right); theta is pitch (positive
+// raises the front), phi roll (positive raises the right side).
 // Defaults: the 1/5-scale Soben-car (docs/vehicle-models.md explains each choice).
 #include <array>
 #include <string>

@@ -1,0 +1,21 @@
+#pragma once
+// Force laws of one suspension corner, shared by the quarter-car and the full vehicle.
+//
+// All forces are deviations from static equilibrium (gravity and the static preloads cancel), except
+// where the tyre lift-off test needs the static tyre load.
+//   spring:  F_s = k_s z_def + k_s3 z_def^3 + bump stop  (acts on the sprung mass as -F_s)
+//   tyre:    F_t = k_t (z_r - z_us), clipped at -static load when lift-off is modelled (acts on the wheel)
+#include "lpvfe/vehicle/parameters.h"
+
+namespace lpvfe::vehicle {
+
+inline constexpr double kGravity = 9.81;  // m/s^2
+
+// Suspension spring force for deflection z_def = z_s - z_us, N.
+double springForce(const VehicleParameters& vehicle, double z_def);
+
+// Tyre force on the wheel, N. `static_tyre_load` is the weight the tyre carries at rest (N); with lift-off
+// the total tyre force static_tyre_load + F_t cannot become negative (the tyre cannot pull the road).
+double tyreForce(const VehicleParameters& vehicle, double z_us, double z_r, double static_tyre_load);
+
+}  // namespace lpvfe::vehicle

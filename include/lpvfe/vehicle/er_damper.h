@@ -1,0 +1,48 @@
+#pragma once
+// Electro-rheological damper force model, eqs (12)-(16) of the paper:
+//
+//   tau dF_ER/dt + F_ER = sat( k_nom z_def + c_nom z_def_dot + beta1 d_c^beta2 sign(z_def_dot) )
+//
+// F_ER opposes the deflection rate (positive when z_def_dot > 0, NOTES.md 1). The static force
+// (right-hand side) is saturated at +-force_max before the lag, so F_ER itself stays in range (eq 22).
+// sign() is the exact sign, or tanh(v / v0) when smooth_sign_velocity = v0 > 0 (NOTES.md 4.4: the sign of
+// a noisy differentiated z_def_dot chatters).
+// Units: m, m/s, N, s; d_c is a fraction in [0, 1].
+#include "lpvfe/vehicle/parameters.h"
+
+namespace lpvfe::vehicle {
+
+// Result of inverting the static map for d_c (eq 19, the fault mimic).
+struct DutyForForce {
+  double d_c = 0.0;         // the duty cycle, clamped to [0, 1]
+  bool feasible = false;    // true when the requested force is produced exactly by a d_c in [0, 1]
+  double force_error = 0.0; // produced minus requested static force at the clamped d_c, N
+};
+
+class ErDamper {
+ public:
+  explicit ErDamper(const DamperParameters& parameters);
+
+  const DamperParameters& parameters() const { return parameters_; }
+
+  // sign(v), or its smooth version tanh(v / v0).
+  double sign(double z_def_dot) const;
+  // beta1 d_c^beta2, N. Throws std::invalid_argument if d_c is outside [0, 1].
+  double controlledForce(double d_c) const;
+  // The unsaturated static force of eq (13), N.
+  double staticForce(double z_def, double z_def_dot, double d_c) const;
+  // The static force clipped to [-force_max, force_max], N.
+  double saturatedStaticForce(double z_def, double z_def_dot, double d_c) const;
+  // dF_ER/dt of eq (12), N/s.
+  double forceRate(double force, double z_def, double z_def_dot, double d_c) const;
+
+  // Inverse of the static map in d_c: the duty that makes staticForce(z_def, z_def_dot, d_c) equal
+  // `force`. Infeasible when the controlled part would need the wrong sign, more than beta1, or when
+  // sign(z_def_dot) = 0 and the passive part alone differs from the request.
+  DutyForForce dutyForForce(double force, double z_def, double z_def_dot) const;
+
+ private:
+  DamperParameters parameters_;
+};
+
+}  // namespace lpvfe::vehicle

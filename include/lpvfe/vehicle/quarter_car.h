@@ -1,0 +1,80 @@
+#pragma once
+// Quarter-car (one corner) models with the ER damper, in the conventions of NOTES.md section 1:
+//
+//   m_s  z_s''  = -F_s(z_def) - u_f
+//   m_us z_us'' =  F_s(z_def) + u_f - F_t          u_f = alpha F_ER,  z_def = z_s - z_us
+//   tau F_ER'   = sat(k_nom z_def + c_nom z_def' + beta1 d_c^beta2 sign(z_def')) - F_ER
+//
+// with F_s the suspension spring (linear k_s z_def, or progressive with bump stops) and F_t the tyre
+// (k_t (z_us - z_r), optionally unable to pull: lift-off). The linear QoV model of eqs (5)-(9) is
+// linearQuarterCarMatrices(); it has no damping term: all damping is inside F_ER.
+// State of the simulation model: [z_s, z_s', z_us, z_us', F_ER]; units m, m/s, N.
+#include <Eigen/Dense>
+
+#include "lpvfe/vehicle/er_damper.h"
+#include "lpvfe/vehicle/parameters.h"
+
+namespace lpvfe::vehicle {
+
+// x' = A x + B1 z_r + B2 u_f,  y = [z_def, z_s''] = C x + D2 u_f   (eqs 5-9, signs fixed per NOTES.md 1).
+struct QuarterCarMatrices {
+  Eigen::Matrix4d A;
+  Eigen::Vector4d B1;
+  Eigen::Vector4d B2;
+  Eigen::Matrix<double, 2, 4> C;
+  Eigen::Vector2d D2;
+};
+QuarterCarMatrices linearQuarterCarMatrices(const CornerParameters& corner);
+
+// Undamped natural frequencies of the linear QoV (rad/s): the roots of
+// m_s m_us w^4 - (k_s (m_s + m_us) + k_t m_s) w^2 + k_s k_t = 0.
+struct QuarterCarModes {
+  double body = 0.0;       // rad/s
+  double wheel_hop = 0.0;  // rad/s
+};
+QuarterCarModes quarterCarModes(const CornerParameters& corner);
+
+struct CornerInputs {
+  double z_r = 0.0;    // road height under the tyre, m
+  double d_c = 0.0;    // PWM duty cycle, fraction
+  double alpha = 1.0;  // loss-of-effectiveness factor, 1 healthy
+};
+
+// What one corner shows at an instant: the sensors' true values and the forces.
+struct CornerOutputs {
+  double z_def = 0.0;      // m
+  double z_def_dot = 0.0;  // m/s
+  double zs_ddot = 0.0;    // m/s^2 (of the sprung mass point above this corner)
+  double f_er = 0.0;       // damper force the healthy damper would produce (model state), N
+  double u_f = 0.0;        // delivered damper force alpha F_ER (what a force sensor measures), N
+  double tyre_force = 0.0; // dynamic tyre force on the wheel, N
+};
+
+class QuarterCar {
+ public:
+  static constexpr int kStateCount = 5;
+  using State = Eigen::Matrix<double, kStateCount, 1>;
+
+  // `nonlinear_terms` false uses the linear spring and tyre (no bump stop, no lift-off) whatever the
+  // parameters say; the damper keeps its own model (its sign term is the point of the paper).
+  QuarterCar(const VehicleParameters& vehicle, bool nonlinear_terms);
+
+  State derivative(const State& x, const CornerInputs& input) const;
+  CornerOutputs outputs(const State& x, const CornerInputs& input) const;
+  const VehicleParameters& parameters() const { return vehicle_; }
+  const ErDamper& damper() const { return damper_; }
+
+  // Energy stored in the passive system, J: kinetic, spring and tyre energy (linear characteristics), plus
+  // the damper's own storage. With d_c = 0 and no saturation the damper is F = k_nom z_def + G with
+  // tau G' + G = (c_nom - tau k_nom) z_def', i.e. a spring k_nom beside a Maxwell element of damping
+  // c' = c_nom - tau k_nom, which stores tau G^2 / (2 c'). With no road input this total cannot increase
+  // when c' > 0 (it decreases at the rate alpha G^2 / c'): an invariant for the tests.
+  double storedEnergy(const State& x, double alpha) const;
+
+ private:
+  VehicleParameters vehicle_;
+  ErDamper damper_;
+  double static_tyre_load_;
+};
+
+}  // namespace lpvfe::vehicle
