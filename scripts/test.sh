@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds lpvfe with warnings as errors under AddressSanitizer and UndefinedBehaviorSanitizer and runs every
+# test. Does all set-up on a fresh Debian machine (scripts/setup.sh installs the packages).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+build=build-test
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLPVFE_WERROR=ON -DLPVFE_SANITIZE=ON \
+  -DPython3_EXECUTABLE=/usr/bin/python3 > "$build.configure.log" || { cat "$build.configure.log"; exit 1; }
+cmake --build "$build" -j"$(nproc)"
+# detect_leaks: CSDP and SLICOT are checked too; halt_on_error makes any report a failure.
+export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)"

@@ -1,0 +1,147 @@
+#include "lpvfe/sim/plant_simulation.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "lpvfe/io/vehicle_file.h"
+#include "lpvfe/vehicle/fault_profile.h"
+#include "lpvfe/vehicle/full_vehicle.h"
+#include "lpvfe/vehicle/pwm.h"
+#include "lpvfe/vehicle/quarter_car.h"
+#include "lpvfe/vehicle/road.h"
+#include "lpvfe/vehicle/sensors.h"
+
+namespace lpvfe::sim {
+namespace {
+
+// The columns of one corner, filled sample by sample.
+struct CornerRecord {
+  std::vector<double> z_def, zs_ddot, d_c, f_er, f_er_healthy, alpha, z_def_true, z_def_dot_true, zs_ddot_true, z_r;
+
+  void append(const vehicle::CornerOutputs& truth, const vehicle::Measurement& measured, double duty, double fault,
+              double road) {
+    z_def.push_back(measured.z_def);
+    zs_ddot.push_back(measured.zs_ddot);
+    d_c.push_back(duty);
+    f_er.push_back(truth.u_f);
+    f_er_healthy.push_back(truth.f_er);
+    alpha.push_back(fault);
+    z_def_true.push_back(truth.z_def);
+    z_def_dot_true.push_back(truth.z_def_dot);
+    zs_ddot_true.push_back(truth.zs_ddot);
+    z_r.push_back(road);
+  }
+
+  void moveInto(io::TimeSeries& series, const std::string& suffix) {
+    series.add("z_def" + suffix, std::move(z_def));
+    series.add("zs_ddot" + suffix, std::move(zs_ddot));
+    series.add("d_c" + suffix, std::move(d_c));
+    series.add("F_ER" + suffix, std::move(f_er));
+    series.add("F_ER_healthy" + suffix, std::move(f_er_healthy));
+    series.add("alpha" + suffix, std::move(alpha));
+    series.add("z_def_true" + suffix, std::move(z_def_true));
+    series.add("z_def_dot_true" + suffix, std::move(z_def_dot_true));
+    series.add("zs_ddot_true" + suffix, std::move(zs_ddot_true));
+    series.add("z_r" + suffix, std::move(z_r));
+  }
+};
+
+std::size_t sampleCount(const Scenario& scenario) {
+  return static_cast<std::size_t>(std::llround(scenario.duration / scenario.dt)) + 1;
+}
+
+void reportProgress(const SimulationOptions& options, std::size_t k, double t) {
+  if (options.progress && k % 1000 == 0) options.progress(t);
+}
+
+io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOptions& options) {
+  const vehicle::VehicleParameters parameters = io::loadVehicle(scenario.vehicle);
+  const vehicle::QuarterCar model(parameters, scenario.plant == PlantModel::kQuarterCarNonlinear);
+  const auto road = vehicle::makeRoad(scenario.road, scenario.duration);
+  const vehicle::DutyCycleSignal pwm(scenario.pwm);
+  const vehicle::FaultProfile fault(scenario.fault);
+  vehicle::SensorModel sensors(scenario.sensors);
+
+  const std::size_t n = sampleCount(scenario);
+  std::vector<double> time;
+  time.reserve(n);
+  CornerRecord record;
+  vehicle::QuarterCar::State x = vehicle::QuarterCar::State::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * scenario.dt;
+    const vehicle::CornerInputs held{road->height(t), pwm.at(t), fault.alpha(t)};
+    const vehicle::CornerOutputs truth = model.outputs(x, held);
+    record.append(truth, sensors.measure(truth.z_def, truth.zs_ddot), held.d_c, held.alpha, held.z_r);
+    time.push_back(t);
+    auto rhs = [&](const vehicle::QuarterCar::State& s, vehicle::QuarterCar::State& ds, double tau) {
+      ds = model.derivative(s, vehicle::CornerInputs{road->height(tau), held.d_c, held.alpha});
+    };
+    if (k + 1 < n) vehicle::advance(x, t, scenario.dt, rhs, options.integration);
+    reportProgress(options, k, t);
+  }
+  io::TimeSeries series;
+  series.source = scenario.source;
+  series.add("t", std::move(time));
+  record.moveInto(series, "");
+  return series;
+}
+
+io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOptions& options) {
+  const vehicle::FullVehicleParameters parameters = io::loadFullVehicle(scenario.vehicle);
+  const vehicle::FullVehicle model(parameters);
+  const double span = scenario.duration + vehicle::largestCornerDelay(scenario.road, parameters.wheelbase);
+  const auto road = vehicle::makeRoad(scenario.road, span);
+  const std::array<vehicle::TrackInput, 4> tracks = vehicle::cornerInputs(*road, scenario.road, parameters.wheelbase);
+
+  std::vector<vehicle::DutyCycleSignal> pwm;
+  std::vector<vehicle::FaultProfile> faults;
+  std::vector<vehicle::SensorModel> sensors;
+  for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) {
+    pwm.emplace_back(i < scenario.corner_pwm.size() ? scenario.corner_pwm[i] : scenario.pwm);
+    faults.emplace_back(i < scenario.corner_faults.size() ? scenario.corner_faults[i] : scenario.fault);
+    sensors.emplace_back(scenario.sensors, i);  // independent noise per corner
+  }
+
+  const std::size_t n = sampleCount(scenario);
+  std::vector<double> time;
+  time.reserve(n);
+  std::array<CornerRecord, 4> records;
+  vehicle::FullVehicle::State x = vehicle::FullVehicle::State::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * scenario.dt;
+    vehicle::FullVehicleInputs held;
+    for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) {
+      held.z_r[i] = tracks[i].heightAt(t);
+      held.d_c[i] = pwm[i].at(t);
+      held.alpha[i] = faults[i].alpha(t);
+    }
+    const auto truth = model.outputs(x, held);
+    for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) {
+      records[i].append(truth[i], sensors[i].measure(truth[i].z_def, truth[i].zs_ddot), held.d_c[i], held.alpha[i],
+                        held.z_r[i]);
+    }
+    time.push_back(t);
+    auto rhs = [&](const vehicle::FullVehicle::State& s, vehicle::FullVehicle::State& ds, double tau) {
+      vehicle::FullVehicleInputs now = held;
+      for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) now.z_r[i] = tracks[i].heightAt(tau);
+      ds = model.derivative(s, now);
+    };
+    if (k + 1 < n) vehicle::advance(x, t, scenario.dt, rhs, options.integration);
+    reportProgress(options, k, t);
+  }
+  io::TimeSeries series;
+  series.source = scenario.source;
+  series.add("t", std::move(time));
+  for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) records[i].moveInto(series, kCornerSuffixes[i]);
+  return series;
+}
+
+}  // namespace
+
+io::TimeSeries simulatePlant(const Scenario& scenario, const SimulationOptions& options) {
+  if (scenario.plant == PlantModel::kFullVehicle) return simulateFullVehicle(scenario, options);
+  return simulateQuarterCar(scenario, options);
+}
+
+}  // namespace lpvfe::sim
