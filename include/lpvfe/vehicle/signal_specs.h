@@ -20,6 +20,11 @@ struct RoadSpec {
   char iso_class = 'C';
   double speed = 10.0;       // m/s; also the vehicle speed used for the rear-wheel delay
   unsigned seed = 1;
+  // iso8608: spatial band generated (cycles/m). ISO 8608 states its classes over 0.011..2.83 cycles/m; at
+  // `speed` the band reaches speed * iso_n_max Hz in time (28 Hz at 10 m/s). Raise iso_n_max to excite
+  // a wheel-hop mode above that (the same n^-2 law is used; it is the usual extrapolation).
+  double iso_n_min = 0.011;
+  double iso_n_max = 2.83;
   // bump: a single (1 - cos) bump of `bump_height` (m) and `bump_length` (m) met at `bump_time` (s)
   double bump_height = 0.01;
   double bump_length = 0.5;

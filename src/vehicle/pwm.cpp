@@ -1,0 +1,80 @@
+#include "lpvfe/vehicle/pwm.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "lpvfe/error.h"
+#include "vehicle/signal_table.h"
+
+namespace lpvfe::vehicle {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+void checkDuty(double d_c, const std::string& where) {
+  if (!(d_c >= 0.0 && d_c <= 1.0)) {
+    throw InputError("PWM duty cycle " + num(d_c) + " " + where +
+                     " is outside [0, 1] (duty cycles are fractions, not percentages).");
+  }
+}
+
+}  // namespace
+
+DutyCycleSignal DutyCycleSignal::constant(double d_c) {
+  checkDuty(d_c, "(constant)");
+  DutyCycleSignal signal;
+  signal.values_ = {d_c};
+  return signal;
+}
+
+DutyCycleSignal::DutyCycleSignal(const PwmSpec& spec) {
+  switch (spec.kind) {
+    case PwmSpec::Kind::kConstant:
+      *this = constant(spec.constant);
+      return;
+    case PwmSpec::Kind::kSteps: {
+      if (spec.steps.empty()) throw InputError("PWM kind \"steps\" needs at least one [time, duty] step.");
+      for (std::size_t i = 0; i < spec.steps.size(); ++i) {
+        const auto [t, d_c] = spec.steps[i];
+        const std::string where = "at t = " + num(t) + " s (step " + std::to_string(i + 1) + ")";
+        if (!std::isfinite(t)) throw InputError("PWM step " + std::to_string(i + 1) + " has a non-finite time.");
+        checkDuty(d_c, where);
+        if (i > 0 && !(t > spec.steps[i - 1].first)) {
+          throw InputError("PWM step " + std::to_string(i + 1) + " at t = " + num(t) +
+                           " s does not come after the previous step at t = " + num(spec.steps[i - 1].first) +
+                           " s; step times must increase strictly.");
+        }
+        times_.push_back(t);
+        values_.push_back(d_c);
+      }
+      return;
+    }
+    case PwmSpec::Kind::kFile: {
+      if (spec.file.empty()) throw InputError("PWM kind \"file\" needs a file name (pwm.file).");
+      const auto table = detail::readSignalTable(spec.file, "d_c", "PWM file");
+      for (std::size_t i = 0; i < table.t.size(); ++i) {
+        checkDuty(table.value[i], "at t = " + num(table.t[i]) + " s in PWM file '" + spec.file + "', line " +
+                                      std::to_string(table.line[i]) + ",");
+      }
+      times_ = table.t;
+      values_ = table.value;
+      return;
+    }
+  }
+  throw InputError("Unknown PWM kind.");
+}
+
+double DutyCycleSignal::at(double t) const {
+  if (times_.empty() || t < times_.front()) return values_.front();
+  // The last time <= t: a step takes effect at its own instant.
+  const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+  return values_[static_cast<std::size_t>(it - times_.begin()) - 1];
+}
+
+}  // namespace lpvfe::vehicle
