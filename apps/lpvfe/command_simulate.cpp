@@ -26,9 +26,8 @@ std::string defaultOutput(const std::string& scenario) {
 int runSimulate(const SimulateOptions& options) {
   const sim::Scenario scenario = io::loadScenario(options.scenario);
   const std::string output = options.output.empty() ? defaultOutput(options.scenario) : options.output;
-  if (!options.output.empty() || std::filesystem::path(output).has_parent_path()) {
-    std::filesystem::create_directories(std::filesystem::path(output).parent_path());
-  }
+  // The default out/ directory is created; a directory the user names must exist (a typo is bad input).
+  if (options.output.empty()) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
   const auto start = std::chrono::steady_clock::now();
   sim::SimulationOptions simulation;
   double next_report = 10.0;

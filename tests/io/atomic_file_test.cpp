@@ -1,0 +1,122 @@
+// Atomic file writes: all or nothing, no temporary left behind, bad directories reported as InputError.
+#include "lpvfe/io/atomic_file.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "io/io_test_support.h"
+
+namespace lpvfe::io {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::inputErrorMessage;
+using testing::readText;
+using testing::TemporaryDirectory;
+using testing::writeText;
+
+TEST(AtomicFile, WritesAndReplaces) {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("out.txt");
+  writeFileAtomically(path, [](std::ostream& out) { out << "first\n"; });
+  EXPECT_EQ(readText(path), "first\n");
+  writeFileAtomically(path, [](std::ostream& out) { out << "second\n"; });
+  EXPECT_EQ(readText(path), "second\n");
+  EXPECT_EQ(directory.entryCount(), 1u);
+}
+
+TEST(AtomicFile, NewFileGetsTheUsualPermissions) {
+  TemporaryDirectory directory;
+  const mode_t mask = ::umask(022);
+  ::umask(mask);
+  const std::string path = directory.file("out.txt");
+  writeFileAtomically(path, [](std::ostream& out) { out << "x"; });
+  struct stat status {};
+  ASSERT_EQ(::stat(path.c_str(), &status), 0);
+  EXPECT_EQ(status.st_mode & 0777, 0666 & ~mask);
+}
+
+TEST(AtomicFile, ThrowingWriterLeavesNothingBehind) {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("out.csv");
+  const auto half_way = [](std::ostream& out) {
+    out << "t,z_def\n0,1\n";
+    throw std::runtime_error("simulated failure half-way");
+  };
+  EXPECT_THROW(writeFileAtomically(path, half_way), std::runtime_error);
+  EXPECT_EQ(directory.entryCount(), 0u);  // neither the file nor a temporary
+
+  // An existing file keeps its old content.
+  writeText(path, "old\n");
+  EXPECT_THROW(writeFileAtomically(path, half_way), std::runtime_error);
+  EXPECT_EQ(readText(path), "old\n");
+  EXPECT_EQ(directory.entryCount(), 1u);
+}
+
+TEST(AtomicFile, WriterExceptionsPropagateUnchanged) {
+  TemporaryDirectory directory;
+  const std::string message = inputErrorMessage([&] {
+    writeFileAtomically(directory.file("x"), [](std::ostream&) { throw InputError("bad column"); });
+  });
+  EXPECT_EQ(message, "bad column");
+}
+
+TEST(AtomicFile, MissingDirectoryIsAnInputError) {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("missing/out.csv");
+  EXPECT_EQ(inputErrorMessage([&] { writeFileAtomically(path, [](std::ostream& out) { out << "x"; }); }),
+            "cannot write '" + path + "': directory '" + directory.file("missing") + "' does not exist");
+  const std::string file_as_directory = writeText(directory.file("plain"), "");
+  EXPECT_THAT(inputErrorMessage([&] {
+                writeFileAtomically(file_as_directory + "/out.csv", [](std::ostream& out) { out << "x"; });
+              }),
+              HasSubstr("'" + file_as_directory + "' is not a directory"));
+  EXPECT_THAT(inputErrorMessage([&] { writeFileAtomically(directory.path().string(), [](std::ostream&) {}); }),
+              HasSubstr("it is an existing directory"));
+}
+
+TEST(AtomicFile, UnwritableDirectoryIsAnInputError) {
+  TemporaryDirectory directory;
+  std::string target_directory;
+  if (::geteuid() == 0) {
+    target_directory = "/sys";  // root ignores permission bits; sysfs refuses new files even to root
+  } else {
+    target_directory = directory.file("read-only");
+    std::filesystem::create_directory(target_directory);
+    ::chmod(target_directory.c_str(), 0500);
+  }
+  const std::string path = target_directory + "/out.csv";
+  const std::string message =
+      inputErrorMessage([&] { writeFileAtomically(path, [](std::ostream& out) { out << "x"; }); });
+  EXPECT_THAT(message, HasSubstr("cannot write '" + path + "': directory '" + target_directory + "' is not writable"));
+  if (::geteuid() != 0) ::chmod(target_directory.c_str(), 0700);
+}
+
+TEST(AtomicFile, ReplaceByNameRenamesTheTemporary) {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("data.bin");
+  std::string seen_temporary;
+  replaceFileAtomically(path, [&](const std::string& temporary) {
+    seen_temporary = temporary;
+    EXPECT_EQ(std::filesystem::path(temporary).parent_path(), directory.path());
+    std::FILE* file = std::fopen(temporary.c_str(), "wb");
+    ASSERT_NE(file, nullptr);
+    std::fputs("payload", file);
+    std::fclose(file);
+  });
+  EXPECT_EQ(readText(path), "payload");
+  EXPECT_FALSE(std::filesystem::exists(seen_temporary));
+  EXPECT_EQ(directory.entryCount(), 1u);
+
+  EXPECT_THROW(replaceFileAtomically(directory.file("other.bin"),
+                                     [](const std::string&) { throw std::runtime_error("library failed"); }),
+               std::runtime_error);
+  EXPECT_EQ(directory.entryCount(), 1u);
+}
+
+}  // namespace
+}  // namespace lpvfe::io
