@@ -1,0 +1,105 @@
+#pragma once
+// Mixed H2/H-infinity synthesis of the extended-state LPV observer (Lemma 1, reconstructed in NOTES.md 3):
+//
+//   x_a_hat' = A_a(rho) x_a_hat + L(rho) (y - C_a(rho) x_a_hat),    alpha_hat = E x_a_hat,
+//   e' = (A_a - L C_a) e + B_w dw + (B_nu - L D_nu) nu,              e_alpha = E e.
+//
+// With a common P > 0 and Q = P L, at every design point rho_k, H_k = He(P A_a(rho_k) - Q_k C_a(rho_k)):
+//   H2 (nu -> e_alpha):   [[H_k, E^T], [E, -I]] < 0,  [[N, (P B_nu - Q_k D_nu)^T], [*, P]] > 0
+//                         => ||T_{e_alpha nu}||_2^2 < trace(N)  (the paper's gamma_H2 is this squared norm)
+//   H-inf (dw -> e_alpha): [[H_k, P B_w - Q_k D_w, E^T], [*, -g I, 0], [*, *, -g I]] < 0  => ||T||_inf < g
+//   decay rate:           H_k + 2 beta P < 0  => every eigenvalue of A_a - L C_a has real part < -beta
+//   pole magnitude:       [[-r P, P A_a - Q_k C_a], [*, -r P]] < 0  => |lambda| < r (keeps the observer
+//                         implementable at the sample rate; not in the paper, 0 disables it)
+// Objectives: kFixedHinf fixes g = gamma_inf and minimises trace(N) (the paper, Remark 5.1);
+// kWeightedSum minimises theta trace(N) + (1 - theta) g (Remark 5.1's convex sum).
+//
+// Two scheduling designs, with what each guarantees (verification.h checks it independently):
+//  - kBanded (default, NOTES.md 4.1): one constant Q on [rho_eps, rho_max]; then Q C_a is affine in rho and
+//    the vertex LMIs cover the whole interval. P is constrained to commute with T = diag(I4, -1, I)
+//    (no P entries couple alpha to the other states), so the same P also certifies L(-rho) = T L(rho) on
+//    [-rho_max, -rho_eps]: decay >= beta and both norm bounds hold for every frozen rho and, P being common,
+//    for arbitrarily fast variation of rho inside |rho| in [rho_eps, rho_max], sign changes included. In the
+//    band |rho| < rho_eps the alpha update is frozen (alpha row of L set to 0): the alpha error is held and
+//    the other error states keep decaying (their block of H_k + 2 beta P < 0 does not depend on rho).
+//  - kPaperVertex: the paper's design, Q(rho) affine, LMIs at rho = -rho_max and +rho_max only, L(rho)
+//    interpolated by eq (49). It guarantees nothing between the vertices: the LMIs are quadratic in rho
+//    there, and at rho = 0 the alpha mode is unobservable (an eigenvalue at exactly 0 whatever L is).
+//
+// Conditioning (NOTES.md 4.2): the LMIs are written in scaled coordinates x~ = S x, y~ = W y, dw~ = dw/z_ref
+// with z_ref = force_max / k_s and velocities scaled by the body mode, so a 1/5-scale car and a full-size
+// corner both give O(1) data; the gains are mapped back to SI. Units of the results: gamma_inf in 1/m
+// (alpha error per metre of road error), trace(N) dimensionless (nu is unit white noise through B_nu, D_nu).
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "lpvfe/lmi/problem.h"
+#include "lpvfe/lpv/augmented_model.h"
+
+namespace lpvfe::lpv {
+
+enum class Scheduling { kBanded, kPaperVertex };
+enum class Objective { kFixedHinf, kWeightedSum };
+
+std::string toString(Scheduling scheduling);  // "banded", "paper-vertex"
+std::string toString(Objective objective);    // "fixed-hinf", "weighted-sum"
+
+struct SynthesisSettings {
+  Scheduling scheduling = Scheduling::kBanded;
+  double rho_max = 0.0;                // N: the scheduling range (eq 22); 0: the damper's force_max
+  double rho_eps = 0.0;                // N: half-width of the frozen band (kBanded); 0: rho_max / 10
+  double decay_rate = 2.0;             // beta, 1/s
+  double max_pole_magnitude = 1500.0;  // r, rad/s (0: no constraint)
+  Objective objective = Objective::kFixedHinf;
+  // 1/m, the fixed H-inf level (kFixedHinf). 0: automatic, gamma_inf_factor times the smallest level
+  // reachable under the decay and pole constraints (found by a first solve that minimises g with a tiny
+  // weight on trace N: pure g minimisation is ill-posed, NOTES.md 4.3).
+  double gamma_inf = 0.0;
+  double gamma_inf_factor = 2.0;
+  double theta = 0.5;                  // weight of trace(N) (kWeightedSum)
+  double force_reference = 0.0;        // N for the scaling z_ref = force_reference / k_s (0: rho_max)
+  lmi::SolverOptions solver;
+};
+
+struct ObserverDesign {
+  AugmentedModel model;
+  SynthesisSettings settings;
+  Eigen::MatrixXd P;                       // Lyapunov matrix, SI coordinates
+  std::vector<double> vertex_rho;          // design points, N
+  std::vector<Eigen::MatrixXd> vertex_gain;  // L at the design points (kBanded: the same L at both)
+  double trace_n = 0.0;                    // bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)
+  double gamma_inf = 0.0;                  // bound on ||T_{e_alpha dw}||_inf, 1/m
+  double gamma_inf_minimum = 0.0;          // 1/m: the reachable level found for gamma_inf = 0 (else 0)
+  lmi::SolveSummary summary;
+
+  bool ok() const { return summary.ok(); }
+  // The H2 bound as a norm: sqrt(trace N).
+  double gammaH2() const { return std::sqrt(trace_n); }
+  // Whether the run-time observer freezes alpha at this rho (kBanded, |rho| < rho_eps).
+  bool alphaFrozen(double rho) const;
+  // L(rho) as the run-time observer uses it (saturating rho to [-rho_max, rho_max]): kBanded: L for
+  // rho >= rho_eps, T L for rho <= -rho_eps, L with its alpha row zeroed in the band; kPaperVertex: eq (49).
+  Eigen::MatrixXd gain(double rho) const;
+  // One paragraph: the scope of the guarantee, as stated in the header above, with this design's numbers.
+  std::string guarantee() const;
+};
+
+// `force_max` (N) is the damper's force range: the default rho_max and the scaling's force reference.
+// design.settings holds the settings with every automatic value resolved.
+ObserverDesign synthesizeObserver(const AugmentedModel& model, double force_max, const SynthesisSettings& settings);
+
+// Remark 5's Pareto front: the weighted-sum design for `points` values of theta spread over (0, 1).
+struct ParetoPoint {
+  double theta = 0.0;
+  double trace_n = 0.0;
+  double gamma_inf = 0.0;
+  bool ok = false;
+  std::string status;
+};
+std::vector<ParetoPoint> paretoSweep(const AugmentedModel& model, double force_max, SynthesisSettings settings,
+                                     int points);
+
+}  // namespace lpvfe::lpv

@@ -1,0 +1,114 @@
+#include "lpvfe/lpv/verification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "lpvfe/lti/norms.h"
+#include "lpvfe/lti/state_space.h"
+
+namespace lpvfe::lpv {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Removes row and column `index`.
+Eigen::MatrixXd withoutIndex(const Eigen::MatrixXd& M, int index, bool rows, bool cols) {
+  Eigen::MatrixXd out = M;
+  if (rows) {
+    Eigen::MatrixXd r(out.rows() - 1, out.cols());
+    r << out.topRows(index), out.bottomRows(out.rows() - index - 1);
+    out = r;
+  }
+  if (cols) {
+    Eigen::MatrixXd c(out.rows(), out.cols() - 1);
+    c << out.leftCols(index), out.rightCols(out.cols() - index - 1);
+    out = c;
+  }
+  return out;
+}
+
+double spectralAbscissa(const Eigen::MatrixXd& A) {
+  return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().real().maxCoeff();
+}
+
+}  // namespace
+
+FrozenErrorSystem frozenErrorSystem(const ObserverDesign& design, double rho) {
+  const AugmentedModel& m = design.model;
+  const Eigen::MatrixXd L = design.gain(rho);
+  const double r = std::clamp(rho, -design.settings.rho_max, design.settings.rho_max);
+  FrozenErrorSystem s;
+  s.A = m.A(r) - L * m.C(r);
+  s.B_nu = m.B_nu - L * m.D_nu;
+  s.B_w = m.B_w - L * m.D_w;
+  s.E = m.E;
+  return s;
+}
+
+bool inGuaranteeScope(const ObserverDesign& design, double rho) {
+  const SynthesisSettings& s = design.settings;
+  if (s.scheduling == Scheduling::kBanded) return std::abs(rho) <= s.rho_max * (1.0 + 1e-12);
+  return std::abs(std::abs(rho) - s.rho_max) <= 1e-12 * s.rho_max;
+}
+
+std::vector<double> verificationGrid(const ObserverDesign& design, int points) {
+  if (points < 3) throw std::invalid_argument("verification grid: need at least 3 points, got " + std::to_string(points));
+  const double rho_max = design.settings.rho_max;
+  std::vector<double> grid;
+  for (int i = 0; i < points; ++i) grid.push_back(-rho_max + 2.0 * rho_max * i / (points - 1));
+  for (double special : {0.0, design.settings.rho_eps, -design.settings.rho_eps}) grid.push_back(special);
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end(), [](double a, double b) { return std::abs(a - b) < 1e-12; }), grid.end());
+  return grid;
+}
+
+VerificationReport verifyDesign(const ObserverDesign& design, int points) {
+  if (design.vertex_gain.empty()) throw std::invalid_argument("verifyDesign: the design has no gains (its solve failed)");
+  const int alpha = design.model.alpha_index;
+  const double beta = design.settings.decay_rate;
+  VerificationReport report;
+  report.worst_abscissa_in_scope = -kInfinity;
+  for (double rho : verificationGrid(design, points)) {
+    FrozenRhoCheck check;
+    check.rho = rho;
+    check.in_scope = inGuaranteeScope(design, rho);
+    check.alpha_frozen = design.alphaFrozen(rho);
+    const FrozenErrorSystem s = frozenErrorSystem(design, rho);
+    // Tolerance for "abscissa <= -beta": eigenvalue accuracy of a matrix of this size and norm.
+    const double tolerance = 1e-9 * std::max(1.0, s.A.norm());
+    if (check.alpha_frozen) {
+      // alpha row of A_a - L C_a is zero: eigenvalues are {0 (held)} and those of the remaining block.
+      check.spectral_abscissa = spectralAbscissa(withoutIndex(s.A, alpha, true, true));
+      check.h2 = 0.0;    // e_alpha' = 0 and e_alpha(0) = 0: neither input reaches it
+      check.hinf = 0.0;
+    } else {
+      check.alpha_unobservable = s.A.col(alpha).norm() == 0.0;
+      check.spectral_abscissa = spectralAbscissa(s.A);
+      if (check.spectral_abscissa < 0.0) {
+        check.h2 = lti::h2Norm(lti::StateSpace::strictlyProper(s.A, s.B_nu, s.E));
+        check.hinf = lti::hinfNorm(lti::StateSpace::strictlyProper(s.A, s.B_w, s.E)).norm;
+      } else {
+        check.h2 = kInfinity;
+        check.hinf = kInfinity;
+      }
+    }
+    check.decay_ok = check.spectral_abscissa <= -beta + tolerance && !check.alpha_unobservable;
+    // Norm bounds: 1e-6 relative slack for the norms' own computational accuracy.
+    check.h2_ok = check.h2 <= design.gammaH2() * (1.0 + 1e-6);
+    check.hinf_ok = check.hinf <= design.gamma_inf * (1.0 + 1e-6);
+    if (check.in_scope) {
+      if (!check.ok()) ++report.failures_in_scope;
+      report.worst_abscissa_in_scope = std::max(report.worst_abscissa_in_scope, check.spectral_abscissa);
+      report.worst_h2_in_scope = std::max(report.worst_h2_in_scope, check.h2);
+      report.worst_hinf_in_scope = std::max(report.worst_hinf_in_scope, check.hinf);
+    } else if (!check.ok()) {
+      ++report.failures_out_of_scope;
+    }
+    report.points.push_back(check);
+  }
+  return report;
+}
+
+}  // namespace lpvfe::lpv
