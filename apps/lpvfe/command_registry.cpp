@@ -3,10 +3,18 @@
 
 namespace lpvfe::cli {
 
+void registerDesign(CLI::App& app);
+void registerAnalyze(CLI::App& app);
 void registerSimulate(CLI::App& app);
+void registerIdentify(CLI::App& app);
+void registerMimic(CLI::App& app);
 
 void registerCommands(CLI::App& app) {
+  registerDesign(app);
+  registerAnalyze(app);
   registerSimulate(app);
+  registerIdentify(app);
+  registerMimic(app);
 }
 
 }  // namespace lpvfe::cli

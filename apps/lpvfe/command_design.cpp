@@ -1,0 +1,134 @@
+// lpvfe design [--vehicle F] [--config F] [-o GAINS] [--json]: synthesises the LPV observer for a vehicle
+// (lpv/observer_synthesis.h), verifies it independently on a dense rho grid (lpv/verification.h) and
+// writes the gains file (io/gains_file.h). A design whose verification fails where it claims its guarantee
+// is not written (exit 1).
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "lpvfe/error.h"
+#include "lpvfe/io/design_config.h"
+#include "lpvfe/io/json.h"
+#include "lpvfe/io/vehicle_file.h"
+#include "lpvfe/lpv/gains_export.h"
+
+namespace lpvfe::cli {
+namespace {
+
+struct DesignOptions {
+  std::string vehicle = "soben-car";
+  std::string config;
+  std::string output = "out/gains.toml";
+  bool json = false;
+};
+
+lpv::SynthesisSettings settingsFrom(const io::DesignConfig& c) {
+  lpv::SynthesisSettings s;
+  s.scheduling = c.scheduling == "banded" ? lpv::Scheduling::kBanded : lpv::Scheduling::kPaperVertex;
+  s.objective = c.objective == "fixed-hinf" ? lpv::Objective::kFixedHinf : lpv::Objective::kWeightedSum;
+  s.gamma_inf = c.gamma_inf;
+  s.gamma_inf_factor = c.gamma_inf_factor;
+  s.theta = c.theta;
+  s.rho_max = c.rho_max;
+  s.rho_eps = c.rho_eps;
+  s.decay_rate = c.decay_rate;
+  s.max_pole_magnitude = c.max_pole_magnitude;
+  s.solver.margin = c.margin;
+  return s;
+}
+
+double seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int runDesign(const DesignOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string vehicle_file = io::resolveVehicle(options.vehicle, "");
+  const vehicle::VehicleParameters vehicle = io::loadVehicle(vehicle_file);
+  const io::DesignConfig config = options.config.empty() ? io::DesignConfig{} : io::loadDesignConfig(options.config);
+  const lpv::RoadModel road = config.road_kind == "sine" ? lpv::sineRoadModel(2.0 * M_PI * config.road_frequency)
+                                                         : lpv::firstOrderRoadModel(config.road_corner);
+  const lpv::AugmentedModel model = lpv::buildAugmentedModel(
+      vehicle.corner, road, lpv::NoiseWeights{config.noise_z_def, config.noise_zs_ddot, config.noise_road});
+  lpv::SynthesisSettings settings = settingsFrom(config);
+  if (settings.rho_max > vehicle.damper.force_max) {
+    throw InputError((config.source.empty() ? std::string("design") : config.source) + ": key 'synthesis.rho_max' (" +
+                     std::to_string(settings.rho_max) + " N) exceeds the damper's force_max (" +
+                     std::to_string(vehicle.damper.force_max) + " N in " + vehicle_file + ")");
+  }
+  std::cerr << "design: " << vehicle.name << " (" << vehicle_file << "), " << lpv::toString(settings.scheduling)
+            << " scheduling, " << lpv::toString(settings.objective) << ", road model " << road.name << "\n";
+  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle.damper.force_max, settings);
+  std::cerr << "design: " << design.summary.BriefReport() << "\n";
+  if (!design.ok()) {
+    std::cerr << "design: the LMIs were not solved: " << design.summary.message << "\n";
+    return 1;
+  }
+  std::cerr << "design: verifying on " << config.verification_points << " frozen rho values (" << seconds(start) << " s)\n";
+  const lpv::VerificationReport report = lpv::verifyDesign(design, config.verification_points);
+  lpv::GainsExportOptions export_options;
+  export_options.sample_time = config.sample_time;
+  export_options.vehicle_file = vehicle_file;
+  const io::GainsFile gains = lpv::toGainsFile(design, report, vehicle, export_options);
+
+  std::cerr << "design: trace(N) = " << design.trace_n << " (||T_nu||_2 <= " << design.gammaH2()
+            << "), gamma_inf = " << design.gamma_inf << " 1/m";
+  if (design.gamma_inf_minimum > 0.0) std::cerr << " (" << settings.gamma_inf_factor << " x the reachable " << design.gamma_inf_minimum << ")";
+  std::cerr << "\ndesign: verification: " << report.failures_in_scope << " failures where guaranteed, "
+            << report.failures_out_of_scope << " outside; worst decay in scope " << -report.worst_abscissa_in_scope
+            << " 1/s (beta = " << design.settings.decay_rate << ")\n"
+            << "design: " << design.guarantee() << "\n";
+  if (!report.guaranteeHolds()) {
+    std::cerr << "design: the independent verification contradicts the LMI certificate at " << report.failures_in_scope
+              << " points; the gains are not written (see lpvfe analyze on a paper-vertex design for the table)\n";
+    return 1;
+  }
+  if (options.output == DesignOptions{}.output) std::filesystem::create_directories("out");
+  io::writeGainsFile(gains, options.output);
+  std::cerr << "design: wrote " << options.output << " (ZOH table of " << gains.rho_grid.size()
+            << " rho points, interpolation error " << gains.interpolation_error << ") in " << seconds(start) << " s\n";
+  if (options.json) {
+    io::Json j;
+    j["gains"] = options.output;
+    j["vehicle"] = vehicle.name;
+    j["scheduling"] = lpv::toString(design.settings.scheduling);
+    j["objective"] = lpv::toString(design.settings.objective);
+    j["rho_max"] = design.settings.rho_max;
+    j["rho_eps"] = gains.rho_eps;
+    j["decay_rate"] = design.settings.decay_rate;
+    j["trace_n"] = design.trace_n;
+    j["gamma_h2"] = design.gammaH2();
+    j["gamma_inf"] = design.gamma_inf;
+    j["gamma_inf_minimum"] = design.gamma_inf_minimum;
+    j["solver"] = {{"status", lmi::toString(design.summary.status)},
+                   {"iterations", design.summary.iterations},
+                   {"primal_objective", design.summary.primal_objective},
+                   {"dual_objective", design.summary.dual_objective},
+                   {"relative_gap", design.summary.relative_gap},
+                   {"wall_time", design.summary.wall_time_seconds}};
+    j["verification"] = {{"points", report.points.size()},
+                         {"failures_in_scope", report.failures_in_scope},
+                         {"failures_out_of_scope", report.failures_out_of_scope},
+                         {"worst_abscissa_in_scope", report.worst_abscissa_in_scope},
+                         {"worst_h2_in_scope", report.worst_h2_in_scope},
+                         {"worst_hinf_in_scope", report.worst_hinf_in_scope}};
+    j["guarantee"] = design.guarantee();
+    std::cout << j.dump() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void registerDesign(CLI::App& app) {
+  static DesignOptions options;
+  auto* sub = app.add_subcommand("design", "Synthesise and verify the LPV observer; write its gains file");
+  sub->add_option("--vehicle", options.vehicle, "vehicle file or built-in name")->capture_default_str();
+  sub->add_option("--config", options.config, "design configuration (TOML; designs/default.toml lists every key)");
+  sub->add_option("-o,--output", options.output, "gains file to write")->capture_default_str();
+  sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
+  addCommand(sub, [] { return guarded("design", [] { return runDesign(options); }); });
+}
+
+}  // namespace lpvfe::cli

@@ -1,0 +1,75 @@
+#pragma once
+// Observer gains files (TOML): everything the run-time observer needs, and where it came from.
+// `lpvfe design` writes one; `lpvfe analyze`, `estimate`, `simulate --gains` and `codegen` read it.
+//
+// This is pure data on purpose: the run-time side (estimation/, the generated C code) reads it without
+// linking the synthesis (lpv/, which links GPL SLICOT). lpv/gains_export.h fills it from a design.
+//
+// Conventions: SI units; x_a = [z_s, z_s', z_us, z_us', alpha, w_m...]; y = [z_def, z_s'']; rho = F_ER in N.
+// Continuous observer: x_a_hat' = A(rho) x_a_hat + L(rho) (y - C(rho) x_a_hat), A = A0 + rho A1, C = C0 + rho C1.
+// Discrete observer (exact zero-order hold of the frozen observer over one sample, rho and y held):
+//   x_a_hat[k+1] = Phi(rho) x_a_hat[k] + Gamma(rho) y[k],
+// with Phi, Gamma tabulated on rho_grid (ascending, covering [-rho_max, rho_max], its points include
+// +-rho_eps on both sides of each band edge) and interpolated linearly in rho between grid points of the
+// same segment (gains_file.cpp documents the interpolation error bound that the design checked).
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "lpvfe/vehicle/parameters.h"
+
+namespace lpvfe::io {
+
+inline constexpr int kGainsFormatVersion = 1;
+
+struct GainsFile {
+  std::string source;  // path it was read from, for messages
+  // Provenance
+  std::string software_version;
+  std::string created;           // UTC time stamp
+  std::string vehicle_file;      // the vehicle file the design used
+  vehicle::VehicleParameters vehicle;
+  std::string road_model;        // "sine" or "first-order"
+  double road_parameter = 0.0;   // sine: angular frequency rad/s; first-order: corner rad/s
+  double noise_z_def = 0.0, noise_zs_ddot = 0.0, noise_road = 0.0;
+  // Design
+  std::string scheduling;        // "banded" or "paper-vertex"
+  std::string objective;         // "fixed-hinf" or "weighted-sum"
+  double rho_max = 0.0;          // N
+  double rho_eps = 0.0;          // N (banded: alpha frozen for |rho| < rho_eps; paper-vertex: 0)
+  double decay_rate = 0.0;       // 1/s
+  double max_pole_magnitude = 0.0;  // rad/s
+  double theta = 0.0;
+  double trace_n = 0.0;          // ||T_{e_alpha nu}||_2^2 bound
+  double gamma_inf = 0.0;        // ||T_{e_alpha dw}||_inf bound, 1/m
+  std::string solver_status;
+  std::string solver_report;
+  std::string guarantee;
+  // Independent verification (lpv/verification.h)
+  int verification_points = 0;
+  int verification_failures_in_scope = 0;
+  int verification_failures_out_of_scope = 0;
+  double verification_worst_abscissa = 0.0;  // 1/s, in scope
+  // Model and gains
+  int alpha_index = 4;
+  Eigen::MatrixXd A0, A1, C0, C1, B_w, B_nu, D_nu;
+  std::vector<double> vertex_rho;
+  std::vector<Eigen::MatrixXd> vertex_gain;  // L at the vertices (n x 2)
+  // Discrete table
+  double sample_time = 0.0;  // s
+  std::vector<double> rho_grid;
+  std::vector<Eigen::MatrixXd> phi;    // n x n per grid point
+  std::vector<Eigen::MatrixXd> gamma;  // n x 2 per grid point
+  double interpolation_error = 0.0;    // max relative error of the interpolated Phi, Gamma at interval midpoints
+
+  int states() const { return static_cast<int>(A0.rows()); }
+};
+
+// Writes atomically. Throws InputError if the directory cannot be written.
+void writeGainsFile(const GainsFile& gains, const std::string& path);
+// Reads and validates (format, version, every field present, consistent dimensions). InputError naming the
+// file and the key otherwise, e.g. a gains file made for another model (a different state count).
+GainsFile readGainsFile(const std::string& path);
+
+}  // namespace lpvfe::io

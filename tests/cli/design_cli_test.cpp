@@ -1,0 +1,80 @@
+// `lpvfe design` and `lpvfe analyze` from a user's shell: the gains file, the JSON summaries, the paper's
+// vertex design reported honestly, and bad input.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.h"
+#include "lpvfe/io/gains_file.h"
+#include "lpvfe/io/time_series.h"
+
+namespace lpvfe::testing {
+namespace {
+
+TEST(DesignCli, DesignWritesAVerifiedGainsFileThatAnalyzeAccepts) {
+  TemporaryDirectory scratch;
+  const auto gains = scratch.path() / "gains.toml";
+  const CommandResult design = runCli("design -o '" + gains.string() + "' --json", scratch);
+  ASSERT_EQ(design.exit_code, 0) << design.err;
+  const auto summary = nlohmann::json::parse(design.out);
+  EXPECT_EQ(summary["scheduling"], "banded");
+  EXPECT_EQ(summary["verification"]["failures_in_scope"], 0);
+  EXPECT_GE(summary["verification"]["points"], 1001);
+  EXPECT_LE(summary["verification"]["worst_hinf_in_scope"].get<double>(), summary["gamma_inf"].get<double>());
+  const io::GainsFile file = io::readGainsFile(gains.string());
+  EXPECT_DOUBLE_EQ(file.trace_n, summary["trace_n"].get<double>());
+
+  const auto out = scratch.path() / "analysis";
+  const CommandResult analyze = runCli("analyze '" + gains.string() + "' --out '" + out.string() + "' --json", scratch);
+  ASSERT_EQ(analyze.exit_code, 0) << analyze.err;
+  const auto report = nlohmann::json::parse(analyze.out);
+  EXPECT_TRUE(report["verification"]["guarantee_holds"].get<bool>());
+  // Fig 6 data: rho = 0 is inside the frozen band: reported, not plotted.
+  bool saw_frozen_zero = false;
+  for (const auto& curve : report["figure_6"]) {
+    if (curve["rho"].get<double>() == 0.0) saw_frozen_zero = curve["status"] == "frozen";
+  }
+  EXPECT_TRUE(saw_frozen_zero);
+  const io::TimeSeries sigma = io::readTimeSeries((out / "sigma_road_error.csv").string());
+  EXPECT_EQ(sigma.names.size(), 5u);  // omega and four frozen rho values
+  const io::TimeSeries verification = io::readTimeSeries((out / "verification.csv").string());
+  EXPECT_GE(verification.rows(), 1001u);
+}
+
+TEST(DesignCli, PaperVertexDesignIsWrittenAndAnalyzeReportsTheUnobservableMode) {
+  TemporaryDirectory scratch;
+  const auto config = scratch.write("paper.toml", "[synthesis]\nscheduling = \"paper-vertex\"\n");
+  const auto gains = scratch.path() / "paper-gains.toml";
+  const CommandResult design = runCli("design --config '" + config.string() + "' -o '" + gains.string() + "'", scratch);
+  ASSERT_EQ(design.exit_code, 0) << design.err;
+  const CommandResult analyze = runCli("analyze '" + gains.string() + "' --out '" + (scratch.path() / "a").string() + "' --json", scratch);
+  ASSERT_EQ(analyze.exit_code, 0) << analyze.err;  // no failure where it claims a guarantee (the vertices)
+  const auto report = nlohmann::json::parse(analyze.out);
+  EXPECT_GT(report["verification"]["failures_out_of_scope"].get<int>(), 0);
+  EXPECT_NE(analyze.err.find("alpha unobservable"), std::string::npos) << analyze.err;
+  for (const auto& curve : report["figure_7"]) {
+    if (curve["rho"].get<double>() == 0.0) {
+      EXPECT_EQ(curve["status"], "unobservable");
+    }
+  }
+}
+
+TEST(DesignCli, BadInputIsExitCodeTwoWithTheKeyNamed) {
+  TemporaryDirectory scratch;
+  const auto config = scratch.write("bad.toml", "[synthesis]\ndecay_rate = -1.0\n");
+  const CommandResult bad_value = runCli("design --config '" + config.string() + "' -o '" + (scratch.path() / "g.toml").string() + "'", scratch);
+  EXPECT_EQ(bad_value.exit_code, 2);
+  EXPECT_NE(bad_value.err.find("synthesis.decay_rate"), std::string::npos) << bad_value.err;
+  EXPECT_FALSE(std::filesystem::exists(scratch.path() / "g.toml"));
+  const auto typo = scratch.write("typo.toml", "[synthesis]\ndecay = 2.0\n");
+  const CommandResult unknown = runCli("design --config '" + typo.string() + "'", scratch);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("decay"), std::string::npos) << unknown.err;
+  const auto not_gains = scratch.write("x.toml", "a = 1\n");
+  const CommandResult analyze = runCli("analyze '" + not_gains.string() + "'", scratch);
+  EXPECT_EQ(analyze.exit_code, 2);
+  EXPECT_NE(analyze.err.find("x.toml"), std::string::npos) << analyze.err;
+}
+
+}  // namespace
+}  // namespace lpvfe::testing

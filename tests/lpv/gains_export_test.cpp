@@ -1,0 +1,129 @@
+// Gains files: the ZOH table against an independent matrix exponential, the interpolation error bound,
+// and the round trip through the TOML file (what the run-time observer will read).
+#include "lpvfe/lpv/gains_export.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "lpvfe/error.h"
+#include "lpvfe/io/gains_file.h"
+
+namespace lpvfe::lpv {
+namespace {
+
+struct Fixture {
+  ObserverDesign design;
+  VerificationReport report;
+  io::GainsFile gains;
+};
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture x;
+    const vehicle::VehicleParameters vehicle;
+    x.design = synthesizeObserver(buildAugmentedModel(vehicle.corner, sineRoadModel(2 * M_PI * 6.9)), 21.0, SynthesisSettings{});
+    x.report = verifyDesign(x.design, 201);
+    x.gains = toGainsFile(x.design, x.report, vehicle, GainsExportOptions{0.001, 1e-6, "soben-car"});
+    return x;
+  }();
+  return f;
+}
+
+TEST(GainsExport, TableEntriesAreTheExactZeroOrderHold) {
+  const Fixture& f = fixture();
+  ASSERT_TRUE(f.design.ok());
+  const double Ts = f.gains.sample_time;
+  for (std::size_t k = 0; k < f.gains.rho_grid.size(); k += 5) {
+    const double rho = f.gains.rho_grid[k];
+    const Eigen::MatrixXd L = f.design.gain(rho);
+    const Eigen::MatrixXd M = f.design.model.A(rho) - L * f.design.model.C(rho);
+    // Independent: Eigen's Pade matrix exponential of the augmented block, not SLICOT or lti::.
+    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(M.rows() + 2, M.rows() + 2);
+    block.topLeftCorner(M.rows(), M.rows()) = M * Ts;
+    block.topRightCorner(M.rows(), 2) = L * Ts;
+    const Eigen::MatrixXd exponential = block.exp();
+    EXPECT_LT((exponential.topLeftCorner(M.rows(), M.rows()) - f.gains.phi[k]).cwiseAbs().maxCoeff(), 1e-10) << rho;
+    EXPECT_LT((exponential.topRightCorner(M.rows(), 2) - f.gains.gamma[k]).cwiseAbs().maxCoeff(), 1e-9) << rho;
+  }
+}
+
+TEST(GainsExport, LinearInterpolationMeetsTheRecordedErrorOffTheGrid) {
+  const Fixture& f = fixture();
+  EXPECT_LE(f.gains.interpolation_error, 1e-6);
+  // Random rho values in the upper active segment, interpolated the way the run-time observer will.
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> uniform(f.gains.rho_eps, f.gains.rho_max);
+  for (int trial = 0; trial < 20; ++trial) {
+    const double rho = uniform(random);
+    std::size_t i = 0;
+    while (!(f.gains.rho_grid[i] <= rho && rho <= f.gains.rho_grid[i + 1] && f.gains.rho_grid[i] >= f.gains.rho_eps)) ++i;
+    const double w = (rho - f.gains.rho_grid[i]) / (f.gains.rho_grid[i + 1] - f.gains.rho_grid[i]);
+    const Eigen::MatrixXd phi = (1 - w) * f.gains.phi[i] + w * f.gains.phi[i + 1];
+    const Eigen::MatrixXd L = f.design.gain(rho);
+    const Eigen::MatrixXd exact = ((f.design.model.A(rho) - L * f.design.model.C(rho)) * f.gains.sample_time).exp();
+    // The midpoint error bounds the error anywhere in the interval (it is quadratic, largest at the middle).
+    EXPECT_LE((phi - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff(), f.gains.interpolation_error * 1.01) << rho;
+  }
+}
+
+TEST(GainsFile, RoundTripsExactlyAndAnalyzeSeesTheSameDesign) {
+  const Fixture& f = fixture();
+  const auto path = std::filesystem::temp_directory_path() / "lpvfe-gains-roundtrip.toml";
+  io::writeGainsFile(f.gains, path.string());
+  const io::GainsFile back = io::readGainsFile(path.string());
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.A0, f.gains.A0);
+  EXPECT_EQ(back.vertex_gain[0], f.gains.vertex_gain[0]);
+  EXPECT_EQ(back.phi.back(), f.gains.phi.back());
+  EXPECT_EQ(back.rho_grid, f.gains.rho_grid);
+  EXPECT_EQ(back.vehicle.damper.c_nom, 59.97);
+  EXPECT_EQ(back.guarantee, f.gains.guarantee);
+  const ObserverDesign rebuilt = designFromGainsFile(back);
+  for (double rho : {-15.0, -1.0, 0.0, 2.1, 18.0}) EXPECT_EQ(rebuilt.gain(rho), f.design.gain(rho)) << rho;
+  const VerificationReport again = verifyDesign(rebuilt, 201);
+  EXPECT_EQ(again.failures_in_scope, 0);
+  EXPECT_DOUBLE_EQ(again.worst_hinf_in_scope, f.report.worst_hinf_in_scope);
+}
+
+TEST(GainsFile, RefusesFilesWithMissingFieldsOrMadeForAnotherModel) {
+  const Fixture& f = fixture();
+  const auto path = std::filesystem::temp_directory_path() / "lpvfe-gains-bad.toml";
+  io::writeGainsFile(f.gains, path.string());
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto expectRefused = [&](const std::string& edited, const std::string& key) {
+    std::ofstream(path) << edited;
+    try {
+      io::readGainsFile(path.string());
+      ADD_FAILURE() << "accepted a gains file without/with a bad '" << key << "'";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(key), std::string::npos) << error.what();
+      EXPECT_NE(std::string(error.what()).find(path.string()), std::string::npos) << error.what();
+    }
+  };
+  auto without = [&](const std::string& line_start) {
+    std::string edited = text;
+    const auto at = edited.find("\n" + line_start);
+    edited.erase(at + 1, edited.find('\n', at + 1) - at);
+    return edited;
+  };
+  expectRefused(without("tau = "), "damper.tau");
+  expectRefused(without("sample_time = "), "discrete.sample_time");
+  std::string other_model = text;
+  other_model.replace(other_model.find("states = 7"), 10, "states = 9");
+  expectRefused(other_model, "model.states");
+  std::string not_gains = text;
+  not_gains.replace(not_gains.find("lpvfe-gains"), 11, "lpvfe-other");
+  expectRefused(not_gains, "format");
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace lpvfe::lpv
