@@ -62,7 +62,7 @@ lpvfe_module(vehicle DEPS Eigen3::Eigen Boost::headers)
 lpvfe_module(lti DEPS Eigen3::Eigen ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)  # SLICOT is Fortran
 lpvfe_module(lmi DEPS Eigen3::Eigen ${CSDP_LIBRARY} LAPACK::LAPACK INCLUDES ${CSDP_INCLUDE_DIR})
 lpvfe_module(lpv DEPS lpvfe_lti lpvfe_lmi lpvfe_vehicle lpvfe_io)
-lpvfe_module(estimation DEPS lpvfe_vehicle Eigen3::Eigen)
+lpvfe_module(estimation DEPS lpvfe_vehicle lpvfe_io Eigen3::Eigen)
 lpvfe_module(io DEPS lpvfe_vehicle tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::MATIO)
 lpvfe_module(ident DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io Ceres::ceres)
 lpvfe_module(sim DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io)
