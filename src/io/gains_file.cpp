@@ -155,11 +155,12 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
     out << "\n[gains]\n";
     writeVector(out, "vertex_rho", g.vertex_rho);
     writeMatrixList(out, "vertex_gain", g.vertex_gain);
-    out << "\n[discrete]\nmethod = \"zoh\"\nsample_time = " << number(g.sample_time)
+    out << "\n[discrete]\nmethod = \"foh\"\nsample_time = " << number(g.sample_time)
         << "\ninterpolation_error = " << number(g.interpolation_error) << "\n";
     writeVector(out, "rho_grid", g.rho_grid);
     writeMatrixList(out, "phi", g.phi);
     writeMatrixList(out, "gamma", g.gamma);
+    writeMatrixList(out, "gamma_ramp", g.gamma_ramp);
   });
 }
 
@@ -245,7 +246,7 @@ GainsFile readGainsFile(const std::string& path) {
   if (g.vertex_rho.size() != 2) gains.fail("vertex_rho", "must hold the 2 design points");
   g.vertex_gain = readMatrixList(gains, "vertex_gain", 2, n, 2);
   const TomlTable discrete = root.table("discrete");
-  if (discrete.string("method") != "zoh") discrete.fail("method", "must be \"zoh\"");
+  if (discrete.string("method") != "foh") discrete.fail("method", "must be \"foh\" (first-order hold)");
   g.sample_time = discrete.number("sample_time", NumberRule::kPositive);
   g.interpolation_error = discrete.number("interpolation_error", NumberRule::kNonNegative);
   g.rho_grid = readVector(discrete, "rho_grid");
@@ -254,7 +255,8 @@ GainsFile readGainsFile(const std::string& path) {
     if (!(g.rho_grid[i] >= g.rho_grid[i - 1])) discrete.fail("rho_grid", "must be ascending (entry " + std::to_string(i + 1) + ")");
   }
   g.phi = readMatrixList(discrete, "phi", g.rho_grid.size(), n, n);
-  g.gamma = readMatrixList(discrete, "gamma", g.rho_grid.size(), n, 2);
+  g.gamma = readMatrixList(discrete, "gamma", g.rho_grid.size(), n, 3);
+  g.gamma_ramp = readMatrixList(discrete, "gamma_ramp", g.rho_grid.size(), n, 3);
   return g;
 }
 

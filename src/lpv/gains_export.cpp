@@ -5,34 +5,57 @@
 #include <ctime>
 #include <stdexcept>
 
-#include "lpvfe/lti/discretize.h"
-#include "lpvfe/lti/state_space.h"
+#include <unsupported/Eigen/MatrixFunctions>
 #include "lpvfe/version.h"
 
 namespace lpvfe::lpv {
 namespace {
 
 struct Discrete {
-  Eigen::MatrixXd phi, gamma;
+  Eigen::MatrixXd phi, gamma, gamma_ramp;
 };
 
-Discrete discretize(const ObserverDesign& design, double rho, double Ts) {
-  const Eigen::MatrixXd L = design.gain(rho);
-  const Eigen::MatrixXd M = design.model.A(rho) - L * design.model.C(rho);
-  const int n = static_cast<int>(M.rows());
-  const lti::DiscreteStateSpace d = lti::zeroOrderHold(
-      lti::StateSpace(M, L, Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Zero(n, L.cols())), Ts);
-  return {d.A, d.B};
+Discrete discretizeWithGain(const ObserverDesign& design, double rho, const Eigen::MatrixXd& L, double Ts) {
+  const AugmentedModel& m = design.model;
+  const Eigen::MatrixXd M = m.A(rho) - L * m.C(rho);
+  const Eigen::Index n = M.rows();
+  // Inputs: y (2 columns) and a known force u (N) acting where the damper force acts (B2 in the dynamics,
+  // D2 in the outputs): the known part of a nonlinear spring (NOTES.md 4.5).
+  Eigen::MatrixXd B(n, L.cols() + 1);
+  B << L, m.A1.col(m.alpha_index) - L * m.C1.col(m.alpha_index);
+  const Eigen::Index r = B.cols();
+  // First-order hold: v(t) = v0 + (t/T) dv; with the state z = [x; v; dv], z' = [[M, B, 0], [0, 0, I/T], [0, 0, 0]] z,
+  // so expm of that times T holds [Phi, Gamma, GammaRamp] in its first block row.
+  Eigen::MatrixXd big = Eigen::MatrixXd::Zero(n + 2 * r, n + 2 * r);
+  big.topLeftCorner(n, n) = M * Ts;
+  big.block(0, n, n, r) = B * Ts;
+  big.block(n, n + r, r, r) = Eigen::MatrixXd::Identity(r, r);
+  const Eigen::MatrixXd e = big.exp();
+  Discrete out{e.topLeftCorner(n, n), e.block(0, n, n, r), e.block(0, n + r, n, r)};
+  if (design.alphaFrozen(rho) || (M.row(m.alpha_index).norm() == 0.0 && B.row(m.alpha_index).norm() == 0.0)) {
+    // alpha' = 0 exactly: write the exact identity row instead of the exponential's rounding of it.
+    out.phi.row(m.alpha_index).setZero();
+    out.phi(m.alpha_index, m.alpha_index) = 1.0;
+    out.gamma.row(m.alpha_index).setZero();
+    out.gamma_ramp.row(m.alpha_index).setZero();
+  }
+  return out;
 }
 
-// Segments of the schedule on which the frozen observer is affine in rho. The frozen band's edges belong to
-// the outer segments (alpha is frozen for |rho| < rho_eps strictly), so the band segment is sampled on a
-// closed interval just inside them: the run-time lookup interpolates the frozen table only strictly inside.
+// Segments of the schedule on which the frozen observer is affine in rho. Adjacent segments share their
+// edge point (a repeated grid value marks a segment boundary for the run-time lookup); at +-rho_eps the
+// band's table holds the frozen observer's value there, used only as the interpolation end point.
 std::vector<std::pair<double, double>> segments(const ObserverDesign& design) {
   const SynthesisSettings& s = design.settings;
   if (s.scheduling == Scheduling::kPaperVertex) return {{-s.rho_max, s.rho_max}};
-  const double inside = s.rho_eps * (1.0 - 1e-12);
-  return {{-s.rho_max, -s.rho_eps}, {-inside, inside}, {s.rho_eps, s.rho_max}};
+  return {{-s.rho_max, -s.rho_eps}, {-s.rho_eps, s.rho_eps}, {s.rho_eps, s.rho_max}};
+}
+
+// The segment's observer at rho. Banded: the segment's constant gain (taken at its middle), so the band's
+// edge points use the frozen gain and the outer segments' edge points the active one. Paper vertex: eq (49).
+Discrete discretizeIn(const ObserverDesign& design, double rho, double segment_middle, double Ts) {
+  const bool banded = design.settings.scheduling == Scheduling::kBanded;
+  return discretizeWithGain(design, rho, design.gain(banded ? segment_middle : rho), Ts);
 }
 
 std::string utcNow() {
@@ -93,23 +116,27 @@ io::GainsFile toGainsFile(const ObserverDesign& design, const VerificationReport
     g.rho_grid.clear();
     g.phi.clear();
     g.gamma.clear();
+    g.gamma_ramp.clear();
     double worst = 0.0;
     for (const auto& [low, high] : segments(design)) {
       Discrete previous{};
       for (int i = 0; i < points; ++i) {
-        const double rho = low + (high - low) * i / (points - 1);
-        const Discrete here = discretize(design, rho, options.sample_time);
+        // End points exactly (a shared edge must repeat bit for bit: it marks the segment boundary).
+        const double rho = i == points - 1 ? high : low + (high - low) * i / (points - 1);
+        const Discrete here = discretizeIn(design, rho, 0.5 * (low + high), options.sample_time);
         if (i > 0) {
           const double mid = 0.5 * (rho + g.rho_grid.back());
-          const Discrete exact = discretize(design, mid, options.sample_time);
-          worst = std::max({worst,
-                            (0.5 * (previous.phi + here.phi) - exact.phi).cwiseAbs().maxCoeff() / exact.phi.cwiseAbs().maxCoeff(),
-                            (0.5 * (previous.gamma + here.gamma) - exact.gamma).cwiseAbs().maxCoeff() /
-                                exact.gamma.cwiseAbs().maxCoeff()});
+          const Discrete exact = discretizeIn(design, mid, 0.5 * (low + high), options.sample_time);
+          auto relative = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::MatrixXd& exact_value) {
+            return (0.5 * (a + b) - exact_value).cwiseAbs().maxCoeff() / exact_value.cwiseAbs().maxCoeff();
+          };
+          worst = std::max({worst, relative(previous.phi, here.phi, exact.phi), relative(previous.gamma, here.gamma, exact.gamma),
+                            relative(previous.gamma_ramp, here.gamma_ramp, exact.gamma_ramp)});
         }
         g.rho_grid.push_back(rho);
         g.phi.push_back(here.phi);
         g.gamma.push_back(here.gamma);
+        g.gamma_ramp.push_back(here.gamma_ramp);
         previous = here;
       }
     }

@@ -1,9 +1,11 @@
 #include "lpvfe/sim/plant_simulation.h"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "lpvfe/error.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/vehicle/fault_profile.h"
 #include "lpvfe/vehicle/full_vehicle.h"
@@ -15,16 +17,43 @@
 namespace lpvfe::sim {
 namespace {
 
+// White noise of the bench's force sensor on the F_ER column (SensorSpec::force_noise, N). It has its own
+// stream so that enabling it does not shift the z_def / z_s_ddot noise sequences that SensorModel draws
+// (channels 0 and 1 of the same seed). The seed is mixed from (seed, corner, channel 2) with splitmix64, as
+// SensorModel mixes its channels, so corners and channels stay independent and runs reproducible.
+class ForceSensorNoise {
+ public:
+  ForceSensorNoise(const vehicle::SensorSpec& spec, std::uint64_t corner)
+      : sigma_(spec.force_noise), stream_(mix(mix(mix(spec.seed) ^ corner) ^ kChannel)) {
+    if (!(spec.force_noise >= 0.0) || !std::isfinite(spec.force_noise)) {
+      throw InputError("Sensor force_noise = " + std::to_string(spec.force_noise) +
+                       " N must be a finite number >= 0.");
+    }
+  }
+  double measure(double force) { return sigma_ > 0.0 ? force + sigma_ * stream_.next() : force; }
+
+ private:
+  static constexpr std::uint64_t kChannel = 2;  // 0: z_def, 1: z_s_ddot (SensorModel)
+  static std::uint64_t mix(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  }
+  double sigma_;
+  vehicle::GaussianStream stream_;
+};
+
 // The columns of one corner, filled sample by sample.
 struct CornerRecord {
   std::vector<double> z_def, zs_ddot, d_c, f_er, f_er_healthy, alpha, z_def_true, z_def_dot_true, zs_ddot_true, z_r;
 
-  void append(const vehicle::CornerOutputs& truth, const vehicle::Measurement& measured, double duty, double fault,
-              double road) {
+  void append(const vehicle::CornerOutputs& truth, const vehicle::Measurement& measured, double measured_force,
+              double duty, double fault, double road) {
     z_def.push_back(measured.z_def);
     zs_ddot.push_back(measured.zs_ddot);
     d_c.push_back(duty);
-    f_er.push_back(truth.u_f);
+    f_er.push_back(measured_force);
     f_er_healthy.push_back(truth.f_er);
     alpha.push_back(fault);
     z_def_true.push_back(truth.z_def);
@@ -62,6 +91,7 @@ io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOpti
   const vehicle::DutyCycleSignal pwm(scenario.pwm);
   const vehicle::FaultProfile fault(scenario.fault);
   vehicle::SensorModel sensors(scenario.sensors);
+  ForceSensorNoise force_sensor(scenario.sensors, 0);
 
   const std::size_t n = sampleCount(scenario);
   std::vector<double> time;
@@ -72,7 +102,8 @@ io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOpti
     const double t = static_cast<double>(k) * scenario.dt;
     const vehicle::CornerInputs held{road->height(t), pwm.at(t), fault.alpha(t)};
     const vehicle::CornerOutputs truth = model.outputs(x, held);
-    record.append(truth, sensors.measure(truth.z_def, truth.zs_ddot), held.d_c, held.alpha, held.z_r);
+    record.append(truth, sensors.measure(truth.z_def, truth.zs_ddot), force_sensor.measure(truth.u_f), held.d_c,
+                  held.alpha, held.z_r);
     time.push_back(t);
     auto rhs = [&](const vehicle::QuarterCar::State& s, vehicle::QuarterCar::State& ds, double tau) {
       ds = model.derivative(s, vehicle::CornerInputs{road->height(tau), held.d_c, held.alpha});
@@ -97,10 +128,12 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
   std::vector<vehicle::DutyCycleSignal> pwm;
   std::vector<vehicle::FaultProfile> faults;
   std::vector<vehicle::SensorModel> sensors;
+  std::vector<ForceSensorNoise> force_sensors;
   for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) {
     pwm.emplace_back(i < scenario.corner_pwm.size() ? scenario.corner_pwm[i] : scenario.pwm);
     faults.emplace_back(i < scenario.corner_faults.size() ? scenario.corner_faults[i] : scenario.fault);
     sensors.emplace_back(scenario.sensors, i);  // independent noise per corner
+    force_sensors.emplace_back(scenario.sensors, i);
   }
 
   const std::size_t n = sampleCount(scenario);
@@ -118,8 +151,8 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
     }
     const auto truth = model.outputs(x, held);
     for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) {
-      records[i].append(truth[i], sensors[i].measure(truth[i].z_def, truth[i].zs_ddot), held.d_c[i], held.alpha[i],
-                        held.z_r[i]);
+      records[i].append(truth[i], sensors[i].measure(truth[i].z_def, truth[i].zs_ddot),
+                        force_sensors[i].measure(truth[i].u_f), held.d_c[i], held.alpha[i], held.z_r[i]);
     }
     time.push_back(t);
     auto rhs = [&](const vehicle::FullVehicle::State& s, vehicle::FullVehicle::State& ds, double tau) {

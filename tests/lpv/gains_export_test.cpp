@@ -33,7 +33,7 @@ const Fixture& fixture() {
   return f;
 }
 
-TEST(GainsExport, TableEntriesAreTheExactZeroOrderHold) {
+TEST(GainsExport, TableEntriesAreTheExactFirstOrderHold) {
   const Fixture& f = fixture();
   ASSERT_TRUE(f.design.ok());
   const double Ts = f.gains.sample_time;
@@ -42,12 +42,26 @@ TEST(GainsExport, TableEntriesAreTheExactZeroOrderHold) {
     const Eigen::MatrixXd L = f.design.gain(rho);
     const Eigen::MatrixXd M = f.design.model.A(rho) - L * f.design.model.C(rho);
     // Independent: Eigen's Pade matrix exponential of the augmented block, not SLICOT or lti::.
-    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(M.rows() + 2, M.rows() + 2);
-    block.topLeftCorner(M.rows(), M.rows()) = M * Ts;
-    block.topRightCorner(M.rows(), 2) = L * Ts;
-    const Eigen::MatrixXd exponential = block.exp();
-    EXPECT_LT((exponential.topLeftCorner(M.rows(), M.rows()) - f.gains.phi[k]).cwiseAbs().maxCoeff(), 1e-10) << rho;
-    EXPECT_LT((exponential.topRightCorner(M.rows(), 2) - f.gains.gamma[k]).cwiseAbs().maxCoeff(), 1e-9) << rho;
+    const auto& m = f.design.model;
+    Eigen::MatrixXd B(M.rows(), 3);
+    B << L, m.A1.col(4) - L * m.C1.col(4);
+    // Independent of the export's block exponential: Phi = e^{MT}, Gamma = int_0^T e^{Ms} ds B and
+    // GammaRamp = int_0^T e^{M(T-s)} (s/T) ds B by composite Simpson quadrature of the exponential.
+    const Eigen::MatrixXd phi = (M * Ts).exp();
+    EXPECT_LT((phi - f.gains.phi[k]).cwiseAbs().maxCoeff(), 1e-10) << rho;
+    const int steps = 200;
+    Eigen::MatrixXd gamma = Eigen::MatrixXd::Zero(M.rows(), 3), ramp = gamma;
+    for (int i = 0; i <= steps; ++i) {
+      const double s_i = Ts * i / steps;
+      const double weight = (i == 0 || i == steps) ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0);
+      const Eigen::MatrixXd e = (M * (Ts - s_i)).exp() * B;
+      gamma += weight * e;
+      ramp += weight * (s_i / Ts) * e;
+    }
+    gamma *= Ts / (3.0 * steps);
+    ramp *= Ts / (3.0 * steps);
+    EXPECT_LT((gamma - f.gains.gamma[k]).cwiseAbs().maxCoeff(), 1e-9 * gamma.cwiseAbs().maxCoeff()) << rho;
+    EXPECT_LT((ramp - f.gains.gamma_ramp[k]).cwiseAbs().maxCoeff(), 1e-9 * ramp.cwiseAbs().maxCoeff()) << rho;
   }
 }
 
@@ -79,6 +93,7 @@ TEST(GainsFile, RoundTripsExactlyAndAnalyzeSeesTheSameDesign) {
   EXPECT_EQ(back.A0, f.gains.A0);
   EXPECT_EQ(back.vertex_gain[0], f.gains.vertex_gain[0]);
   EXPECT_EQ(back.phi.back(), f.gains.phi.back());
+  EXPECT_EQ(back.gamma_ramp.front(), f.gains.gamma_ramp.front());
   EXPECT_EQ(back.rho_grid, f.gains.rho_grid);
   EXPECT_EQ(back.vehicle.damper.c_nom, 59.97);
   EXPECT_EQ(back.guarantee, f.gains.guarantee);

@@ -4,8 +4,11 @@
 //
 //   z_def_dot: measured, or the DerivativeFilter of z_def;
 //   F_static = sat(k_nom z_def + c_nom z_def_dot + beta1 d_c^beta2 sign(z_def_dot))    (eq 13, +-force_max)
-//   tau F' + F = F_static, discretised exactly for F_static held over a sample:
-//   F[k+1] = e^{-T/tau} F[k] + (1 - e^{-T/tau}) F_static[k].
+//   tau F' + F = F_static, discretised exactly for F_static varying linearly over a sample (first-order
+//   hold: the deflection and its rate are continuous signals, not staircases), a = e^{-T/tau}:
+//   F[k] = a F[k-1] + (1 - a) S0 + (S1 - S0) (1 - (tau/T)(1 - a)),
+//   S0 = F_static at t[k-1] (the duty of that interval), S1 = F_static at t[k] with the same duty.
+//   A zero-order hold instead lags rho by half a sample, which shows up as an alpha bias of about 1 %.
 // sign() is the damper's own (exact, or tanh(v/v0) when its smooth_sign_velocity v0 > 0: NOTES.md 4.4,
 // worth it on a differentiated, noisy rate). No allocation; depends on the standard library only.
 #include "lpvfe/estimation/derivative_filter.h"
@@ -19,16 +22,18 @@ class OnlineDamperModel {
   OnlineDamperModel(const vehicle::DamperParameters& damper, const DerivativeFilterOptions& filter);
 
   void reset();
-  // The force for the current sample (computed from the previous samples: the lag makes it causal),
-  // then advances the model with this sample. Returns rho = F[k] and fills the rate used.
+  // Advances the model to this sample and returns rho = F[k]; fills the rate used.
   double step(const SensorSample& sample, double* z_def_dot_used);
   const vehicle::ErDamper& damper() const { return damper_; }
 
  private:
   vehicle::ErDamper damper_;
   DerivativeFilter filter_;
-  double decay_;   // e^{-T/tau}
+  double decay_;   // a = e^{-T/tau}
+  double ramp_gain_;  // 1 - (tau/T)(1 - a)
   double force_ = 0.0;
+  bool started_ = false;
+  double previous_z_def_ = 0.0, previous_rate_ = 0.0, previous_duty_ = 0.0;
 };
 
 }  // namespace lpvfe::estimation

@@ -7,8 +7,12 @@
 //
 // Conventions: SI units; x_a = [z_s, z_s', z_us, z_us', alpha, w_m...]; y = [z_def, z_s'']; rho = F_ER in N.
 // Continuous observer: x_a_hat' = A(rho) x_a_hat + L(rho) (y - C(rho) x_a_hat), A = A0 + rho A1, C = C0 + rho C1.
-// Discrete observer (exact zero-order hold of the frozen observer over one sample, rho and y held):
-//   x_a_hat[k+1] = Phi(rho) x_a_hat[k] + Gamma(rho) y[k],
+// Discrete observer: exact first-order-hold discretisation of the frozen observer over one sample (the
+// inputs v = [y; u] varying linearly between samples, rho frozen at the interval's mean):
+//   x_a_hat[k] = Phi(rho) x_a_hat[k-1] + Gamma(rho) v[k-1] + GammaRamp(rho) (v[k] - v[k-1]),
+// u a known force (N) entering like the damper force (B2, D2): the known nonlinear part of the spring.
+// Why first-order hold: the measured signals are samples of continuous signals; holding them constant
+// (zero-order hold) lags the observer by half a sample, an alpha bias of a few 1e-3 on the paper's road.
 // with Phi, Gamma tabulated on rho_grid (ascending, covering [-rho_max, rho_max], its points include
 // +-rho_eps on both sides of each band edge) and interpolated linearly in rho between grid points of the
 // same segment (gains_file.cpp documents the interpolation error bound that the design checked).
@@ -60,7 +64,8 @@ struct GainsFile {
   double sample_time = 0.0;  // s
   std::vector<double> rho_grid;
   std::vector<Eigen::MatrixXd> phi;    // n x n per grid point
-  std::vector<Eigen::MatrixXd> gamma;  // n x 2 per grid point
+  std::vector<Eigen::MatrixXd> gamma;       // n x 3 per grid point: columns z_def, z_s'', known force
+  std::vector<Eigen::MatrixXd> gamma_ramp;  // n x 3 per grid point: the same inputs' change over the sample
   double interpolation_error = 0.0;    // max relative error of the interpolated Phi, Gamma at interval midpoints
 
   int states() const { return static_cast<int>(A0.rows()); }

@@ -3,8 +3,10 @@
 // provenance, the model, the vertex gains, and the exact zero-order-hold discretisation of the frozen
 // observer tabulated on a rho grid.
 //
-// Discretisation: for frozen rho (and y held over the sample), x_hat' = M(rho) x_hat + L(rho) y with
-// M = A_a - L C_a is discretised exactly: [Phi Gamma; 0 I] = expm([[M, L], [0, 0]] Ts). Within one segment of
+// Discretisation: for frozen rho, x_hat' = M(rho) x_hat + B(rho) v with M = A_a - L C_a, v = [y; u] and
+// B = [L, b_u], b_u = B2 - L D2 (a known force u, N, acting like the damper force: the known nonlinear part
+// of the spring), is discretised exactly for v linear over the sample (first-order hold):
+// expm([[M T, B T, 0], [0, 0, I], [0, 0, 0]]) = [[Phi, Gamma, GammaRamp], [0, I, I], [0, 0, I]]. Within one segment of
 // the schedule (banded: [-rho_max, -rho_eps], (-rho_eps, rho_eps), [rho_eps, rho_max]; paper-vertex: one
 // segment) M is affine in rho, so Phi and Gamma are smooth in rho and the table interpolates them linearly.
 // The grid is refined (doubling the intervals per segment, at most 128) until the interpolation error at

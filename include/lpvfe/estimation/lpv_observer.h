@@ -1,0 +1,78 @@
+#pragma once
+// The run-time LPV fault observer (the paper's eq 26 and Fig 5), discrete and allocation-free.
+//
+// Per sample k, with the gains file's exact first-order-hold table (io/gains_file.h):
+//   rho[k]   = sat(F_ER[k])            online damper model (online_damper_model.h), saturated to +-rho_max
+//   u[k]     = F_s(z_def[k]) - k_s z_def[k]   the known nonlinear part of the spring (0 for a linear spring),
+//                                              which acts exactly where the damper force acts (NOTES.md 4.5)
+//   v[k]     = [z_def[k]; z_s''[k]; u[k]],  r = (rho[k-1] + rho[k]) / 2
+//   x_hat[k] = Phi(r) x_hat[k-1] + Gamma(r) v[k-1] + GammaRamp(r) (v[k] - v[k-1])
+//   alpha_hat[k] = x_hat[k](alpha)     the estimate at t[k], using the samples up to k
+// Phi, Gamma, GammaRamp are linearly interpolated in rho inside one segment of the schedule (banded:
+// rho <= -rho_eps, |rho| < rho_eps where alpha is frozen and held exactly, rho >= rho_eps; paper-vertex:
+// one segment). Why not forward Euler: the wheel-hop mode (~234 rad/s) and the observer's fast poles (up to
+// max_pole_magnitude) make it inaccurate or unstable at 1 kHz (NOTES.md 4.6). The hold is exact for frozen
+// rho and inputs linear over the sample; rho at the interval's mean makes the scheme second order in T.
+// Initial state: at rest, alpha_hat = 1 (a healthy damper until the data say otherwise).
+// The sample time is the gains file's: feeding data at another rate is refused by the callers.
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "lpvfe/estimation/fault_estimator.h"
+#include "lpvfe/estimation/online_damper_model.h"
+#include "lpvfe/io/gains_file.h"
+
+namespace lpvfe::estimation {
+
+struct LpvObserverOptions {
+  DerivativeFilterOptions filter;   // its sample_time is overwritten with the gains file's
+  bool compensate_spring = true;    // feed the known spring nonlinearity as the known force u
+  double alpha_initial = 1.0;
+};
+
+class LpvObserver final : public FaultEstimator {
+ public:
+  static constexpr int kMaxStates = 7;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStates, 1>;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStates, kMaxStates>;
+  using InputMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxStates, 3>;
+
+  // Throws std::invalid_argument if the gains file's table is inconsistent (it is validated on reading).
+  explicit LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& options = {});
+
+  std::string name() const override { return "lpv"; }
+  void reset() override;
+  EstimatorOutput step(const SensorSample& sample) override;
+
+  const Vector& state() const { return x_; }
+  double sampleTime() const { return sample_time_; }
+
+ private:
+  struct Segment {
+    std::size_t first = 0, last = 0;  // grid indices, inclusive
+    bool frozen = false;
+  };
+  void interpolate(double rho);
+
+  vehicle::VehicleParameters vehicle_;
+  OnlineDamperModel damper_;
+  LpvObserverOptions options_;
+  double sample_time_;
+  double rho_max_, rho_eps_;
+  bool banded_;
+  int alpha_index_;
+  std::vector<double> grid_;
+  std::vector<Matrix> phi_;
+  std::vector<InputMatrix> gamma_, gamma_ramp_;
+  std::vector<Segment> segments_;
+  // Work space, sized once: step() does not allocate.
+  Vector x_, next_;
+  Matrix phi_now_;
+  InputMatrix gamma_now_, gamma_ramp_now_;
+  bool started_ = false;
+  Eigen::Vector3d previous_input_ = Eigen::Vector3d::Zero();
+  double previous_rho_ = 0.0;
+};
+
+}  // namespace lpvfe::estimation

@@ -1,0 +1,140 @@
+// The run-time LPV observer on simulated plants: exact convergence on the linear plant without noise,
+// the known spring nonlinearity, the frozen band, and allocation-free, reproducible stepping.
+#include "lpvfe/estimation/lpv_observer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "lpvfe/io/vehicle_file.h"
+#include "lpvfe/lpv/gains_export.h"
+#include "lpvfe/sim/estimation_run.h"
+#include "lpvfe/sim/plant_simulation.h"
+
+namespace lpvfe::estimation {
+namespace {
+
+io::GainsFile gainsFor(const vehicle::VehicleParameters& vehicle, double road_hz) {
+  const lpv::AugmentedModel model = lpv::buildAugmentedModel(vehicle.corner, lpv::sineRoadModel(2 * M_PI * road_hz));
+  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle.damper.force_max, lpv::SynthesisSettings{});
+  EXPECT_TRUE(design.ok());
+  return lpv::toGainsFile(design, lpv::verifyDesign(design, 101), vehicle, lpv::GainsExportOptions{});
+}
+
+sim::Scenario scenario(sim::PlantModel plant, double duration) {
+  io::setDataDirectory(LPVFE_SOURCE_DIR);
+  sim::Scenario s;
+  s.source = "test";
+  s.duration = duration;
+  s.dt = 0.001;
+  s.vehicle = io::resolveVehicle("soben-car", "");
+  s.plant = plant;
+  s.road.amplitude = 0.005;
+  s.road.frequency = 6.0;
+  s.pwm.constant = 0.2;
+  s.fault.kind = vehicle::FaultSpec::Kind::kStep;
+  s.fault.t_start = 5.0;
+  s.fault.alpha_end = 0.7;
+  return s;
+}
+
+// The Soben-car file with `extra` appended (it ends inside its [damper] table, so damper keys may follow).
+std::string vehicleVariant(const std::string& name, const std::string& extra) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ifstream in(io::resolveVehicle("soben-car", ""));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(path) << text << "\n" << extra << "\n";
+  return path.string();
+}
+
+std::vector<double> runLpv(io::TimeSeries& run, const io::GainsFile& gains, bool use_true_rate) {
+  if (use_true_rate) run.add("z_def_dot", run.column("z_def_dot_true"));
+  std::vector<std::unique_ptr<FaultEstimator>> estimators;
+  estimators.push_back(std::make_unique<LpvObserver>(gains));
+  sim::runEstimators(run, estimators, AlarmOptions{}, gains.sample_time);
+  return run.column("alpha_hat_lpv");
+}
+
+TEST(LpvObserver, ConvergesToAlphaOnTheLinearPlantWithAnExactModelAndNoNoise) {
+  sim::Scenario s = scenario(sim::PlantModel::kQuarterCarLinear, 12.0);
+  s.sensors.z_def_noise = 0.0;
+  s.sensors.zs_ddot_noise = 0.0;
+  // The exact sign() jumps by 2 beta1 d_c inside a sample at each zero crossing of the rate, which no
+  // sampled damper model can follow (a ripple of +-2e-3 in alpha_hat at twice the road frequency, mean
+  // error 3e-5); with a smooth sign in the plant and the model, the model is exact.
+  s.vehicle = vehicleVariant("lpvfe-smooth-sign.toml", "smooth_sign_velocity = 0.02");
+  const vehicle::VehicleParameters vehicle = io::loadVehicle(s.vehicle);
+  io::TimeSeries run = sim::simulatePlant(s);
+  std::filesystem::remove(s.vehicle);
+  // The exact model: the observer's road model has the road's frequency, its damper model the true rate.
+  const std::vector<double> alpha_hat = runLpv(run, gainsFor(vehicle, 6.0), true);
+  const auto& t = run.column("t");
+  double worst_before = 0.0, worst_after = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    // The start-up transient (the observer's road-model states start at 0) and the step's decay at
+    // rate >= beta = 2 1/s: e^{-2 * 4} < 1e-3 of the initial error after 4 s.
+    if (t[k] > 4.0 && t[k] < 5.0) worst_before = std::max(worst_before, std::abs(alpha_hat[k] - 1.0));
+    if (t[k] > 9.0) worst_after = std::max(worst_after, std::abs(alpha_hat[k] - 0.7));
+  }
+  EXPECT_LT(worst_before, 1e-3);
+  EXPECT_LT(worst_after, 1e-3);
+}
+
+TEST(LpvObserver, KnownSpringNonlinearityIsCompensated) {
+  // A progressive spring missing from the model biases alpha by dF / rho (NOTES.md 4.5); known, it does not.
+  sim::Scenario s = scenario(sim::PlantModel::kQuarterCarNonlinear, 12.0);
+  s.sensors.z_def_noise = 0.0;
+  s.sensors.zs_ddot_noise = 0.0;
+  vehicle::VehicleParameters vehicle = io::loadVehicle(s.vehicle);
+  vehicle.spring.k_s3 = 2e6;  // N/m^3: +2 N at 1 cm beside k_s z = 14 N
+  // Simulate with the nonlinear spring through a temporary vehicle file.
+  s.vehicle = vehicleVariant("lpvfe-progressive.toml", "[spring]\nk_s3 = 2e6");
+  io::TimeSeries run = sim::simulatePlant(s);
+  std::filesystem::remove(s.vehicle);
+  io::GainsFile gains = gainsFor(vehicle, 6.0);
+  io::TimeSeries copy = run;
+  const std::vector<double> compensated = runLpv(run, gains, true);
+  gains.vehicle.spring.k_s3 = 0.0;  // the observer does not know the spring
+  const std::vector<double> uncompensated = runLpv(copy, gains, true);
+  auto meanError = [&](const std::vector<double>& a) {
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t k = 9000; k < a.size(); ++k, ++count) sum += std::abs(a[k] - 0.7);
+    return sum / count;
+  };
+  EXPECT_LT(meanError(compensated), 0.01);
+  EXPECT_GT(meanError(uncompensated), 2.0 * meanError(compensated));
+}
+
+TEST(LpvObserver, HoldsAlphaInTheFrozenBandAndResetReproducesTheRun) {
+  sim::Scenario s = scenario(sim::PlantModel::kQuarterCarNonlinear, 3.0);
+  const io::GainsFile gains = gainsFor(io::loadVehicle(s.vehicle), 6.9);
+  io::TimeSeries run = sim::simulatePlant(s);
+  LpvObserver observer(gains);
+  std::vector<double> first;
+  double previous = 1.0, previous_rho = 0.0;
+  int held = 0;
+  for (std::size_t k = 0; k < run.rows(); ++k) {
+    const EstimatorOutput out = observer.step({run.column("z_def")[k], run.column("zs_ddot")[k], run.column("d_c")[k]});
+    if (!out.alpha_updating) {
+      ASSERT_EQ(out.alpha_hat, previous) << k;  // exactly held
+      if (k > 0) {
+        ASSERT_LT(std::abs(0.5 * (out.rho + previous_rho)), gains.rho_eps);  // the interval's rho is in the band
+      }
+      ++held;
+    }
+    previous = out.alpha_hat;
+    previous_rho = out.rho;
+    first.push_back(out.alpha_hat);
+  }
+  EXPECT_GT(held, 10);  // the force crosses zero twice per road period
+  observer.reset();
+  for (std::size_t k = 0; k < run.rows(); ++k) {
+    ASSERT_EQ(observer.step({run.column("z_def")[k], run.column("zs_ddot")[k], run.column("d_c")[k]}).alpha_hat, first[k]);
+  }
+}
+
+}  // namespace
+}  // namespace lpvfe::estimation
