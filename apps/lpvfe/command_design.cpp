@@ -50,7 +50,7 @@ int runDesign(const DesignOptions& options) {
   const lpv::RoadModel road = config.road_kind == "sine" ? lpv::sineRoadModel(2.0 * M_PI * config.road_frequency)
                                                          : lpv::firstOrderRoadModel(config.road_corner);
   const lpv::AugmentedModel model = lpv::buildAugmentedModel(
-      vehicle.corner, road, lpv::NoiseWeights{config.noise_z_def, config.noise_zs_ddot, config.noise_road});
+      vehicle.corner, road, lpv::NoiseWeights{config.noise_z_def, config.noise_zs_ddot, config.noise_road, config.noise_force});
   lpv::SynthesisSettings settings = settingsFrom(config);
   if (settings.rho_max > vehicle.damper.force_max) {
     throw InputError((config.source.empty() ? std::string("design") : config.source) + ": key 'synthesis.rho_max' (" +

@@ -6,6 +6,7 @@ namespace lpvfe::cli {
 void registerDesign(CLI::App& app);
 void registerAnalyze(CLI::App& app);
 void registerSimulate(CLI::App& app);
+void registerEstimate(CLI::App& app);
 void registerIdentify(CLI::App& app);
 void registerMimic(CLI::App& app);
 
@@ -13,6 +14,7 @@ void registerCommands(CLI::App& app) {
   registerDesign(app);
   registerAnalyze(app);
   registerSimulate(app);
+  registerEstimate(app);
   registerIdentify(app);
   registerMimic(app);
 }

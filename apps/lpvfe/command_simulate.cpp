@@ -1,10 +1,23 @@
-// lpvfe simulate SCENARIO [-o RUN.csv] [--json]: runs a scenario file's plant, road, PWM, fault and sensors
-// and writes the time series of DESIGN.md section 4 (columns: sim/plant_simulation.h).
+// lpvfe simulate SCENARIO [--gains G] [-o RUN.csv] [--json]: runs a scenario file's plant, road, PWM, fault
+// and sensors, then the estimators it names on the measured signals (exactly as `lpvfe estimate` runs them
+// on a log), and writes the time series of DESIGN.md section 4 (columns: sim/plant_simulation.h and
+// sim/estimation_run.h) and the metrics (sim/metrics.h). Without --gains the LPV observer is designed with
+// the built-in defaults for the scenario's vehicle and a road model whose frequency is off by the
+// scenario's observer.road_frequency_error (the paper's 15 %).
 #include <chrono>
 #include <filesystem>
+#include <cmath>
 #include <iostream>
 
+#include "lpvfe/error.h"
+
 #include "commands.h"
+#include "estimator_setup.h"
+#include "lpvfe/io/gains_file.h"
+#include "lpvfe/io/vehicle_file.h"
+#include "lpvfe/sim/estimation_run.h"
+#include "lpvfe/sim/metrics.h"
+#include "lpvfe/vehicle/fault_profile.h"
 #include "lpvfe/io/json.h"
 #include "lpvfe/io/scenario_file.h"
 #include "lpvfe/io/time_series.h"
@@ -15,6 +28,7 @@ namespace {
 
 struct SimulateOptions {
   std::string scenario;
+  std::string gains;
   std::string output;
   bool json = false;
 };
@@ -37,15 +51,49 @@ int runSimulate(const SimulateOptions& options) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cerr << "simulate: t = " << t << " / " << scenario.duration << " s (" << elapsed << " s elapsed)\n";
   };
-  const io::TimeSeries series = sim::simulatePlant(scenario, simulation);
+  io::TimeSeries series = sim::simulatePlant(scenario, simulation);
+
+  // Estimators, per corner for a full vehicle (Remark 4: one quarter-car observer per corner).
+  io::Json metrics = io::Json::object();
+  if (!scenario.estimators.empty()) {
+    io::GainsFile gains;
+    if (!options.gains.empty()) {
+      gains = io::readGainsFile(options.gains);
+    } else {
+      const std::string corner_vehicle = scenario.vehicle;  // a full-vehicle file also reads as one corner
+      const bool sine = scenario.road.kind == vehicle::RoadSpec::Kind::kSine;
+      const double frequency = sine ? scenario.road.frequency * (1.0 + scenario.road_frequency_error) : 0.0;
+      gains = defaultGains(corner_vehicle, frequency, 2.0 * M_PI * scenario.road.iso_n_min * scenario.road.speed, scenario.dt);
+      std::cerr << "simulate: designed the LPV observer with the defaults (" << gains.scheduling << ", road model "
+                << gains.road_model << " " << gains.road_parameter << " rad/s)\n";
+    }
+    if (std::abs(gains.sample_time - scenario.dt) > 1e-9 * scenario.dt) {
+      throw InputError(options.gains + ": its sample time " + std::to_string(gains.sample_time) +
+                       " s differs from the scenario's dt = " + std::to_string(scenario.dt) + " s");
+    }
+    const bool full = scenario.plant == sim::PlantModel::kFullVehicle;
+    const std::vector<std::string> suffixes = full ? std::vector<std::string>(sim::kCornerSuffixes.begin(), sim::kCornerSuffixes.end())
+                                                   : std::vector<std::string>{""};
+    for (std::size_t c = 0; c < suffixes.size(); ++c) {
+      auto estimators = makeEstimators(scenario.estimators, gains);
+      sim::runEstimators(series, estimators, defaultAlarm(), scenario.dt, suffixes[c]);
+      const vehicle::FaultProfile fault(full && c < scenario.corner_faults.size() ? scenario.corner_faults[c] : scenario.fault);
+      for (const std::string& name : scenario.estimators) {
+        const sim::EstimatorMetrics m = sim::computeMetrics(series, name, scenario.metrics_window[0], scenario.metrics_window[1],
+                                                            fault.onset(), fault.lastChangeStart(), suffixes[c]);
+        metrics[name + suffixes[c]] = {{"rmse", m.rmse},           {"bias_end", m.bias_end},
+                                       {"settle_time", m.settle_time}, {"detect_delay", m.detect_delay},
+                                       {"false_alarms", m.false_alarms}};
+        std::cerr << "simulate: " << name << suffixes[c] << ": rmse " << m.rmse << ", bias_end " << m.bias_end
+                  << ", settle_time " << m.settle_time << " s, detect_delay " << m.detect_delay << " s, false_alarms "
+                  << m.false_alarms << "\n";
+      }
+    }
+  }
   io::writeTimeSeries(series, output);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << "simulate: wrote " << series.rows() << " samples of " << series.names.size() << " columns to "
             << output << " in " << elapsed << " s\n";
-  if (!scenario.estimators.empty()) {
-    std::cerr << "simulate: note: this version simulates the plant and sensors only; the estimators listed in "
-                 "[estimators] are not run by it\n";
-  }
   if (options.json) {
     io::Json summary;
     summary["scenario"] = options.scenario;
@@ -54,7 +102,7 @@ int runSimulate(const SimulateOptions& options) {
     summary["duration"] = scenario.duration;
     summary["dt"] = scenario.dt;
     summary["wall_time"] = elapsed;
-    summary["estimators"] = io::Json::object();
+    summary["estimators"] = metrics;
     std::cout << summary.dump() << "\n";
   }
   return 0;
@@ -66,6 +114,7 @@ void registerSimulate(CLI::App& app) {
   static SimulateOptions options;
   auto* sub = app.add_subcommand("simulate", "Simulate a scenario file and write the time series (CSV or MAT)");
   sub->add_option("SCENARIO", options.scenario, "scenario file (TOML), e.g. scenarios/paper-sim.toml")->required();
+  sub->add_option("--gains", options.gains, "gains file for the LPV observer (default: designed with the defaults)");
   sub->add_option("-o,--output", options.output, "output time series, .csv or .mat (default out/<scenario>.csv)");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
   addCommand(sub, [] { return guarded("simulate", [] { return runSimulate(options); }); });

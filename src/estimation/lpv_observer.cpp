@@ -21,6 +21,9 @@ LpvObserver::LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& o
       sample_time_(gains.sample_time),
       rho_max_(gains.rho_max),
       rho_eps_(gains.rho_eps),
+      rate_freeze_(options.rate_uncertainty_factor * gains.noise_z_def *
+                   std::sqrt(DerivativeFilter(withSampleTime(options.filter, gains.sample_time)).whiteNoiseGain())),
+      output_decay_(options.output_time_constant > 0.0 ? std::exp(-gains.sample_time / options.output_time_constant) : 0.0),
       banded_(gains.scheduling == "banded"),
       alpha_index_(gains.alpha_index),
       grid_(gains.rho_grid) {
@@ -63,6 +66,7 @@ void LpvObserver::reset() {
   x_.setZero();
   x_(alpha_index_) = options_.alpha_initial;
   started_ = false;
+  alpha_filtered_ = options_.alpha_initial;
   previous_input_.setZero();
   previous_rho_ = 0.0;
 }
@@ -99,7 +103,7 @@ EstimatorOutput LpvObserver::step(const SensorSample& sample) {
       options_.compensate_spring ? vehicle::springForce(vehicle_, sample.z_def) - vehicle_.corner.k_s * sample.z_def : 0.0;
   const Eigen::Vector3d input(sample.z_def, sample.zs_ddot, known_force);
   const double interval_rho = started_ ? 0.5 * (previous_rho_ + rho) : rho;
-  out.alpha_updating = !(banded_ && std::abs(interval_rho) < rho_eps_);
+  out.alpha_updating = !(banded_ && std::abs(interval_rho) < rho_eps_) && !(banded_ && std::abs(out.z_def_dot) < rate_freeze_);
   if (started_) {
     interpolate(interval_rho);
     next_.noalias() = phi_now_ * x_;
@@ -113,7 +117,8 @@ EstimatorOutput LpvObserver::step(const SensorSample& sample) {
   previous_input_ = input;
   previous_rho_ = rho;
   out.rho = rho;
-  out.alpha_hat = x_(alpha_index_);
+  alpha_filtered_ = output_decay_ * alpha_filtered_ + (1.0 - output_decay_) * x_(alpha_index_);
+  out.alpha_hat = alpha_filtered_;
   return out;
 }
 

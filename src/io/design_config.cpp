@@ -21,10 +21,11 @@ DesignConfig loadDesignConfig(const std::string& path) {
     c.road_corner = road->number("corner", c.road_corner, NumberRule::kPositive);
   }
   if (const auto noise = root.optionalTable("noise")) {
-    noise->rejectUnknownKeys({"z_def", "zs_ddot", "road"});
+    noise->rejectUnknownKeys({"z_def", "zs_ddot", "road", "damper_force"});
     c.noise_z_def = noise->number("z_def", c.noise_z_def, NumberRule::kNonNegative);
     c.noise_zs_ddot = noise->number("zs_ddot", c.noise_zs_ddot, NumberRule::kNonNegative);
     c.noise_road = noise->number("road", c.noise_road, NumberRule::kNonNegative);
+    c.noise_force = noise->number("damper_force", c.noise_force, NumberRule::kNonNegative);
   }
   if (const auto s = root.optionalTable("synthesis")) {
     s->rejectUnknownKeys({"scheduling", "objective", "gamma_inf", "gamma_inf_factor", "theta", "rho_max", "rho_eps",

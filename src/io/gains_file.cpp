@@ -133,7 +133,7 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
     out << "[road_model]\nkind = " << quoted(g.road_model) << "\nparameter = " << number(g.road_parameter)
         << "  # sine: angular frequency, rad/s; first-order: corner, rad/s\n\n";
     out << "[noise]\nz_def = " << number(g.noise_z_def) << "\nzs_ddot = " << number(g.noise_zs_ddot)
-        << "\nroad = " << number(g.noise_road) << "\n\n";
+        << "\nroad = " << number(g.noise_road) << "\ndamper_force = " << number(g.noise_force) << "\n\n";
     out << "[design]\nscheduling = " << quoted(g.scheduling) << "\nobjective = " << quoted(g.objective)
         << "\nrho_max = " << number(g.rho_max) << "\nrho_eps = " << number(g.rho_eps) << "\ndecay_rate = " << number(g.decay_rate)
         << "\nmax_pole_magnitude = " << number(g.max_pole_magnitude) << "\ntheta = " << number(g.theta)
@@ -204,6 +204,7 @@ GainsFile readGainsFile(const std::string& path) {
   g.noise_z_def = noise.number("z_def", NumberRule::kNonNegative);
   g.noise_zs_ddot = noise.number("zs_ddot", NumberRule::kNonNegative);
   g.noise_road = noise.number("road", NumberRule::kNonNegative);
+  g.noise_force = noise.number("damper_force", NumberRule::kNonNegative);
   const TomlTable design = root.table("design");
   g.scheduling = design.choice("scheduling", {"banded", "paper-vertex"}) == 0 ? "banded" : "paper-vertex";
   g.objective = design.choice("objective", {"fixed-hinf", "weighted-sum"}) == 0 ? "fixed-hinf" : "weighted-sum";

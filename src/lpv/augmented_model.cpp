@@ -65,12 +65,14 @@ AugmentedModel buildAugmentedModel(const vehicle::CornerParameters& corner, cons
   m.B_w.topRows(4) = q.B1;
   m.D_w = Eigen::MatrixXd::Zero(2, 1);
 
-  // nu = [nu_road (one per road state); nu_z_def; nu_zs_ddot]
-  m.B_nu = Eigen::MatrixXd::Zero(n, road_states + 2);
+  // nu = [nu_road (one per road state); nu_z_def; nu_zs_ddot; nu_force]
+  m.B_nu = Eigen::MatrixXd::Zero(n, road_states + 3);
   m.B_nu.block(5, 0, road_states, road_states) = noise.road_height * Eigen::MatrixXd::Identity(road_states, road_states);
-  m.D_nu = Eigen::MatrixXd::Zero(2, road_states + 2);
+  m.B_nu.block(0, road_states + 2, 4, 1) = noise.damper_force * q.B2;
+  m.D_nu = Eigen::MatrixXd::Zero(2, road_states + 3);
   m.D_nu(0, road_states) = noise.z_def;
   m.D_nu(1, road_states + 1) = noise.zs_ddot;
+  m.D_nu.block(0, road_states + 2, 2, 1) = noise.damper_force * q.D2;
 
   m.E = Eigen::RowVectorXd::Zero(n);
   m.E(alpha) = 1.0;

@@ -83,6 +83,7 @@ io::GainsFile toGainsFile(const ObserverDesign& design, const VerificationReport
   g.noise_z_def = m.noise.z_def;
   g.noise_zs_ddot = m.noise.zs_ddot;
   g.noise_road = m.noise.road_height;
+  g.noise_force = m.noise.damper_force;
   const SynthesisSettings& s = design.settings;
   g.scheduling = toString(s.scheduling);
   g.objective = toString(s.objective);
@@ -168,7 +169,7 @@ ObserverDesign designFromGainsFile(const io::GainsFile& g) {
   m.T(g.alpha_index, g.alpha_index) = -1.0;
   m.corner = g.vehicle.corner;
   m.road = g.road_model == "sine" ? sineRoadModel(g.road_parameter) : firstOrderRoadModel(g.road_parameter);
-  m.noise = NoiseWeights{g.noise_z_def, g.noise_zs_ddot, g.noise_road};
+  m.noise = NoiseWeights{g.noise_z_def, g.noise_zs_ddot, g.noise_road, g.noise_force};
   SynthesisSettings& s = design.settings;
   s.scheduling = g.scheduling == "banded" ? Scheduling::kBanded : Scheduling::kPaperVertex;
   s.objective = g.objective == "fixed-hinf" ? Objective::kFixedHinf : Objective::kWeightedSum;

@@ -118,14 +118,17 @@ TEST(LpvObserver, HoldsAlphaInTheFrozenBandAndResetReproducesTheRun) {
   int held = 0;
   for (std::size_t k = 0; k < run.rows(); ++k) {
     const EstimatorOutput out = observer.step({run.column("z_def")[k], run.column("zs_ddot")[k], run.column("d_c")[k]});
+    const double internal = observer.state()(4);  // the observer's alpha state (the output is low-passed)
     if (!out.alpha_updating) {
-      ASSERT_EQ(out.alpha_hat, previous) << k;  // exactly held
+      ASSERT_EQ(internal, previous) << k;  // exactly held
       if (k > 0) {
-        ASSERT_LT(std::abs(0.5 * (out.rho + previous_rho)), gains.rho_eps);  // the interval's rho is in the band
+        // Held only where the interval's rho is in the band or the rate's sign is uncertain.
+        const double rate_limit = 3.0 * gains.noise_z_def * std::sqrt(DerivativeFilter{}.whiteNoiseGain());
+        ASSERT_TRUE(std::abs(0.5 * (out.rho + previous_rho)) < gains.rho_eps || std::abs(out.z_def_dot) < rate_limit) << k;
       }
       ++held;
     }
-    previous = out.alpha_hat;
+    previous = internal;
     previous_rho = out.rho;
     first.push_back(out.alpha_hat);
   }

@@ -29,6 +29,16 @@ struct LpvObserverOptions {
   DerivativeFilterOptions filter;   // its sample_time is overwritten with the gains file's
   bool compensate_spring = true;    // feed the known spring nonlinearity as the known force u
   double alpha_initial = 1.0;
+  // Alpha is also held while |z_def_dot| < this many standard deviations of the rate's noise (the
+  // derivative filter's output for the gains file's z_def noise): there the sign of the rate, and so the
+  // Coulomb part of rho (+-beta1 d_c), is a coin toss (NOTES.md 4.4). Holding alpha at any rho keeps the
+  // banded guarantee: P is block-diagonal, so the other error states still decay at rate beta. 0: off.
+  double rate_uncertainty_factor = 3.0;
+  // s: first-order low-pass on the reported alpha_hat (0: off). The online damper model's errors at each
+  // zero crossing of the rate make alpha_hat ripple at twice the road frequency; a stable filter of unit DC
+  // gain and |F(jw)| <= 1 in cascade keeps every bound of the design (||F T|| <= ||T|| for both norms), and
+  // its pole 1/time_constant (10 1/s) stays faster than the decay rate beta.
+  double output_time_constant = 0.1;
 };
 
 class LpvObserver final : public FaultEstimator {
@@ -60,6 +70,9 @@ class LpvObserver final : public FaultEstimator {
   LpvObserverOptions options_;
   double sample_time_;
   double rho_max_, rho_eps_;
+  double rate_freeze_;  // m/s
+  double output_decay_;  // e^{-T / output_time_constant}
+  double alpha_filtered_ = 1.0;
   bool banded_;
   int alpha_index_;
   std::vector<double> grid_;

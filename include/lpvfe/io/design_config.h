@@ -4,7 +4,8 @@
 // (designs/default.toml lists them all with their reasons). Pure data: lpv/ maps it to its settings.
 //
 //   [road_model]   kind = "sine" (frequency, Hz)  |  "first-order" (corner, rad/s)
-//   [noise]        z_def (m), zs_ddot (m/s^2), road (process noise weight on each road-model state)
+//   [noise]        z_def (m), zs_ddot (m/s^2), road (process noise weight on each road-model state),
+//                  damper_force (N, the online damper model's error)
 //   [synthesis]    scheduling = "banded" | "paper-vertex", objective = "fixed-hinf" | "weighted-sum",
 //                  gamma_inf (1/m, 0 = automatic), gamma_inf_factor, theta, rho_max (N, 0 = force_max),
 //                  rho_eps (N, 0 = rho_max / 10), decay_rate (1/s), max_pole_magnitude (rad/s), margin
@@ -23,6 +24,7 @@ struct DesignConfig {
   double noise_z_def = 1e-4;        // m
   double noise_zs_ddot = 0.05;      // m/s^2
   double noise_road = 1e-4;
+  double noise_force = 0.0;         // N: damper model error weight (lpv/augmented_model.h)
   std::string scheduling = "banded";
   std::string objective = "fixed-hinf";
   double gamma_inf = 0.0;

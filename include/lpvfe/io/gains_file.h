@@ -36,7 +36,7 @@ struct GainsFile {
   vehicle::VehicleParameters vehicle;
   std::string road_model;        // "sine" or "first-order"
   double road_parameter = 0.0;   // sine: angular frequency rad/s; first-order: corner rad/s
-  double noise_z_def = 0.0, noise_zs_ddot = 0.0, noise_road = 0.0;
+  double noise_z_def = 0.0, noise_zs_ddot = 0.0, noise_road = 0.0, noise_force = 0.0;
   // Design
   std::string scheduling;        // "banded" or "paper-vertex"
   std::string objective;         // "fixed-hinf" or "weighted-sum"

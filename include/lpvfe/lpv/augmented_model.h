@@ -40,6 +40,12 @@ struct NoiseWeights {
   double z_def = 1e-4;        // m: deflection sensor noise
   double zs_ddot = 0.05;      // m/s^2: accelerometer noise
   double road_height = 1e-4;  // m/s per sqrt(Hz)-ish: process noise on each road-model state (per unit time)
+  // N: white force noise where the damper force acts (B2, D2): the online damper model's error (a mis-timed
+  // Coulomb sign, the rate filter's lag). Weighting it in the H2 objective lowers the alpha channel's
+  // bandwidth to what the damper model's accuracy supports. Off by default: measured on the paper's
+  // scenarios it does not lower alpha_hat's ripple (a force error and an alpha change look the same
+  // instantly), while it inflates trace(N) thirty-fold (docs/estimation.md).
+  double damper_force = 0.0;
 };
 
 struct AugmentedModel {
