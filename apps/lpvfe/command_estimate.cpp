@@ -6,6 +6,7 @@
 // (e.g. --map z_def=deflection_m); --corner fl selects the _fl columns of a full-vehicle run. The log is
 // checked first (sim/log_checks.h): bad time, wrong units and gaps are refused; NaN samples are held and
 // reported. Output: the log's columns plus alpha_hat_<name>, alarm_<name>, rho_<name>, updating_<name>.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -69,6 +70,17 @@ int runEstimate(const EstimateOptions& options) {
   const std::vector<std::string> names = splitList(options.estimators);
   if (names.empty()) throw InputError("--estimators is empty; known: lpv, smo, ekf, lti");
   auto estimators = makeEstimators(names, gains);
+  // A run written by simulate (or an earlier estimate) already holds these outputs: replace them.
+  for (const std::string& name : names) {
+    for (const char* prefix : {"alpha_hat_", "alarm_", "rho_", "updating_"}) {
+      const std::string column = prefix + name + suffix;
+      const auto it = std::find(log.names.begin(), log.names.end(), column);
+      if (it == log.names.end()) continue;
+      std::cerr << "estimate: replacing the log's column '" << column << "' with this run's\n";
+      log.columns.erase(log.columns.begin() + (it - log.names.begin()));
+      log.names.erase(it);
+    }
+  }
   sim::runEstimators(log, estimators, defaultAlarm(), gains.sample_time, suffix);
 
   std::string output = options.output;

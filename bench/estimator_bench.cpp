@@ -1,0 +1,57 @@
+// Run-time cost of the LPV observer: nanoseconds per step (damper model, derivative filter, table lookup
+// and interpolation, the update) and, beside it, a tight fixed-size loop doing the same arithmetic (two
+// 7x7 and two 7x3 interpolations, one 7x7 and two 7x3 matrix-vector products) as the practical limit.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "lpvfe/estimation/lpv_observer.h"
+#include "lpvfe/lpv/gains_export.h"
+
+namespace {
+
+const lpvfe::io::GainsFile& gains() {
+  static const lpvfe::io::GainsFile g = [] {
+    const lpvfe::vehicle::VehicleParameters vehicle;
+    const auto design = lpvfe::lpv::synthesizeObserver(
+        lpvfe::lpv::buildAugmentedModel(vehicle.corner, lpvfe::lpv::sineRoadModel(2 * M_PI * 6.9)), 21.0, {});
+    return lpvfe::lpv::toGainsFile(design, lpvfe::lpv::verifyDesign(design, 11), vehicle, {});
+  }();
+  return g;
+}
+
+void BM_LpvObserverStep(benchmark::State& state) {
+  lpvfe::estimation::LpvObserver observer(gains());
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.001;
+    const lpvfe::estimation::SensorSample sample{0.005 * std::sin(37.7 * t), 2.0 * std::cos(37.7 * t), 0.3};
+    benchmark::DoNotOptimize(observer.step(sample));
+  }
+  state.counters["corner_steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_FixedSizeArithmeticLimit(benchmark::State& state) {
+  using M7 = Eigen::Matrix<double, 7, 7>;
+  using M73 = Eigen::Matrix<double, 7, 3>;
+  const M7 phi0 = M7::Random() * 0.1, phi1 = M7::Random() * 0.1;
+  const M73 g0 = M73::Random(), g1 = M73::Random(), r0 = M73::Random(), r1 = M73::Random();
+  Eigen::Matrix<double, 7, 1> x = Eigen::Matrix<double, 7, 1>::Random();
+  Eigen::Vector3d v = Eigen::Vector3d::Random(), dv = Eigen::Vector3d::Random();
+  double w = 0.3;
+  for (auto _ : state) {
+    w = w > 0.9 ? 0.1 : w + 1e-3;
+    const M7 phi = (1 - w) * phi0 + w * phi1;
+    const M73 g = (1 - w) * g0 + w * g1, r = (1 - w) * r0 + w * r1;
+    x = phi * x + g * v + r * dv;
+    benchmark::DoNotOptimize(x);
+  }
+}
+
+BENCHMARK(BM_LpvObserverStep);
+BENCHMARK(BM_FixedSizeArithmeticLimit);
+
+}  // namespace
+
+BENCHMARK_MAIN();

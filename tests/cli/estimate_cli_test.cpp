@@ -1,0 +1,128 @@
+// `lpvfe estimate` on logs: it reproduces the in-simulation estimate bit for bit from the CSV simulate
+// wrote, and bad logs are refused (or NaN samples held) with the column and row named.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.h"
+#include "lpvfe/io/time_series.h"
+
+namespace lpvfe::testing {
+namespace {
+
+const char* kScenario = R"(duration = 4.0
+dt = 0.001
+vehicle = "soben-car"
+[plant]
+model = "quarter-car-nonlinear"
+[road]
+kind = "sine"
+amplitude = 0.005
+frequency = 6.0
+[pwm]
+constant = 0.25
+[fault]
+kind = "step"
+t_start = 2.0
+alpha_end = 0.8
+[estimators]
+run = ["lpv", "smo"]
+[metrics]
+window = [0.5, 4.0]
+)";
+
+struct Fixture {
+  TemporaryDirectory scratch;
+  std::filesystem::path gains, run;
+};
+
+const Fixture& fixture() {
+  static Fixture f = [] {
+    Fixture x;
+    x.gains = x.scratch.path() / "gains.toml";
+    x.run = x.scratch.path() / "run.csv";
+    const auto scenario = x.scratch.write("s.toml", kScenario);
+    EXPECT_EQ(runCli("design -o '" + x.gains.string() + "'", x.scratch).exit_code, 0);
+    const CommandResult sim = runCli("simulate '" + scenario.string() + "' --gains '" + x.gains.string() + "' -o '" + x.run.string() + "'", x.scratch);
+    EXPECT_EQ(sim.exit_code, 0) << sim.err;
+    return x;
+  }();
+  return f;
+}
+
+TEST(EstimateCli, ReproducesTheInSimulationEstimateExactly) {
+  const Fixture& f = fixture();
+  TemporaryDirectory scratch;
+  const auto out = scratch.path() / "est.csv";
+  const CommandResult result = runCli("estimate --gains '" + f.gains.string() + "' --data '" + f.run.string() +
+                                          "' --estimators lpv,smo -o '" + out.string() + "' --json", scratch);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto summary = nlohmann::json::parse(result.out);
+  EXPECT_TRUE(summary["estimators"].contains("lpv"));
+  EXPECT_TRUE(summary["estimators"]["lpv"].contains("rmse"));  // the log has the alpha column
+  // The log already holds simulate's estimates; estimate replaces them with its own (and says so).
+  EXPECT_NE(result.err.find("replacing"), std::string::npos) << result.err;
+  const io::TimeSeries simulated = io::readTimeSeries(f.run.string());
+  const io::TimeSeries estimated = io::readTimeSeries(out.string());
+  for (const char* name : {"alpha_hat_lpv", "alarm_lpv", "alpha_hat_smo"}) {
+    ASSERT_TRUE(simulated.has(name)) << name;
+    const auto& a = simulated.column(name);
+    const auto& b = estimated.column(name);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << name << " row " << k;
+  }
+}
+
+std::string csvWith(const io::TimeSeries& log, const std::function<void(std::vector<std::vector<double>>&)>& edit,
+                     const TemporaryDirectory& scratch, const std::string& name, const std::vector<std::string>& drop = {}) {
+  io::TimeSeries copy;
+  copy.source = name;
+  std::vector<std::vector<double>> columns = log.columns;
+  edit(columns);
+  for (std::size_t i = 0; i < log.names.size(); ++i) {
+    if (std::find(drop.begin(), drop.end(), log.names[i]) == drop.end()) copy.add(log.names[i], columns[i]);
+  }
+  const auto path = scratch.path() / name;
+  io::writeTimeSeriesCsv(copy, path.string());
+  return path.string();
+}
+
+TEST(EstimateCli, BadLogsAreRefusedOrHeldWithTheColumnAndRowNamed) {
+  const Fixture& f = fixture();
+  TemporaryDirectory scratch;
+  const io::TimeSeries log = io::readTimeSeries(f.run.string());
+  const auto index = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), name) - log.names.begin());
+  };
+  auto run = [&](const std::string& path) {
+    return runCli("estimate --gains '" + f.gains.string() + "' --data '" + path + "' -o '" + (scratch.path() / "o.csv").string() + "' --json", scratch);
+  };
+  const CommandResult missing = run(csvWith(log, [](auto&) {}, scratch, "missing.csv", {"zs_ddot"}));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("zs_ddot"), std::string::npos) << missing.err;
+
+  const CommandResult backwards = run(csvWith(log, [&](auto& c) { c[index("t")][100] = c[index("t")][98]; }, scratch, "time.csv"));
+  EXPECT_EQ(backwards.exit_code, 2);
+  EXPECT_NE(backwards.err.find("row 102"), std::string::npos) << backwards.err;  // data row 101 is CSV line 102
+
+  const CommandResult millimetres = run(csvWith(log, [&](auto& c) { for (double& z : c[index("z_def")]) z *= 1000.0; }, scratch, "mm.csv"));
+  EXPECT_EQ(millimetres.exit_code, 2);
+  EXPECT_NE(millimetres.err.find("metres"), std::string::npos) << millimetres.err;
+
+  const CommandResult percent = run(csvWith(log, [&](auto& c) { for (double& d : c[index("d_c")]) d *= 100.0; }, scratch, "pct.csv"));
+  EXPECT_EQ(percent.exit_code, 2);
+  EXPECT_NE(percent.err.find("percentage"), std::string::npos) << percent.err;
+
+  const CommandResult nan = run(csvWith(log, [&](auto& c) {
+    c[index("zs_ddot")][500] = std::nan("");
+    c[index("zs_ddot")][501] = std::nan("");
+  }, scratch, "nan.csv"));
+  ASSERT_EQ(nan.exit_code, 0) << nan.err;
+  const auto summary = nlohmann::json::parse(nan.out);
+  EXPECT_EQ(summary["held_samples"]["zs_ddot"]["count"], 2);
+  EXPECT_EQ(summary["held_samples"]["zs_ddot"]["first_row"], 502);
+  EXPECT_NE(nan.err.find("zs_ddot"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lpvfe::testing
