@@ -6,4 +6,7 @@ bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DLPVFE_BUILD_TESTS=OFF -DLPVFE_BUILD_BENCHMARKS=OFF > build.configure.log \
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$(nproc)" --target lpvfe
-./build/lpvfe simulate scenarios/paper-sim.toml -o out/paper/paper-sim.csv "$@"
+mkdir -p out/paper
+./build/lpvfe design -o out/paper/gains.toml --json > out/paper/design.json
+./build/lpvfe analyze out/paper/gains.toml --out out/paper/analysis
+./build/lpvfe simulate scenarios/paper-sim.toml --gains out/paper/gains.toml -o out/paper/paper-sim.csv --json "$@"
