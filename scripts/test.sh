@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 build=build-test
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLPVFE_WERROR=ON -DLPVFE_SANITIZE=ON \
+# -O1 without debug information: the sanitizer build compiles fast enough on 2 cores and keeps asserts.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1 -DLPVFE_WERROR=ON -DLPVFE_SANITIZE=ON \
   -DPython3_EXECUTABLE=/usr/bin/python3 > "$build.configure.log" || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)"
 # detect_leaks: CSDP and SLICOT are checked too; halt_on_error makes any report a failure.
