@@ -1,0 +1,25 @@
+#pragma once
+// The three baseline fault estimators the LPV observer is compared with, behind one factory:
+//   "smo"  SlidingModeEstimator  (sliding_mode_estimator.h): Edwards-Spurgeon equivalent output injection
+//   "ekf"  KalmanEstimator       (kalman_estimator.h): Kalman filter with alpha as a random-walk state
+//   "lti"  LtiEstimator          (lti_estimator.h): constant-gain Kalman observer of the additive force
+// Each is built with its documented default options, which scale with the vehicle (no hand tuning for
+// another car). sample_time (s) is the rate step() will be called at; omega_road (rad/s, > 0) is the
+// angular frequency of the sine road model (the one the LPV observer is told).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lpvfe/estimation/fault_estimator.h"
+#include "lpvfe/vehicle/parameters.h"
+
+namespace lpvfe::estimation {
+
+// {"smo", "ekf", "lti"}.
+std::vector<std::string> baselineNames();
+
+// Throws std::invalid_argument naming the unknown name and the known ones, or a bad argument.
+std::unique_ptr<FaultEstimator> makeBaseline(const std::string& name, const vehicle::VehicleParameters& vehicle,
+                                             double sample_time, double omega_road);
+
+}  // namespace lpvfe::estimation
