@@ -13,20 +13,13 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// Removes row and column `index`.
-Eigen::MatrixXd withoutIndex(const Eigen::MatrixXd& M, int index, bool rows, bool cols) {
-  Eigen::MatrixXd out = M;
-  if (rows) {
-    Eigen::MatrixXd r(out.rows() - 1, out.cols());
-    r << out.topRows(index), out.bottomRows(out.rows() - index - 1);
-    out = r;
+// M without row and column `index`.
+Eigen::MatrixXd withoutRowAndColumn(const Eigen::MatrixXd& M, int index) {
+  std::vector<int> keep;
+  for (int i = 0; i < M.rows(); ++i) {
+    if (i != index) keep.push_back(i);
   }
-  if (cols) {
-    Eigen::MatrixXd c(out.rows(), out.cols() - 1);
-    c << out.leftCols(index), out.rightCols(out.cols() - index - 1);
-    out = c;
-  }
-  return out;
+  return M(keep, keep);
 }
 
 double spectralAbscissa(const Eigen::MatrixXd& A) {
@@ -80,7 +73,7 @@ VerificationReport verifyDesign(const ObserverDesign& design, int points) {
     const double tolerance = 1e-9 * std::max(1.0, s.A.norm());
     if (check.alpha_frozen) {
       // alpha row of A_a - L C_a is zero: eigenvalues are {0 (held)} and those of the remaining block.
-      check.spectral_abscissa = spectralAbscissa(withoutIndex(s.A, alpha, true, true));
+      check.spectral_abscissa = spectralAbscissa(withoutRowAndColumn(s.A, alpha));
       check.h2 = 0.0;    // e_alpha' = 0 and e_alpha(0) = 0: neither input reaches it
       check.hinf = 0.0;
     } else {
