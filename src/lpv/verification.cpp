@@ -79,12 +79,19 @@ VerificationReport verifyDesign(const ObserverDesign& design, int points) {
     } else {
       check.alpha_unobservable = s.A.col(alpha).norm() == 0.0;
       check.spectral_abscissa = spectralAbscissa(s.A);
-      if (check.spectral_abscissa < 0.0) {
-        check.h2 = lti::h2Norm(lti::StateSpace::strictlyProper(s.A, s.B_nu, s.E));
-        check.hinf = lti::hinfNorm(lti::StateSpace::strictlyProper(s.A, s.B_w, s.E)).norm;
-      } else {
-        check.h2 = kInfinity;
-        check.hinf = kInfinity;
+      check.h2 = kInfinity;
+      check.hinf = kInfinity;
+      // Norms only of clearly stable systems; an abscissa within rounding of 0 (rho next to 0 in the
+      // paper's design) counts as not stable. A SLICOT failure leaves the norms infinite: the point fails
+      // its check, it is never passed on a guess.
+      if (check.spectral_abscissa < -tolerance) {
+        try {
+          check.h2 = lti::h2Norm(lti::StateSpace::strictlyProper(s.A, s.B_nu, s.E));
+          check.hinf = lti::hinfNorm(lti::StateSpace::strictlyProper(s.A, s.B_w, s.E)).norm;
+        } catch (const std::exception&) {
+          check.h2 = kInfinity;
+          check.hinf = kInfinity;
+        }
       }
     }
     check.decay_ok = check.spectral_abscissa <= -beta + tolerance && !check.alpha_unobservable;
