@@ -58,6 +58,15 @@ std::string oneLine(std::string text) {
   return text;
 }
 
+// "# text\n", or nothing for an empty text.
+std::string commentLine(const std::string& text) {
+  if (text.empty()) return {};
+  std::string line = "# ";
+  line += oneLine(text);
+  line += "\n";
+  return line;
+}
+
 std::string parameterComment(const ident::ParameterEstimate& p) {
   std::string text;
   if (!p.identifiable) {
@@ -88,6 +97,7 @@ std::string vehicleText(const ident::IdentificationResult& result, const vehicle
   std::ostringstream out;
   out << "# ER damper identified by lpvfe identify " << kVersion << " from " << oneLine(data) << "\n"
       << "# " << result.samples << " samples; z_def_dot " << oneLine(result.rate_source) << ".\n"
+      << commentLine(result.derivative_choice)
       << "# Fit: nrmse " << shortNumber(result.nrmse) << ", fit " << shortNumber(result.fit_percent) << " %, rmse "
       << shortNumber(result.rmse) << " N; loss " << result.loss << " (scale " << shortNumber(result.loss_scale)
       << " N); " << result.iterations << " Ceres iterations.\n"
@@ -124,6 +134,7 @@ std::string vehicleText(const ident::IdentificationResult& result, const vehicle
 
 void printTable(const ident::IdentificationResult& result, std::ostream& err) {
   err << "identify: " << result.samples << " samples; z_def_dot " << result.rate_source << "\n";
+  if (!result.derivative_choice.empty()) err << "identify: " << result.derivative_choice << "\n";
   err << "identify: duty levels present while moving:";
   for (double level : result.duty_levels) err << " " << level;
   err << "\n";
@@ -167,6 +178,7 @@ io::Json jsonSummary(const ident::IdentificationResult& result, const IdentifyOp
   summary["prior"] = prior_path;
   summary["samples"] = result.samples;
   summary["rate_source"] = result.rate_source;
+  summary["derivative_choice"] = result.derivative_choice;
   summary["loss"] = result.loss;
   summary["loss_scale"] = result.loss_scale;
   io::Json estimates, errors, intervals, identifiable, parameters;
@@ -214,7 +226,7 @@ int runIdentify(const IdentifyOptions& options) {
   ident::DamperLogOptions log_options;
   log_options.force_column = options.force_column;
   log_options.derivative_cutoff_hz = options.derivative_cutoff;
-  const ident::DamperLog log = ident::readDamperLog(options.data, log_options);
+  const io::TimeSeries series = io::readTimeSeries(options.data);
 
   ident::IdentificationOptions fit;
   fit.loss = ident::parseRobustLoss(options.loss);
@@ -223,8 +235,8 @@ int runIdentify(const IdentifyOptions& options) {
   if (!(options.max_relative_error > 0.0)) throw InputError("--max-relative-error must be > 0");
   fit.max_relative_standard_error = options.max_relative_error;
   fit.prior_source = options.prior.empty() ? "built-in soben-car, Table 2" : prior_path;
-  std::cerr << "identify: fitting " << log.size() << " samples of " << options.data << "\n";
-  const ident::IdentificationResult result = ident::identifyDamper(log, prior.damper, fit);
+  std::cerr << "identify: fitting " << series.rows() << " samples of " << options.data << "\n";
+  const ident::IdentificationResult result = ident::identifyDamper(series, log_options, prior.damper, fit);
   printTable(result, std::cerr);
 
   const std::string output = options.output.empty() ? defaultOutput(options.data) : options.output;
@@ -262,7 +274,7 @@ void registerIdentify(CLI::App& app) {
   sub->add_option("--loss-scale", options.loss_scale, "robust loss scale, N (default: from a MAD of the initial fit)");
   sub->add_option("--force-column", options.force_column, "the force-sensor column (default F_ER)");
   sub->add_option("--derivative-cutoff", options.derivative_cutoff,
-                  "cutoff of the z_def_dot filter, Hz (default min(70, 0.2 / dt))");
+                  "cutoff of the z_def_dot filter, Hz (default: chosen from 50, 100, 150, 200 Hz by the fit)");
   sub->add_option("--max-relative-error", options.max_relative_error,
                   "relative standard error above which a parameter is not identifiable (default 0.5)");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");

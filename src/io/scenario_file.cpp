@@ -176,12 +176,14 @@ vehicle::FaultSpec readFault(const TomlTable& table) {
 }
 
 vehicle::SensorSpec readSensors(const TomlTable& table) {
-  table.rejectUnknownKeys({"z_def_noise", "zs_ddot_noise", "z_def_quantum", "zs_ddot_quantum", "seed"});
+  table.rejectUnknownKeys(
+      {"z_def_noise", "zs_ddot_noise", "z_def_quantum", "zs_ddot_quantum", "force_noise", "seed"});
   vehicle::SensorSpec sensors;
   sensors.z_def_noise = table.number("z_def_noise", sensors.z_def_noise, NumberRule::kNonNegative);
   sensors.zs_ddot_noise = table.number("zs_ddot_noise", sensors.zs_ddot_noise, NumberRule::kNonNegative);
   sensors.z_def_quantum = table.number("z_def_quantum", sensors.z_def_quantum, NumberRule::kNonNegative);
   sensors.zs_ddot_quantum = table.number("zs_ddot_quantum", sensors.zs_ddot_quantum, NumberRule::kNonNegative);
+  sensors.force_noise = table.number("force_noise", sensors.force_noise, NumberRule::kNonNegative);
   sensors.seed = table.unsignedInteger("seed", sensors.seed);
   return sensors;
 }

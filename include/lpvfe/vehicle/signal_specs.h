@@ -59,6 +59,10 @@ struct SensorSpec {
   double zs_ddot_noise = 0.05;  // standard deviation of white noise on z_s_ddot, m/s^2
   double z_def_quantum = 0.0;   // quantisation step of z_def, m (0: none)
   double zs_ddot_quantum = 0.0; // quantisation step of z_s_ddot, m/s^2 (0: none)
+  // Standard deviation of white noise on the F_ER column (the bench's force sensor, the signal
+  // `lpvfe identify` fits), N. Drawn from its own stream, so turning it on leaves the z_def and z_s_ddot
+  // noise sequences unchanged.
+  double force_noise = 0.0;
   unsigned seed = 1;
 };
 
