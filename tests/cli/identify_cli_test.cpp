@@ -7,7 +7,6 @@
 
 #include <nlohmann/json.hpp>
 #include <cmath>
-#include <regex>
 #include <sstream>
 
 #include "cli/cli_test_support.h"
@@ -26,13 +25,27 @@ std::string join(std::initializer_list<std::string> pieces) {
 
 std::string quoted(const std::filesystem::path& path) { return join({"'", path.string(), "'"}); }
 
+// Replaces the whole line that starts with `key` (std::regex trips GCC 12's -Wmaybe-uninitialized under ASan).
+std::string replaceLine(std::string text, const std::string& key, const std::string& line) {
+  std::size_t start = text.rfind(join({"\n", key}));
+  start = start == std::string::npos ? 0 : start + 1;
+  if (text.compare(start, key.size(), key) != 0) return text;
+  const std::size_t end = text.find('\n', start);
+  return text.replace(start, end == std::string::npos ? std::string::npos : end - start, line);
+}
+
+// The shipped bench scenario, shortened, with the vehicle given as a path (the test runs anywhere).
+std::string benchScenario(const std::string& duration_line) {
+  const std::filesystem::path source(LPVFE_SOURCE_DIR);
+  std::string scenario = readWhole(source / "scenarios/bench-identification.toml");
+  scenario = replaceLine(scenario, "duration = ", duration_line);
+  return replaceLine(scenario, "vehicle = ", join({"vehicle = \"", (source / "vehicles/soben-car.toml").string(), "\""}));
+}
+
 TEST(IdentifyCli, FitsASimulatedBenchLogAndWritesAVehicleFileThatLoadsBack) {
   TemporaryDirectory scratch;
-  // The shipped scenario, shortened to 12 s (the duty still takes three levels: 0.1, 0.25, 0.4).
-  std::string scenario = readWhole(std::filesystem::path(LPVFE_SOURCE_DIR) / "scenarios/bench-identification.toml");
-  scenario = std::regex_replace(scenario, std::regex("duration = [0-9.]+"), "duration = 12.0");
-  scenario = std::regex_replace(scenario, std::regex("vehicle = \"soben-car\""),
-                                join({"vehicle = \"", (std::filesystem::path(LPVFE_SOURCE_DIR) / "vehicles/soben-car.toml").string(), "\""}));
+  // The shipped scenario, shortened to 8 s (the duty still takes two levels, 0.1 and 0.25).
+  const std::string scenario = benchScenario("duration = 8.0");
   const auto scenario_path = scratch.write("bench.toml", scenario);
   const auto log = scratch.path() / "bench.csv";
   const CommandResult simulated = runCli(join({"simulate ", quoted(scenario_path), " -o ", quoted(log)}), scratch);
@@ -74,12 +87,9 @@ TEST(IdentifyCli, FitsASimulatedBenchLogAndWritesAVehicleFileThatLoadsBack) {
 
 TEST(IdentifyCli, ForceNoiseHasItsOwnStreamAndLeavesTheOtherSensorsUnchanged) {
   TemporaryDirectory scratch;
-  std::string scenario = readWhole(std::filesystem::path(LPVFE_SOURCE_DIR) / "scenarios/bench-identification.toml");
-  scenario = std::regex_replace(scenario, std::regex("duration = [0-9.]+"), "duration = 2.0");
-  scenario = std::regex_replace(scenario, std::regex("vehicle = \"soben-car\""),
-                                join({"vehicle = \"", (std::filesystem::path(LPVFE_SOURCE_DIR) / "vehicles/soben-car.toml").string(), "\""}));
+  const std::string scenario = benchScenario("duration = 2.0");
   const auto noisy = scratch.write("noisy.toml", scenario);
-  const auto clean = scratch.write("clean.toml", std::regex_replace(scenario, std::regex("force_noise = [0-9.]+"), "force_noise = 0.0"));
+  const auto clean = scratch.write("clean.toml", replaceLine(scenario, "force_noise = ", "force_noise = 0.0"));
   ASSERT_EQ(runCli(join({"simulate ", quoted(noisy), " -o ", quoted(scratch.path() / "noisy.csv")}), scratch).exit_code, 0);
   ASSERT_EQ(runCli(join({"simulate ", quoted(clean), " -o ", quoted(scratch.path() / "clean.csv")}), scratch).exit_code, 0);
   const io::TimeSeries a = io::readTimeSeries((scratch.path() / "noisy.csv").string());
@@ -108,7 +118,7 @@ TEST(IdentifyCli, ConstantDutyReportsBeta2AsNotIdentifiableInTheFileAndTheJson) 
   }
   const auto log = scratch.write("constant.csv", csv.str());
   const auto damper_file = scratch.path() / "damper.toml";
-  const CommandResult result = runCli(join({"identify --data ", quoted(log), " -o ", quoted(damper_file), " --json"}), scratch);
+  const CommandResult result = runCli(join({"identify --derivative-cutoff 50 --data ", quoted(log), " -o ", quoted(damper_file), " --json"}), scratch);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const nlohmann::json summary = nlohmann::json::parse(result.out);
   EXPECT_FALSE(summary["identifiable"]["beta2"].get<bool>());

@@ -17,7 +17,7 @@
 //             "ramp" without its end would otherwise silently be no fault at all).
 //   [corners.<corner>.fault], [corners.<corner>.pwm]  full-vehicle only, <corner> in front-left,
 //             front-right, rear-left, rear-right: a complete [fault] / [pwm] table for that corner.
-//   [sensors] z_def_noise, zs_ddot_noise, z_def_quantum, zs_ddot_quantum (>= 0), seed
+//   [sensors] z_def_noise, zs_ddot_noise, z_def_quantum, zs_ddot_quantum, force_noise (>= 0), seed
 //   [observer] road_frequency_error (> -1: the observer's road frequency is f (1 + error))
 //   [estimators] run = ["lpv", "smo", "ekf", "lti"]  (a subset, no repeats)
 //   [metrics] window = [t0, t1] with 0 <= t0 < t1 <= duration. Default when absent:

@@ -9,7 +9,8 @@
 //   t                  s
 //   z_def, zs_ddot     measured (noisy, quantised) deflection m and chassis acceleration m/s^2
 //   d_c                duty cycle applied in the interval that starts at t
-//   F_ER               delivered damper force alpha F_ER, N: what a force sensor on the bench measures
+//   F_ER               delivered damper force alpha F_ER, N, plus the force sensor noise (sensors.force_noise):
+//                      what a force sensor on the bench measures
 //   F_ER_healthy       the force a healthy damper would deliver (the model's F_ER state), N
 //   alpha              the true fault factor
 //   z_def_true, z_def_dot_true, zs_ddot_true, z_r      noise-free truth, m, m/s, m/s^2, m
