@@ -5,8 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 build=build-test
-# -O1 without debug information: the sanitizer build compiles fast enough on 2 cores and keeps asserts.
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1 -DLPVFE_WERROR=ON -DLPVFE_SANITIZE=ON \
+# -O0 Debug: fast to compile on 2 cores, asserts on; GCC 12 reports false -Wmaybe-uninitialized at -O1 and
+# above inside std::regex and std::function with the sanitizers, which -Werror would turn into failures.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DLPVFE_WERROR=ON -DLPVFE_SANITIZE=ON \
   -DPython3_EXECUTABLE=/usr/bin/python3 > "$build.configure.log" || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)"
 # detect_leaks: CSDP and SLICOT are checked too; halt_on_error makes any report a failure.
