@@ -9,11 +9,6 @@ namespace {
 
 constexpr const char* kWho = "KalmanEstimator";
 
-DerivativeFilterOptions filterAt(DerivativeFilterOptions filter, double sample_time) {
-  filter.sample_time = sample_time;
-  return filter;
-}
-
 const KalmanEstimatorOptions& validated(const KalmanEstimatorOptions& o, const vehicle::VehicleParameters& vehicle,
                                         double sample_time, double omega_road) {
   detail::validateCommon(kWho, vehicle, sample_time, omega_road);
@@ -37,7 +32,7 @@ KalmanEstimator::KalmanEstimator(const vehicle::VehicleParameters& vehicle, doub
                                  const KalmanEstimatorOptions& options)
     : options_(validated(options, vehicle, sample_time, omega_road)),
       rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle.damper.force_max / 10.0),
-      damper_(vehicle.damper, filterAt(options.derivative_filter, sample_time)) {
+      damper_(vehicle.damper, options.rate, sample_time) {
   const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, omega_road);
   const detail::VehicleScales scales = detail::vehicleScales(vehicle);
 
@@ -100,9 +95,11 @@ void KalmanEstimator::reset() {
 
 double KalmanEstimator::alphaStd() const { return std::sqrt(covariance_(kAlphaIndex, kAlphaIndex)); }
 
-EstimatorOutput KalmanEstimator::step(const SensorSample& sample) {
+EstimatorOutput KalmanEstimator::step(const SensorSample& raw) {
   EstimatorOutput out;
-  const double rho = damper_.step(sample, &out.z_def_dot);
+  const double rho = damper_.step(raw);
+  const SensorSample& sample = damper_.aligned();  // the sample rho belongs to (rate_estimator.h)
+  out.z_def_dot = sample.z_def_dot;
   out.rho = rho;
   if (!initialised_) {
     state_.setZero();

@@ -7,22 +7,14 @@
 #include "lpvfe/vehicle/corner_forces.h"
 
 namespace lpvfe::estimation {
-namespace {
-DerivativeFilterOptions withSampleTime(DerivativeFilterOptions filter, double sample_time) {
-  filter.sample_time = sample_time;
-  return filter;
-}
-}  // namespace
-
 LpvObserver::LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& options)
     : vehicle_(gains.vehicle),
-      damper_(gains.vehicle.damper, withSampleTime(options.filter, gains.sample_time)),
+      damper_(gains.vehicle.damper, options.rate, gains.sample_time),
       options_(options),
       sample_time_(gains.sample_time),
       rho_max_(gains.rho_max),
       rho_eps_(gains.rho_eps),
-      rate_freeze_(options.rate_uncertainty_factor * gains.noise_z_def *
-                   std::sqrt(DerivativeFilter(withSampleTime(options.filter, gains.sample_time)).whiteNoiseGain())),
+      rate_freeze_(options.rate_uncertainty_factor * gains.noise_z_def * damper_.rateNoiseGain()),
       output_decay_(options.output_time_constant > 0.0 ? std::exp(-gains.sample_time / options.output_time_constant) : 0.0),
       banded_(gains.scheduling == "banded"),
       alpha_index_(gains.alpha_index),
@@ -69,6 +61,7 @@ void LpvObserver::reset() {
   alpha_filtered_ = options_.alpha_initial;
   previous_input_.setZero();
   previous_rho_ = 0.0;
+  rho_ = 0.0;
 }
 
 void LpvObserver::interpolate(double rho) {
@@ -96,12 +89,25 @@ void LpvObserver::interpolate(double rho) {
   gamma_ramp_now_.noalias() = (1.0 - w) * gamma_ramp_[i - 1] + w * gamma_ramp_[i];
 }
 
-EstimatorOutput LpvObserver::step(const SensorSample& sample) {
+EstimatorOutput LpvObserver::step(const SensorSample& sample) { return finish(prepare(sample).zs_ddot); }
+
+const SensorSample& LpvObserver::prepare(const SensorSample& raw) {
+  rho_ = std::clamp(damper_.step(raw), -rho_max_, rho_max_);
+  return damper_.aligned();
+}
+
+double LpvObserver::estimatedBodyForce() const {
+  return -vehicle::springForce(vehicle_, damper_.aligned().z_def) - alpha_filtered_ * rho_;
+}
+
+EstimatorOutput LpvObserver::finish(double zs_ddot) {
+  const SensorSample& sample = damper_.aligned();
   EstimatorOutput out;
-  const double rho = std::clamp(damper_.step(sample, &out.z_def_dot), -rho_max_, rho_max_);
+  out.z_def_dot = sample.z_def_dot;
+  const double rho = rho_;
   const double known_force =
       options_.compensate_spring ? vehicle::springForce(vehicle_, sample.z_def) - vehicle_.corner.k_s * sample.z_def : 0.0;
-  const Eigen::Vector3d input(sample.z_def, sample.zs_ddot, known_force);
+  const Eigen::Vector3d input(sample.z_def, zs_ddot, known_force);
   const double interval_rho = started_ ? 0.5 * (previous_rho_ + rho) : rho;
   out.alpha_updating = !(banded_ && std::abs(interval_rho) < rho_eps_) && !(banded_ && std::abs(out.z_def_dot) < rate_freeze_);
   if (started_) {

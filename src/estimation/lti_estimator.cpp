@@ -9,11 +9,6 @@ namespace {
 
 constexpr const char* kWho = "LtiEstimator";
 
-DerivativeFilterOptions filterAt(DerivativeFilterOptions filter, double sample_time) {
-  filter.sample_time = sample_time;
-  return filter;
-}
-
 const LtiEstimatorOptions& validated(const LtiEstimatorOptions& o, const vehicle::VehicleParameters& vehicle,
                                      double sample_time, double omega_road) {
   detail::validateCommon(kWho, vehicle, sample_time, omega_road);
@@ -33,7 +28,7 @@ LtiEstimator::LtiEstimator(const vehicle::VehicleParameters& vehicle, double sam
                            const LtiEstimatorOptions& options)
     : options_(validated(options, vehicle, sample_time, omega_road)),
       rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle.damper.force_max / 10.0),
-      damper_(vehicle.damper, filterAt(options.derivative_filter, sample_time)),
+      damper_(vehicle.damper, options.rate, sample_time),
       alpha_filter_decay_(options.alpha_filter_time > 0.0 ? std::exp(-sample_time / options.alpha_filter_time) : 0.0) {
   const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, omega_road);
   const detail::VehicleScales scales = detail::vehicleScales(vehicle);
@@ -77,9 +72,11 @@ void LtiEstimator::reset() {
   alpha_ = 1.0;
 }
 
-EstimatorOutput LtiEstimator::step(const SensorSample& sample) {
+EstimatorOutput LtiEstimator::step(const SensorSample& raw) {
   EstimatorOutput out;
-  out.rho = damper_.step(sample, &out.z_def_dot);
+  out.rho = damper_.step(raw);
+  const SensorSample& sample = damper_.aligned();  // the sample rho belongs to (rate_estimator.h)
+  out.z_def_dot = sample.z_def_dot;
   const Eigen::Vector2d y(sample.z_def, sample.zs_ddot);
   if (!initialised_) {
     // At rest with the measured deflection (all of it in z_s) and a healthy force.

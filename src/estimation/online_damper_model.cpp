@@ -4,22 +4,25 @@
 
 namespace lpvfe::estimation {
 
-OnlineDamperModel::OnlineDamperModel(const vehicle::DamperParameters& damper, const DerivativeFilterOptions& filter)
+OnlineDamperModel::OnlineDamperModel(const vehicle::DamperParameters& damper, const RateOptions& rate, double sample_time)
     : damper_(damper),
-      filter_(filter),
-      decay_(std::exp(-filter.sample_time / damper.tau)),
-      ramp_gain_(1.0 - damper.tau / filter.sample_time * (1.0 - decay_)) {}
-
-void OnlineDamperModel::reset() {
-  filter_ = DerivativeFilter(filter_.options());
-  force_ = 0.0;
-  started_ = false;
+      rate_(rate, sample_time),
+      decay_(std::exp(-sample_time / damper.tau)),
+      ramp_gain_(1.0 - damper.tau / sample_time * (1.0 - decay_)) {
+  reset();
 }
 
-double OnlineDamperModel::step(const SensorSample& sample, double* z_def_dot_used) {
-  const double filtered = filter_.step(sample.z_def);  // keep the filter running even when a rate is given
-  const double rate = std::isnan(sample.z_def_dot) ? filtered : sample.z_def_dot;
-  if (z_def_dot_used != nullptr) *z_def_dot_used = rate;
+void OnlineDamperModel::reset() {
+  rate_.reset();
+  force_ = 0.0;
+  started_ = false;
+  aligned_ = SensorSample{};
+}
+
+double OnlineDamperModel::step(const SensorSample& raw) {
+  aligned_ = rate_.step(raw);
+  const SensorSample& sample = aligned_;
+  const double rate = sample.z_def_dot;
   if (started_) {
     const double start = damper_.saturatedStaticForce(previous_z_def_, previous_rate_, previous_duty_);
     const double end = damper_.saturatedStaticForce(sample.z_def, rate, previous_duty_);

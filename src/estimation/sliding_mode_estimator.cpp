@@ -15,11 +15,6 @@ namespace {
 
 constexpr const char* kWho = "SlidingModeEstimator";
 
-DerivativeFilterOptions filterAt(DerivativeFilterOptions filter, double sample_time) {
-  filter.sample_time = sample_time;
-  return filter;
-}
-
 const SlidingModeEstimatorOptions& validated(const SlidingModeEstimatorOptions& o,
                                              const vehicle::VehicleParameters& vehicle, double sample_time,
                                              double omega_road) {
@@ -94,7 +89,7 @@ SlidingModeEstimator::SlidingModeEstimator(const vehicle::VehicleParameters& veh
                                            double omega_road, const SlidingModeEstimatorOptions& options)
     : options_(validated(options, vehicle, sample_time, omega_road)),
       rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle.damper.force_max / 10.0),
-      damper_(vehicle.damper, filterAt(options.derivative_filter, sample_time)) {
+      damper_(vehicle.damper, options.rate, sample_time) {
   const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, omega_road);
   const detail::VehicleScales scales = detail::vehicleScales(vehicle);
   const double h = sample_time / options.substeps;
@@ -214,9 +209,11 @@ void SlidingModeEstimator::reset() {
   initialised_ = false;
 }
 
-EstimatorOutput SlidingModeEstimator::step(const SensorSample& sample) {
+EstimatorOutput SlidingModeEstimator::step(const SensorSample& raw) {
   EstimatorOutput out;
-  const double rho = damper_.step(sample, &out.z_def_dot);
+  const double rho = damper_.step(raw);
+  const SensorSample& sample = damper_.aligned();  // the sample rho belongs to (rate_estimator.h)
+  out.z_def_dot = sample.z_def_dot;
   out.rho = rho;
   if (!initialised_) {
     // At rest with the measured deflection in z_s; the filter and its model start on the measured z_s''.

@@ -73,6 +73,51 @@ TEST(EstimateCli, ReproducesTheInSimulationEstimateExactly) {
   }
 }
 
+TEST(EstimateCli, FullVehicleLogRunsTheCoupledCornersExactlyAsSimulateDoes) {
+  TemporaryDirectory scratch;
+  const auto scenario = scratch.write("full.toml", R"(duration = 3.0
+dt = 0.001
+vehicle = "soben-car-full"
+[plant]
+model = "full-vehicle"
+[road]
+kind = "sine"
+amplitude = 0.002
+frequency = 8.0
+speed = 14.9
+right_track_scale = 0.9
+[pwm]
+constant = 0.3
+[fault]
+kind = "none"
+[estimators]
+run = ["lpv"]
+[metrics]
+window = [0.5, 3.0]
+)");
+  const auto gains = scratch.path() / "gains.toml", run = scratch.path() / "run.csv", out = scratch.path() / "est.csv";
+  ASSERT_EQ(runCli("design -o '" + gains.string() + "'", scratch).exit_code, 0);
+  const CommandResult sim = runCli("simulate '" + scenario.string() + "' --gains '" + gains.string() + "' -o '" + run.string() + "'", scratch);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const CommandResult result = runCli("estimate --gains '" + gains.string() + "' --data '" + run.string() +
+                                          "' --full-vehicle soben-car-full -o '" + out.string() + "' --json", scratch);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto summary = nlohmann::json::parse(result.out);
+  const io::TimeSeries simulated = io::readTimeSeries(run.string());
+  const io::TimeSeries estimated = io::readTimeSeries(out.string());
+  for (const char* corner : {"_fl", "_fr", "_rl", "_rr"}) {
+    EXPECT_TRUE(summary["estimators"].contains(std::string("lpv") + corner)) << corner;
+    const std::string name = std::string("alpha_hat_lpv") + corner;
+    const auto& a = simulated.column(name);
+    const auto& b = estimated.column(name);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << name << " row " << k;
+  }
+  // One corner alone is a different (uncoupled) estimate, and the two options exclude each other.
+  EXPECT_NE(runCli("estimate --gains '" + gains.string() + "' --data '" + run.string() +
+                       "' --full-vehicle soben-car-full --corner fl", scratch).exit_code, 0);
+}
+
 std::string csvWith(const io::TimeSeries& log, const std::function<void(std::vector<std::vector<double>>&)>& edit,
                      const TemporaryDirectory& scratch, const std::string& name, const std::vector<std::string>& drop = {}) {
   io::TimeSeries copy;

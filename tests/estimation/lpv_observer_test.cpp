@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "estimation_test_support.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/lpv/gains_export.h"
 #include "lpvfe/sim/estimation_run.h"
@@ -16,12 +17,7 @@
 namespace lpvfe::estimation {
 namespace {
 
-io::GainsFile gainsFor(const vehicle::VehicleParameters& vehicle, double road_hz) {
-  const lpv::AugmentedModel model = lpv::buildAugmentedModel(vehicle.corner, lpv::sineRoadModel(2 * M_PI * road_hz));
-  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle.damper.force_max, lpv::SynthesisSettings{});
-  EXPECT_TRUE(design.ok());
-  return lpv::toGainsFile(design, lpv::verifyDesign(design, 101), vehicle, lpv::GainsExportOptions{});
-}
+using test_support::gainsFor;
 
 sim::Scenario scenario(sim::PlantModel plant, double duration) {
   io::setDataDirectory(LPVFE_SOURCE_DIR);
@@ -123,7 +119,7 @@ TEST(LpvObserver, HoldsAlphaInTheFrozenBandAndResetReproducesTheRun) {
       ASSERT_EQ(internal, previous) << k;  // exactly held
       if (k > 0) {
         // Held only where the interval's rho is in the band or the rate's sign is uncertain.
-        const double rate_limit = 3.0 * gains.noise_z_def * std::sqrt(DerivativeFilter{}.whiteNoiseGain());
+        const double rate_limit = 3.0 * gains.noise_z_def * std::sqrt(RateEstimator({}, gains.sample_time).whiteNoiseGain());
         ASSERT_TRUE(std::abs(0.5 * (out.rho + previous_rho)) < gains.rho_eps || std::abs(out.z_def_dot) < rate_limit) << k;
       }
       ++held;

@@ -4,7 +4,9 @@
 //
 // Inputs per sample (SI): z_def (m) and z_s'' (m/s^2) as measured, the duty cycle d_c applied over the
 // sample (fraction in [0, 1]), and optionally a measured deflection rate (NaN when absent: the estimator
-// then differentiates z_def itself with its DerivativeFilter).
+// then estimates it from z_def with its RateEstimator, rate_estimator.h). Outputs: the default centred rate
+// estimate delays every estimator by a few samples (6 at 1 kHz): the output of step(sample k) is the
+// estimate for sample k - delay.
 #include <cmath>
 #include <limits>
 #include <string>

@@ -58,7 +58,7 @@ struct KalmanEstimatorOptions {
   double zs_ddot_noise = 0.05;          // m/s^2, per-sample std
   double initial_alpha_std = 0.1;       // prior std of alpha around 1
   double rho_eps = 0.0;                 // N: frozen band |rho| < rho_eps; 0: force_max / 10
-  DerivativeFilterOptions derivative_filter;  // its sample_time is replaced by the estimator's
+  RateOptions rate;  // how the damper model gets z_def_dot (rate_estimator.h)
 };
 
 class KalmanEstimator final : public FaultEstimator {

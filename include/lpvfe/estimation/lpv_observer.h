@@ -1,7 +1,8 @@
 #pragma once
 // The run-time LPV fault observer (the paper's eq 26 and Fig 5), discrete and allocation-free.
 //
-// Per sample k, with the gains file's exact first-order-hold table (io/gains_file.h):
+// Per sample k, with the gains file's exact first-order-hold table (io/gains_file.h), k counting the samples
+// aligned by the rate estimator (rate_estimator.h: the outputs lag the sensors by its delay()):
 //   rho[k]   = sat(F_ER[k])            online damper model (online_damper_model.h), saturated to +-rho_max
 //   u[k]     = F_s(z_def[k]) - k_s z_def[k]   the known nonlinear part of the spring (0 for a linear spring),
 //                                              which acts exactly where the damper force acts (NOTES.md 4.5)
@@ -26,13 +27,13 @@
 namespace lpvfe::estimation {
 
 struct LpvObserverOptions {
-  DerivativeFilterOptions filter;   // its sample_time is overwritten with the gains file's
+  RateOptions rate;                 // how the damper model gets z_def_dot (rate_estimator.h)
   bool compensate_spring = true;    // feed the known spring nonlinearity as the known force u
   double alpha_initial = 1.0;
-  // Alpha is also held while |z_def_dot| < this many standard deviations of the rate's noise (the
-  // derivative filter's output for the gains file's z_def noise): there the sign of the rate, and so the
-  // Coulomb part of rho (+-beta1 d_c), is a coin toss (NOTES.md 4.4). Holding alpha at any rho keeps the
-  // banded guarantee: P is block-diagonal, so the other error states still decay at rate beta. 0: off.
+  // Alpha is also held while |z_def_dot| < this many standard deviations of the rate's noise (the rate
+  // estimator's output for the gains file's z_def noise): there the sign of the rate, and so the Coulomb
+  // part of rho (+-beta1 d_c), is a coin toss (NOTES.md 4.4). Holding alpha at any rho keeps the banded
+  // guarantee: P is block-diagonal, so the other error states still decay at rate beta. 0: off.
   double rate_uncertainty_factor = 3.0;
   // s: first-order low-pass on the reported alpha_hat (0: off). The online damper model's errors at each
   // zero crossing of the rate make alpha_hat ripple at twice the road frequency; a stable filter of unit DC
@@ -53,10 +54,23 @@ class LpvObserver final : public FaultEstimator {
 
   std::string name() const override { return "lpv"; }
   void reset() override;
+  // prepare(raw) then finish(aligned zs_ddot).
   EstimatorOutput step(const SensorSample& sample) override;
+
+  // The step in two phases, for corners whose chassis acceleration is corrected with the other corners'
+  // estimated forces (coupled_corner_observers.h). prepare() runs the rate estimator and the damper model
+  // on raw sample k and returns the aligned sample k - delay() the step will use; finish() completes it with
+  // that sample's chassis acceleration `zs_ddot` (m/s^2), which the caller may have corrected.
+  const SensorSample& prepare(const SensorSample& raw);
+  EstimatorOutput finish(double zs_ddot);
+  // After prepare(): the suspension force on the body at the aligned sample as this corner estimates it,
+  // -F_s(z_def) - alpha_hat rho (N, vehicle/full_vehicle.h's f_i), with the alpha_hat of the last step.
+  double estimatedBodyForce() const;
 
   const Vector& state() const { return x_; }
   double sampleTime() const { return sample_time_; }
+  int delay() const { return damper_.delay(); }  // samples the outputs lag the sensors (rate_estimator.h)
+  const vehicle::VehicleParameters& vehicle() const { return vehicle_; }
 
  private:
   struct Segment {
@@ -86,6 +100,7 @@ class LpvObserver final : public FaultEstimator {
   bool started_ = false;
   Eigen::Vector3d previous_input_ = Eigen::Vector3d::Zero();
   double previous_rho_ = 0.0;
+  double rho_ = 0.0;  // of the prepared sample
 };
 
 }  // namespace lpvfe::estimation

@@ -55,7 +55,7 @@ struct LtiEstimatorOptions {
   double rho_eps = 0.0;         // N: frozen band |rho| < rho_eps; 0: force_max / 10 (as the LPV design)
   double alpha_filter_time = 0.3;  // s: low-pass on alpha_raw; 0: none. 0.3 s: the EKF's default time
                                    // scale; 0.1 s doubles the rmse (noise / |rho| and rho's own errors)
-  DerivativeFilterOptions derivative_filter;  // its sample_time is replaced by the estimator's
+  RateOptions rate;  // how the damper model gets z_def_dot (rate_estimator.h)
 };
 
 class LtiEstimator final : public FaultEstimator {

@@ -1,8 +1,10 @@
 #pragma once
 // The online ER damper model of the paper's Fig 5: from the measured deflection, its rate and the duty
-// cycle, the force a healthy damper would deliver now, rho = F_ER (N): the estimators' scheduling variable.
+// cycle, the force a healthy damper would deliver, rho = F_ER (N): the estimators' scheduling variable.
 //
-//   z_def_dot: measured, or the DerivativeFilter of z_def;
+//   z_def_dot: measured, or estimated from z_def by the RateEstimator (rate_estimator.h), which delays the
+//   stream by its delay() samples: rho, and the aligned() sample it belongs to, are those of sample
+//   k - delay() (the estimators then run on aligned() so that everything refers to the same instant);
 //   F_static = sat(k_nom z_def + c_nom z_def_dot + beta1 d_c^beta2 sign(z_def_dot))    (eq 13, +-force_max)
 //   tau F' + F = F_static, discretised exactly for F_static varying linearly over a sample (first-order
 //   hold: the deflection and its rate are continuous signals, not staircases), a = e^{-T/tau}:
@@ -11,24 +13,32 @@
 //   A zero-order hold instead lags rho by half a sample, which shows up as an alpha bias of about 1 %.
 // sign() is the damper's own (exact, or tanh(v/v0) when its smooth_sign_velocity v0 > 0: NOTES.md 4.4,
 // worth it on a differentiated, noisy rate). No allocation; depends on the standard library only.
-#include "lpvfe/estimation/derivative_filter.h"
+#include <cmath>
+
 #include "lpvfe/estimation/fault_estimator.h"
+#include "lpvfe/estimation/rate_estimator.h"
 #include "lpvfe/vehicle/er_damper.h"
 
 namespace lpvfe::estimation {
 
 class OnlineDamperModel {
  public:
-  OnlineDamperModel(const vehicle::DamperParameters& damper, const DerivativeFilterOptions& filter);
+  // Throws std::invalid_argument for invalid rate options or sample time.
+  OnlineDamperModel(const vehicle::DamperParameters& damper, const RateOptions& rate, double sample_time);
 
   void reset();
-  // Advances the model to this sample and returns rho = F[k]; fills the rate used.
-  double step(const SensorSample& sample, double* z_def_dot_used);
+  // Feeds raw sample k; returns rho of sample k - delay() (aligned()), whose z_def_dot is the rate used.
+  double step(const SensorSample& raw);
+  const SensorSample& aligned() const { return aligned_; }
+  int delay() const { return rate_.delay(); }
+  // Std of the rate estimate's noise per metre of white z_def noise std (1/s).
+  double rateNoiseGain() const { return std::sqrt(rate_.whiteNoiseGain()); }
   const vehicle::ErDamper& damper() const { return damper_; }
 
  private:
   vehicle::ErDamper damper_;
-  DerivativeFilter filter_;
+  RateEstimator rate_;
+  SensorSample aligned_;
   double decay_;   // a = e^{-T/tau}
   double ramp_gain_;  // 1 - (tau/T)(1 - a)
   double force_ = 0.0;

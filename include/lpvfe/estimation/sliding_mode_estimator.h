@@ -83,7 +83,7 @@ struct SlidingModeEstimatorOptions {
   double alpha_filter_time = 0.3;  // s: low-pass on alpha_raw; 0: none. 0.3 s: the EKF's default time
                                    // scale; 0.1 s doubles the rmse (noise / |rho| and rho's own errors)
   double rho_eps = 0.0;                    // N: frozen band |rho_eq| < rho_eps; 0: force_max / 10
-  DerivativeFilterOptions derivative_filter;  // its sample_time is replaced by the estimator's
+  RateOptions rate;  // how the damper model gets z_def_dot (rate_estimator.h)
 };
 
 class SlidingModeEstimator final : public FaultEstimator {

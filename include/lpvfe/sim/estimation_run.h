@@ -7,17 +7,28 @@
 //   updating_<name>    1 while alpha is being updated, 0 while it is held (|rho| < rho_eps)
 // Input columns: t, z_def, zs_ddot, d_c and optionally z_def_dot (a measured rate), all finite (the callers
 // check the log first: log_checks.h). `suffix` selects a corner of a full-vehicle run ("_fl", ...).
+// Row k holds what the estimator reported after sample k: with the centred rate estimate
+// (estimation/rate_estimator.h) that is its estimate for the sample delay() rows earlier.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "lpvfe/estimation/fault_alarm.h"
 #include "lpvfe/estimation/fault_estimator.h"
+#include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/time_series.h"
+#include "lpvfe/vehicle/full_vehicle_parameters.h"
 
 namespace lpvfe::sim {
 
 void runEstimators(io::TimeSeries& series, std::vector<std::unique_ptr<estimation::FaultEstimator>>& estimators,
                    const estimation::AlarmOptions& alarm, double sample_time, const std::string& suffix = "");
+
+// The LPV observers of a full vehicle's four corners, run together so that each corner's chassis
+// acceleration is corrected for the other corners' forces (estimation/coupled_corner_observers.h; off
+// with `compensate` false). Reads the corner columns (z_def_fl, ...) and writes the same columns as
+// runEstimators with the suffixes _fl, _fr, _rl, _rr.
+void runCoupledLpv(io::TimeSeries& series, const io::GainsFile& gains, const vehicle::FullVehicleParameters& body,
+                   const estimation::AlarmOptions& alarm, double sample_time, bool compensate = true);
 
 }  // namespace lpvfe::sim
