@@ -1,25 +1,20 @@
-// Run-time cost of the LPV observer: nanoseconds per step (damper model, derivative filter, table lookup
-// and interpolation, the update) and, beside it, a tight fixed-size loop doing the same arithmetic (two
-// 7x7 and two 7x3 interpolations, one 7x7 and two 7x3 matrix-vector products) as the practical limit.
+// Run-time cost of the LPV observer: nanoseconds per step (rate estimate, damper model, table lookup and
+// interpolation, the update), the four coupled corners of a full vehicle per step of the car, and beside
+// them a tight fixed-size loop doing the observer's arithmetic (two 7x7 and two 7x3 interpolations, one 7x7
+// and two 7x3 matrix-vector products) as the practical limit.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 
+#include "lpvfe/estimation/coupled_corner_observers.h"
 #include "lpvfe/estimation/lpv_observer.h"
-#include "lpvfe/lpv/gains_export.h"
+#include "bench_design.h"
 
 namespace {
 
-const lpvfe::io::GainsFile& gains() {
-  static const lpvfe::io::GainsFile g = [] {
-    const lpvfe::vehicle::VehicleParameters vehicle;
-    const auto design = lpvfe::lpv::synthesizeObserver(
-        lpvfe::lpv::buildAugmentedModel(vehicle.corner, lpvfe::lpv::sineRoadModel(2 * M_PI * 6.9)), 21.0, {});
-    return lpvfe::lpv::toGainsFile(design, lpvfe::lpv::verifyDesign(design, 11), vehicle, {});
-  }();
-  return g;
-}
+const lpvfe::io::GainsFile& gains() { return lpvfe::bench::defaultBenchGains(); }
 
 void BM_LpvObserverStep(benchmark::State& state) {
   lpvfe::estimation::LpvObserver observer(gains());
@@ -30,6 +25,21 @@ void BM_LpvObserverStep(benchmark::State& state) {
     benchmark::DoNotOptimize(observer.step(sample));
   }
   state.counters["corner_steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_CoupledFullVehicleStep(benchmark::State& state) {
+  lpvfe::estimation::CoupledCornerObservers observers(gains(), lpvfe::vehicle::FullVehicleParameters{});
+  std::array<lpvfe::estimation::SensorSample, 4> samples{};
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.001;
+    for (std::size_t c = 0; c < 4; ++c) {
+      samples[c] = {0.005 * std::sin(37.7 * t + static_cast<double>(c)), 2.0 * std::cos(37.7 * t + static_cast<double>(c)), 0.3};
+    }
+    benchmark::DoNotOptimize(observers.step(samples));
+  }
+  state.counters["corner_steps_per_s"] =
+      benchmark::Counter(4.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_FixedSizeArithmeticLimit(benchmark::State& state) {
@@ -50,6 +60,7 @@ void BM_FixedSizeArithmeticLimit(benchmark::State& state) {
 }
 
 BENCHMARK(BM_LpvObserverStep);
+BENCHMARK(BM_CoupledFullVehicleStep);
 BENCHMARK(BM_FixedSizeArithmeticLimit);
 
 }  // namespace

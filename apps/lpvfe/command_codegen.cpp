@@ -1,0 +1,67 @@
+// lpvfe codegen --gains GAINS [--float] -o DIR [--json]
+// Writes DIR/lpvfe_observer.h and DIR/lpvfe_observer.c: the complete run-time estimator of the gains file
+// (damper model, derivative filter, LPV observer with its frozen band, output low-pass, fault alarm) as
+// dependency-free C99 for a microcontroller, with the run-time options `estimate` and `simulate` use
+// (codegen/observer_codegen.h, docs/embedded.md). --float makes every real a float. A gains file with a
+// missing field, made for another model or holding a model the generator does not know is refused (exit 2).
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "estimator_setup.h"
+#include "lpvfe/codegen/observer_codegen.h"
+#include "lpvfe/error.h"
+#include "lpvfe/io/gains_file.h"
+#include "lpvfe/io/json.h"
+
+namespace lpvfe::cli {
+namespace {
+
+struct CodegenCommandOptions {
+  std::string gains;
+  std::string output;
+  bool single = false;
+  bool json = false;
+};
+
+int runCodegen(const CodegenCommandOptions& options) {
+  const io::GainsFile gains = io::readGainsFile(options.gains);
+  codegen::CodegenOptions settings;
+  settings.precision = options.single ? codegen::Precision::kFloat : codegen::Precision::kDouble;
+  settings.alarm = defaultAlarm();
+  const codegen::GeneratedObserver generated = codegen::generateObserver(gains, settings);
+  if (!std::filesystem::is_directory(options.output)) {
+    if (std::filesystem::exists(options.output)) throw InputError("-o " + options.output + " exists and is not a directory");
+    std::filesystem::create_directories(options.output);
+  }
+  codegen::writeObserver(generated, options.output);
+  std::cerr << "codegen: wrote " << (std::filesystem::path(options.output) / codegen::kHeaderName).string() << " and "
+            << codegen::kSourceName << " (" << (options.single ? "float" : "double") << ", " << generated.flops.total()
+            << " flops per step, " << generated.table_bytes << " bytes of tables)\n";
+  if (options.json) {
+    io::Json summary;
+    summary["header"] = (std::filesystem::path(options.output) / codegen::kHeaderName).string();
+    summary["source"] = (std::filesystem::path(options.output) / codegen::kSourceName).string();
+    summary["precision"] = options.single ? "float" : "double";
+    summary["flops_per_step"] = generated.flops.total();
+    summary["math_calls_per_step"] = generated.flops.mathCalls();
+    summary["table_bytes"] = generated.table_bytes;
+    summary["needs_math_library"] = generated.needs_math_library;
+    std::cout << summary.dump() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void registerCodegen(CLI::App& app) {
+  static CodegenCommandOptions options;
+  auto* sub = app.add_subcommand("codegen", "Generate the estimator as dependency-free C99 for a microcontroller");
+  sub->add_option("--gains", options.gains, "gains file written by lpvfe design")->required();
+  sub->add_option("-o,--output", options.output, "directory for lpvfe_observer.h and lpvfe_observer.c")->required();
+  sub->add_flag("--float", options.single, "single precision: every real a float (FPUs like the Cortex-M4's)");
+  sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
+  addCommand(sub, [] { return guarded("codegen", [] { return runCodegen(options); }); });
+}
+
+}  // namespace lpvfe::cli

@@ -1,0 +1,298 @@
+// The generated C estimator: it compiles as strict C99 on the host and for a Cortex-M4 (sizes reported), it
+// reproduces the library's LpvObserver + FaultAlarm on the paper scenarios' logged sensors (double to 1e-9,
+// float to 1e-3), through every branch of the damper and spring models, and unusable gains are refused.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "codegen_test_support.h"
+#include "lpvfe/error.h"
+
+namespace lpvfe::codegen::testing {
+namespace {
+
+constexpr double kDuration = 8.0;  // s of each paper scenario (faults moved to 4 s): quick under ASan
+
+GeneratedObserver generate(const io::GainsFile& gains, Precision precision) {
+  CodegenOptions options;
+  options.precision = precision;
+  return generateObserver(gains, options);
+}
+
+void expectMatches(const std::string& scenario, Precision precision, double tolerance) {
+  const Logged& l = logged(scenario, kDuration);
+  Scratch scratch;
+  const std::string name = precision == Precision::kFloat ? "float" : "double";
+  ASSERT_TRUE(haveTool("gcc", scratch));
+  ASSERT_TRUE(buildDriver(generate(*l.gains, precision), scratch, name));
+  for (const std::string& suffix : l.suffixes) {
+    // The float version reads float sensors: the library gets the same (float-rounded) samples.
+    const Outputs library = runLibrary(*l.gains, l.run, suffix, false, precision == Precision::kFloat);
+    const Outputs generated = runDriver(scratch, name, sensorText(l.run, suffix, false));
+    const Comparison c = compare(library, generated);
+    std::printf("[codegen] %s%s %s: max |alpha_hat diff| %.3g, max |rho diff| %.3g N, alarm mismatches %d, "
+                "updating mismatches %d (of %zu samples)\n",
+                scenario.c_str(), suffix.c_str(), name.c_str(), c.alpha, c.rho, c.alarm_mismatches, c.updating_mismatches,
+                library.alpha_hat.size());
+    ::testing::Test::RecordProperty(scenario + suffix + "_" + name + "_max_alpha_diff", std::to_string(c.alpha));
+    EXPECT_LT(c.alpha, tolerance) << scenario << suffix;
+    // The alarm and hold decisions: identical in double; in float a rounding may flip a comparison that sits
+    // on its threshold for a sample or two.
+    if (precision == Precision::kDouble) {
+      EXPECT_EQ(c.alarm_mismatches, 0) << scenario << suffix;
+      EXPECT_EQ(c.updating_mismatches, 0) << scenario << suffix;
+      EXPECT_LT(c.severity, tolerance) << scenario << suffix;
+    } else {
+      EXPECT_LE(c.updating_mismatches, static_cast<int>(library.alpha_hat.size() / 200)) << scenario << suffix;
+      EXPECT_LE(c.alarm_mismatches, 50) << scenario << suffix;  // at most 50 ms of alarm-edge shift
+    }
+    // The runs must exercise the estimator: alpha moves off 1 and the hold engages somewhere.
+    const double lowest = *std::min_element(library.alpha_hat.begin(), library.alpha_hat.end());
+    if (suffix.empty() || suffix == "_fl") {
+      EXPECT_LT(lowest, 0.95) << scenario << suffix << ": the fault should show";
+    }
+  }
+}
+
+TEST(GeneratedObserver, DoubleVersionMatchesTheLibraryOnPaperSim) { expectMatches("paper-sim", Precision::kDouble, 1e-9); }
+TEST(GeneratedObserver, DoubleVersionMatchesTheLibraryOnPaperAppendixA) {
+  expectMatches("paper-appendix-a", Precision::kDouble, 1e-9);
+}
+TEST(GeneratedObserver, DoubleVersionMatchesTheLibraryOnPaperBenchEveryCorner) {
+  expectMatches("paper-bench", Precision::kDouble, 1e-9);
+}
+TEST(GeneratedObserver, FloatVersionMatchesTheLibraryOnPaperSim) { expectMatches("paper-sim", Precision::kFloat, 1e-3); }
+TEST(GeneratedObserver, FloatVersionMatchesTheLibraryOnPaperAppendixA) {
+  expectMatches("paper-appendix-a", Precision::kFloat, 1e-3);
+}
+TEST(GeneratedObserver, FloatVersionMatchesTheLibraryOnPaperBenchEveryCorner) {
+  expectMatches("paper-bench", Precision::kFloat, 1e-3);
+}
+
+// The other branches: a measured rate, a cubic spring with bump stops (the known force u), a smooth sign
+// (tanh), beta2 != 1 (pow), the paper-vertex schedule (no band), and reset() restarting bit for bit.
+TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly) {
+  const Logged& l = logged("paper-appendix-a", kDuration);
+  Scratch scratch;
+  ASSERT_TRUE(haveTool("gcc", scratch));
+  struct Variant {
+    std::string name;
+    bool measured_rate;
+    std::function<void(io::GainsFile&)> change;
+  };
+  const std::vector<Variant> variants = {
+      {"measured-rate", true, [](io::GainsFile&) {}},
+      {"nonlinear-spring", false,
+       [](io::GainsFile& g) {
+         g.vehicle.spring.k_s3 = 2e6;          // N/m^3: +10 % stiffness at 8 mm
+         g.vehicle.spring.bump_stop_gap = 0.008;  // m: engaged at the deflection peaks (~9.5 mm)
+         g.vehicle.spring.bump_stop_k = 5e3;
+       }},
+      {"smooth-sign-and-pow", false,
+       [](io::GainsFile& g) {
+         g.vehicle.damper.smooth_sign_velocity = 0.02;
+         g.vehicle.damper.beta2 = 1.3;
+       }},
+      {"paper-vertex", false,
+       [](io::GainsFile& g) {
+         g.scheduling = "paper-vertex";
+         g.rho_eps = 0.0;
+       }},
+  };
+  for (const Variant& v : variants) {
+    io::GainsFile gains = *l.gains;
+    v.change(gains);
+    const GeneratedObserver generated = generate(gains, Precision::kDouble);
+    if (v.name == "smooth-sign-and-pow") {
+      EXPECT_TRUE(generated.needs_math_library);
+      EXPECT_NE(generated.source.find("tanh("), std::string::npos);
+      EXPECT_NE(generated.source.find("pow("), std::string::npos);
+    } else {
+      EXPECT_FALSE(generated.needs_math_library) << v.name;
+      EXPECT_EQ(generated.source.find("#include <math.h>"), std::string::npos) << v.name;
+    }
+    ASSERT_TRUE(buildDriver(generated, scratch, v.name));
+    const Outputs library = runLibrary(gains, l.run, "", v.measured_rate);
+    const Outputs twice = runDriver(scratch, v.name, sensorText(l.run, "", v.measured_rate), 2);
+    ASSERT_EQ(twice.alpha_hat.size(), 2 * library.alpha_hat.size()) << v.name;
+    const std::size_t n = library.alpha_hat.size();
+    Outputs first, second;
+    for (std::size_t k = 0; k < n; ++k) {
+      for (auto [out, at] : {std::pair{&first, k}, std::pair{&second, n + k}}) {
+        out->alpha_hat.push_back(twice.alpha_hat[at]);
+        out->alarm.push_back(twice.alarm[at]);
+        out->severity.push_back(twice.severity[at]);
+        out->rho.push_back(twice.rho[at]);
+        out->updating.push_back(twice.updating[at]);
+      }
+    }
+    const Comparison c = compare(library, first);
+    std::printf("[codegen] paper-appendix-a %s double: max |alpha_hat diff| %.3g, max |rho diff| %.3g N\n", v.name.c_str(),
+                c.alpha, c.rho);
+    EXPECT_LT(c.alpha, 1e-9) << v.name;
+    EXPECT_LT(c.rho, 1e-9) << v.name;
+    EXPECT_EQ(c.updating_mismatches, 0) << v.name;
+    EXPECT_EQ(c.alarm_mismatches, 0) << v.name;
+    EXPECT_EQ(first.alpha_hat, second.alpha_hat) << v.name << ": reset must restart exactly";
+    EXPECT_EQ(first.alarm, second.alarm) << v.name;
+  }
+}
+
+TEST(GeneratedObserver, CompilesAsStrictC99WithExtraWarnings) {
+  const Logged& l = logged("paper-appendix-a", kDuration);
+  Scratch scratch;
+  ASSERT_TRUE(haveTool("gcc", scratch));
+  for (const Precision precision : {Precision::kDouble, Precision::kFloat}) {
+    const auto dir = scratch.path() / (precision == Precision::kFloat ? "float" : "double");
+    std::filesystem::create_directories(dir);
+    writeObserver(generate(*l.gains, precision), dir.string());
+    // The required flags, plus the ones that catch silent precision loss (-Wdouble-promotion: no double
+    // arithmetic slips into the float version), at -O0 and -O2, and as C11.
+    for (const std::string flags : {"-O0", "-O2 -Wconversion -Wshadow -Wdouble-promotion -Wstrict-prototypes -Wmissing-prototypes",
+                                    "-O2 -std=c11 -Wcast-qual -Wundef"}) {
+      const ShellResult r = shell(std::string(kStrictC99) + " " + flags + " -c '" + (dir / kSourceName).string() + "' -o '" +
+                                      (dir / "o.o").string() + "'",
+                                  scratch);
+      EXPECT_EQ(r.exit_code, 0) << flags << "\n" << r.output;
+    }
+  }
+}
+
+// arm-none-eabi-size of the object, and its undefined symbols: the float version calls nothing (no libm, no
+// soft-float helper, no malloc); the double version only the AEABI soft-float helpers (double arithmetic and conversions).
+TEST(GeneratedObserver, CompilesForCortexM4WithoutLibraryCalls) {
+  const Logged& l = logged("paper-appendix-a", kDuration);
+  Scratch scratch;
+  ASSERT_TRUE(haveTool("arm-none-eabi-gcc", scratch));
+  ASSERT_TRUE(haveTool("arm-none-eabi-size", scratch));
+  for (const Precision precision : {Precision::kDouble, Precision::kFloat}) {
+    const std::string name = precision == Precision::kFloat ? "float" : "double";
+    const auto dir = scratch.path() / name;
+    std::filesystem::create_directories(dir);
+    writeObserver(generate(*l.gains, precision), dir.string());
+    const auto object = dir / "lpvfe_observer.o";
+    const ShellResult build =
+        shell("arm-none-eabi-gcc -std=c99 -Wall -Wextra -Werror -pedantic -ffreestanding -mcpu=cortex-m4 -mthumb "
+              "-mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2 -fstack-usage -c '" + (dir / kSourceName).string() + "' -o '" + object.string() + "'",
+              scratch);
+    ASSERT_EQ(build.exit_code, 0) << build.output;
+    const ShellResult size = shell("arm-none-eabi-size '" + object.string() + "'", scratch);
+    ASSERT_EQ(size.exit_code, 0) << size.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(size.output, m, std::regex(R"(\n\s*(\d+)\s+(\d+)\s+(\d+)\s+(\d+))"))) << size.output;
+    const long text = std::stol(m[1]), data = std::stol(m[2]), bss = std::stol(m[3]);
+    // The worst stack frame among the functions (static ones are inlined into lpvfe_observer_step at -O2).
+    long stack = 0;
+    std::ifstream su(dir / "lpvfe_observer.su");
+    for (std::string line; std::getline(su, line);) {
+      std::smatch f;
+      if (std::regex_search(line, f, std::regex(R"(\t(\d+)\t)"))) stack = std::max(stack, std::stol(f[1]));
+    }
+    std::printf("[codegen] Cortex-M4 %s: text %ld data %ld bss %ld bytes (flash %ld, static RAM %ld), max stack frame %ld\n",
+                name.c_str(), text, data, bss, text + data, data + bss, stack);
+    ::testing::Test::RecordProperty("m4_" + name + "_text", std::to_string(text));
+    ::testing::Test::RecordProperty("m4_" + name + "_data", std::to_string(data));
+    ::testing::Test::RecordProperty("m4_" + name + "_bss", std::to_string(bss));
+    EXPECT_GT(text, 1000);
+    EXPECT_EQ(bss, 0) << "the caller owns every byte of state";
+    EXPECT_LT(text + data, 64 * 1024) << "should fit a small microcontroller's flash";
+    const ShellResult undefined = shell("arm-none-eabi-nm -u '" + object.string() + "'", scratch);
+    ASSERT_EQ(undefined.exit_code, 0) << undefined.output;
+    std::istringstream symbols(undefined.output);
+    for (std::string kind, symbol; symbols >> kind >> symbol;) {
+      if (precision == Precision::kFloat) {
+        ADD_FAILURE() << "the float version calls " << symbol;
+      } else {
+        EXPECT_EQ(symbol.rfind("__aeabi_", 0), 0u) << "the double version calls " << symbol;  // soft double helpers
+      }
+    }
+  }
+}
+
+TEST(GeneratedObserver, CarriesProvenanceUnitsAndTheFlopCount) {
+  const Logged& l = logged("paper-appendix-a", kDuration);
+  const GeneratedObserver g = generate(*l.gains, Precision::kFloat);
+  for (const std::string& text : {g.header, g.source}) {
+    EXPECT_NE(text.find("vehicle:   soben-car"), std::string::npos);
+    EXPECT_NE(text.find("banded schedule"), std::string::npos);
+    EXPECT_NE(text.find("written by lpvfe " + l.gains->software_version), std::string::npos);
+    EXPECT_NE(text.find(l.gains->source), std::string::npos);
+    EXPECT_NE(text.find(std::to_string(g.flops.total()) + " floating-point operations"), std::string::npos);
+  }
+  EXPECT_NE(g.header.find("#define LPVFE_OBSERVER_FLOPS_PER_STEP " + std::to_string(g.flops.total())), std::string::npos);
+  EXPECT_NE(g.header.find("m/s^2"), std::string::npos);
+  // --float: every real is a float and every floating literal carries the f suffix; no malloc anywhere.
+  EXPECT_NE(g.header.find("typedef float lpvfe_real;"), std::string::npos);
+  for (const std::string& text : {g.header, g.source}) {
+    std::string code = std::regex_replace(text, std::regex(R"(/\*[\s\S]*?\*/)"), " ");  // comments out
+    EXPECT_EQ(code.find("double"), std::string::npos);
+    EXPECT_EQ(code.find("malloc"), std::string::npos);
+    std::smatch m;
+    const std::regex literal(R"((^|[^\w.])(\d+\.\d*(e[-+]?\d+)?|\d+e[-+]?\d+)(f?))");
+    for (auto it = std::sregex_iterator(code.begin(), code.end(), literal); it != std::sregex_iterator(); ++it) {
+      EXPECT_EQ((*it)[4].str(), "f") << "literal without f suffix: " << (*it)[2].str();
+    }
+  }
+  // 7 states: the observer update dominates (5 n^2 + 29 n + ...).
+  std::printf("[codegen] flops per step %d (%zu blocks), tables %zu bytes (float)\n", g.flops.total(), g.flops.blocks.size(),
+              g.table_bytes);
+  EXPECT_GT(g.flops.total(), 5 * 49);
+  EXPECT_LT(g.flops.total(), 1000);
+}
+
+TEST(GeneratedObserver, RefusesGainsItCannotGenerateNamingTheFileAndField) {
+  const Logged& l = logged("paper-appendix-a", kDuration);
+  auto expectRefusal = [](io::GainsFile g, Precision precision, const std::string& what) {
+    g.source = "bad-gains.toml";
+    try {
+      (void)generate(g, precision);
+      ADD_FAILURE() << "accepted " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad-gains.toml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  io::GainsFile g = *l.gains;
+  g.phi.pop_back();  // a table that does not match its grid
+  expectRefusal(g, Precision::kDouble, "inconsistent gains table");
+  g = *l.gains;
+  g.gamma[3](2, 1) = std::nan("");
+  expectRefusal(g, Precision::kDouble, "discrete.gamma entry 4");
+  g = *l.gains;
+  g.phi[0](0, 6) = 1e39;  // fine as a double, infinite as a float
+  expectRefusal(g, Precision::kFloat, "discrete.phi entry 1");
+  g = *l.gains;
+  g.vehicle.spring.k_s3 = -5.0;
+  expectRefusal(g, Precision::kDouble, "k_s3");
+  g = *l.gains;
+  g.vehicle.damper.tau = 0.0;
+  expectRefusal(g, Precision::kDouble, "tau");
+  // A file written for another model: the reader refuses it before the generator sees it.
+  Scratch scratch;
+  const auto path = scratch.path() / "other-model.toml";
+  io::writeGainsFile(*l.gains, path.string());
+  std::string text = readWhole(path);
+  text = std::regex_replace(text, std::regex("states = 7"), "states = 5");
+  std::ofstream(path) << text;
+  try {
+    (void)io::readGainsFile(path.string());
+    ADD_FAILURE() << "read a 5-state gains file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("other-model.toml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("states"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GeneratedObserver, WritesBothFilesOrNeither) {
+  const Logged& l = logged("paper-appendix-a", kDuration);
+  const GeneratedObserver g = generate(*l.gains, Precision::kDouble);
+  Scratch scratch;
+  EXPECT_THROW(writeObserver(g, (scratch.path() / "missing").string()), InputError);
+  EXPECT_TRUE(std::filesystem::is_empty(scratch.path()));
+  writeObserver(g, scratch.path().string());
+  EXPECT_EQ(readWhole(scratch.path() / kHeaderName), g.header);
+  EXPECT_EQ(readWhole(scratch.path() / kSourceName), g.source);
+}
+
+}  // namespace
+}  // namespace lpvfe::codegen::testing
