@@ -66,6 +66,8 @@ lpvfe_module(estimation DEPS lpvfe_vehicle lpvfe_io Eigen3::Eigen)
 lpvfe_module(io DEPS lpvfe_vehicle tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::MATIO)
 lpvfe_module(ident DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io Ceres::ceres)
 lpvfe_module(sim DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io)
+lpvfe_module(codegen DEPS lpvfe_io lpvfe_estimation lpvfe_vehicle)
+lpvfe_module(report DEPS lpvfe_io)
 
 add_subdirectory(apps/lpvfe)
 if(LPVFE_BUILD_TESTS)

@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config gfortran
   libeigen3-dev libsdp-dev libslicot-dev liblapack-dev libblas-dev libboost-dev
   libceres-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmatio-dev
-  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox coinor-csdp
+  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libpng-dev coinor-csdp
   gcc-arm-none-eabi libnewlib-arm-none-eabi
 )
 missing=()

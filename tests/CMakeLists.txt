@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(PNG REQUIRED)  # the report tests decode the PNGs they draw
 include(GoogleTest)
 # One test executable per module folder: tests/<module>/*_test.cpp.
 function(lpvfe_module_tests module)
@@ -25,4 +26,6 @@ lpvfe_module_tests(estimation lpvfe_estimation lpvfe_sim lpvfe_lpv)
 lpvfe_module_tests(io lpvfe_io)
 lpvfe_module_tests(ident lpvfe_ident)
 lpvfe_module_tests(sim lpvfe_sim)
-lpvfe_module_tests(cli lpvfe_io nlohmann_json::nlohmann_json)
+lpvfe_module_tests(codegen lpvfe_codegen lpvfe_sim lpvfe_lpv)
+lpvfe_module_tests(report lpvfe_report PNG::PNG)
+lpvfe_module_tests(cli lpvfe_io nlohmann_json::nlohmann_json PNG::PNG)

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "command_api.h"
 #include "commands.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/gains_file.h"
@@ -22,13 +23,6 @@
 
 namespace lpvfe::cli {
 namespace {
-
-struct AnalyzeOptions {
-  std::string gains;
-  std::string out = "out/analysis";
-  int points = 1001;
-  bool json = false;
-};
 
 std::string rhoName(double rho) {
   std::ostringstream s;
@@ -55,6 +49,8 @@ io::Json curvesJson(const std::vector<lpv::SigmaCurve>& curves) {
   }
   return list;
 }
+
+}  // namespace
 
 int runAnalyze(const AnalyzeOptions& options) {
   if (options.points < 3) throw InputError("--points must be at least 3, got " + std::to_string(options.points));
@@ -141,8 +137,6 @@ int runAnalyze(const AnalyzeOptions& options) {
   }
   return report.guaranteeHolds() ? 0 : 1;
 }
-
-}  // namespace
 
 void registerAnalyze(CLI::App& app) {
   static AnalyzeOptions options;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "command_api.h"
 #include "commands.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/design_config.h"
@@ -15,13 +16,6 @@
 
 namespace lpvfe::cli {
 namespace {
-
-struct DesignOptions {
-  std::string vehicle = "soben-car";
-  std::string config;
-  std::string output = "out/gains.toml";
-  bool json = false;
-};
 
 lpv::SynthesisSettings settingsFrom(const io::DesignConfig& c) {
   lpv::SynthesisSettings s;
@@ -41,6 +35,8 @@ lpv::SynthesisSettings settingsFrom(const io::DesignConfig& c) {
 double seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+
+}  // namespace
 
 int runDesign(const DesignOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -118,8 +114,6 @@ int runDesign(const DesignOptions& options) {
   }
   return 0;
 }
-
-}  // namespace
 
 void registerDesign(CLI::App& app) {
   static DesignOptions options;

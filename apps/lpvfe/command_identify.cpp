@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "command_api.h"
 #include "commands.h"
 #include "lpvfe/error.h"
 #include "lpvfe/ident/damper_identification.h"
@@ -19,19 +20,6 @@
 
 namespace lpvfe::cli {
 namespace {
-
-struct IdentifyOptions {
-  std::string data;
-  std::string output;
-  std::string prior;
-  std::string fit_csv;
-  std::string loss = "huber";
-  double loss_scale = 0.0;
-  std::string force_column = "F_ER";
-  double derivative_cutoff = 0.0;
-  double max_relative_error = 0.5;
-  bool json = false;
-};
 
 // Shortest text that reads back as the same double, always with a '.' or an exponent so TOML reads a float.
 std::string tomlNumber(double value) {
@@ -220,6 +208,8 @@ std::string defaultOutput(const std::string& data) {
   return (std::filesystem::path("out") / (std::filesystem::path(data).stem().string() + "-damper.toml")).string();
 }
 
+}  // namespace
+
 int runIdentify(const IdentifyOptions& options) {
   const std::string prior_path = io::resolveVehicle(options.prior.empty() ? "soben-car" : options.prior, "");
   const vehicle::VehicleParameters prior = io::loadVehicle(prior_path);
@@ -256,8 +246,6 @@ int runIdentify(const IdentifyOptions& options) {
   if (options.json) std::cout << io::toJsonLine(jsonSummary(result, options, output, prior_path)) << "\n";
   return 0;
 }
-
-}  // namespace
 
 void registerIdentify(CLI::App& app) {
   static IdentifyOptions options;

@@ -3,20 +3,26 @@
 
 namespace lpvfe::cli {
 
+void registerReproduce(CLI::App& app);
 void registerDesign(CLI::App& app);
 void registerAnalyze(CLI::App& app);
 void registerSimulate(CLI::App& app);
 void registerEstimate(CLI::App& app);
 void registerIdentify(CLI::App& app);
 void registerMimic(CLI::App& app);
+void registerCodegen(CLI::App& app);
+void registerReport(CLI::App& app);
 
 void registerCommands(CLI::App& app) {
+  registerReproduce(app);
   registerDesign(app);
   registerAnalyze(app);
   registerSimulate(app);
   registerEstimate(app);
   registerIdentify(app);
   registerMimic(app);
+  registerCodegen(app);
+  registerReport(app);
 }
 
 }  // namespace lpvfe::cli

@@ -11,6 +11,7 @@
 
 #include "lpvfe/error.h"
 
+#include "command_api.h"
 #include "commands.h"
 #include "estimator_setup.h"
 #include "lpvfe/io/gains_file.h"
@@ -26,16 +27,11 @@
 namespace lpvfe::cli {
 namespace {
 
-struct SimulateOptions {
-  std::string scenario;
-  std::string gains;
-  std::string output;
-  bool json = false;
-};
-
 std::string defaultOutput(const std::string& scenario) {
   return (std::filesystem::path("out") / (std::filesystem::path(scenario).stem().string() + ".csv")).string();
 }
+
+}  // namespace
 
 int runSimulate(const SimulateOptions& options) {
   const sim::Scenario scenario = io::loadScenario(options.scenario);
@@ -74,8 +70,14 @@ int runSimulate(const SimulateOptions& options) {
     const bool full = scenario.plant == sim::PlantModel::kFullVehicle;
     const std::vector<std::string> suffixes = full ? std::vector<std::string>(sim::kCornerSuffixes.begin(), sim::kCornerSuffixes.end())
                                                    : std::vector<std::string>{""};
+    // On a full vehicle the LPV observers of the four corners run together, each corner's chassis
+    // acceleration corrected for the other corners' forces (estimation/coupled_corner_observers.h).
+    std::vector<std::string> per_corner = scenario.estimators;
+    if (full && std::erase(per_corner, std::string("lpv")) > 0) {
+      sim::runCoupledLpv(series, gains, io::loadFullVehicle(scenario.vehicle), defaultAlarm(), scenario.dt);
+    }
     for (std::size_t c = 0; c < suffixes.size(); ++c) {
-      auto estimators = makeEstimators(scenario.estimators, gains);
+      auto estimators = makeEstimators(full ? per_corner : scenario.estimators, gains);
       sim::runEstimators(series, estimators, defaultAlarm(), scenario.dt, suffixes[c]);
       const vehicle::FaultProfile fault(full && c < scenario.corner_faults.size() ? scenario.corner_faults[c] : scenario.fault);
       for (const std::string& name : scenario.estimators) {
@@ -107,8 +109,6 @@ int runSimulate(const SimulateOptions& options) {
   }
   return 0;
 }
-
-}  // namespace
 
 void registerSimulate(CLI::App& app) {
   static SimulateOptions options;

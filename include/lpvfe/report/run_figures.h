@@ -1,0 +1,67 @@
+#pragma once
+// The standard figures of a run (a `simulate` or `estimate` output, DESIGN.md section 4): what
+// `lpvfe report` draws and what `lpvfe reproduce` builds the paper's simulation figures from.
+//
+// Each figure comes with its data in plot units (mm, mm/s, N, m/s^2): the CSV written beside the image.
+// Columns the run lacks are left out of a figure; a figure with nothing to draw is not made, and
+// `skipped` says why. Full-vehicle runs (columns with a corner suffix _fl, _fr, _rl, _rr) get one set per
+// corner.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "lpvfe/io/time_series.h"
+#include "lpvfe/report/gnuplot.h"
+
+namespace lpvfe::report {
+
+struct PlotJob {
+  Figure figure;
+  io::TimeSeries data;
+  std::string description;  // one sentence: what is drawn
+};
+
+// "" for a quarter-car run, else the corner suffixes present ("_fl", ...). InputError naming the run's
+// source if it has neither z_def nor any z_def_<corner>.
+std::vector<std::string> runCorners(const io::TimeSeries& run);
+
+// The estimator names of a corner: every alpha_hat_<name><suffix> column, in column order.
+std::vector<std::string> runEstimators(const io::TimeSeries& run, const std::string& suffix);
+
+// Data for a figure: `t` (or x) plus each source column multiplied by its scale, under a new name; at most
+// `max_rows` rows (decimate). Columns the run lacks are skipped.
+struct Pick {
+  std::string source;
+  std::string name;
+  double scale = 1.0;
+};
+io::TimeSeries pickColumns(const io::TimeSeries& run, const std::vector<Pick>& picks, std::size_t max_rows,
+                           const std::string& x = "t");
+
+inline constexpr std::size_t kMaxPlotRows = 20000;
+
+// alpha (truth, black dashed) and alpha_hat per estimator. Empty figure.panels if no alpha_hat column.
+PlotJob alphaFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title);
+// Healthy (expected) and delivered (faulty) damper force; the duty cycle below when `with_duty`.
+PlotJob forceFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title,
+                    bool with_duty);
+// Measured z_def and z_s'', and the deflection velocity (the simulation's true z_def_dot when present).
+PlotJob outputsFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title);
+// rho_<estimator> with the frozen band +-rho_eps (NaN: no band drawn) and the updating flag.
+PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title,
+                  double rho_eps);
+// alarm_<estimator>, one panel each.
+PlotJob alarmFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title);
+
+// The frozen band of the LPV observer as the run shows it: the smallest |rho_lpv| at which updating_lpv is
+// 1. NaN if the run has no rho_lpv / updating_lpv or never updates.
+double inferredRhoEps(const io::TimeSeries& run, const std::string& suffix);
+
+struct RunFigureSet {
+  std::vector<PlotJob> jobs;
+  std::vector<std::string> skipped;  // "alarms (corner fl): no alarm_* column", ...
+};
+// alpha, forces, outputs, rho, alarms for every corner. `rho_eps` NaN: inferred from the run.
+RunFigureSet standardRunFigures(const io::TimeSeries& run, double rho_eps = std::nan(""));
+
+}  // namespace lpvfe::report

@@ -1,0 +1,111 @@
+// report/run_figures.h: which figures a run gets, from which columns, in which units.
+#include "lpvfe/report/run_figures.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lpvfe/error.h"
+
+namespace lpvfe::testing {
+namespace {
+
+io::TimeSeries quarterCarRun(bool with_estimators) {
+  io::TimeSeries run;
+  run.source = "run.csv";
+  const std::size_t n = 200;
+  std::vector<double> t(n), z(n), a(n), dc(n, 0.25), f(n), fh(n), alpha(n), zt(n), rho(n), upd(n), hat(n), alarm(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    t[i] = 0.001 * static_cast<double>(i);
+    z[i] = 0.004 * std::sin(40.0 * t[i]);
+    a[i] = std::cos(40.0 * t[i]);
+    fh[i] = 20.0 * std::sin(40.0 * t[i]);
+    alpha[i] = i < 100 ? 1.0 : 0.5;
+    f[i] = alpha[i] * fh[i];
+    zt[i] = 0.16 * std::cos(40.0 * t[i]);
+    rho[i] = fh[i];
+    upd[i] = std::abs(rho[i]) >= 2.1 ? 1.0 : 0.0;
+    hat[i] = 1.0;
+    alarm[i] = i > 150 ? 1.0 : 0.0;
+  }
+  run.add("t", t);
+  run.add("z_def", z);
+  run.add("zs_ddot", a);
+  run.add("d_c", dc);
+  run.add("F_ER", f);
+  run.add("F_ER_healthy", fh);
+  run.add("alpha", alpha);
+  run.add("z_def_dot_true", zt);
+  if (with_estimators) {
+    run.add("alpha_hat_lpv", hat);
+    run.add("alarm_lpv", alarm);
+    run.add("rho_lpv", rho);
+    run.add("updating_lpv", upd);
+    run.add("alpha_hat_smo", hat);
+    run.add("alarm_smo", alarm);
+  }
+  return run;
+}
+
+TEST(RunFigures, AQuarterCarRunGetsTheFiveStandardFigures) {
+  const report::RunFigureSet set = report::standardRunFigures(quarterCarRun(true));
+  std::vector<std::string> names;
+  for (const auto& job : set.jobs) names.push_back(job.figure.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"alpha", "forces", "outputs", "rho", "alarms"}));
+  EXPECT_TRUE(set.skipped.empty());
+  const report::PlotJob& alpha = set.jobs[0];
+  ASSERT_EQ(alpha.figure.panels.size(), 1u);
+  ASSERT_EQ(alpha.figure.panels[0].curves.size(), 3u);  // truth + two estimators
+  EXPECT_EQ(alpha.figure.panels[0].curves[0].style, report::Curve::Style::kTruth);
+  EXPECT_EQ(alpha.data.names, (std::vector<std::string>{"t", "alpha", "alpha_hat_lpv", "alpha_hat_smo"}));
+  // Units: the outputs figure draws millimetres.
+  const report::PlotJob& outputs = set.jobs[2];
+  EXPECT_DOUBLE_EQ(outputs.data.column("z_def_mm")[10], 1e3 * quarterCarRun(true).column("z_def")[10]);
+  // The rho figure draws the frozen band read off the run, and both panels.
+  const report::PlotJob& rho = set.jobs[3];
+  ASSERT_EQ(rho.figure.panels.size(), 2u);
+  ASSERT_EQ(rho.figure.panels[0].lines.size(), 2u);
+  // The smallest sampled |rho| at or above the band edge: within one sample's change (20 N x 40 rad/s x 1 ms).
+  EXPECT_GE(rho.figure.panels[0].lines[0].y, 2.1);
+  EXPECT_LE(rho.figure.panels[0].lines[0].y, 2.1 + 0.8);
+  EXPECT_DOUBLE_EQ(rho.figure.panels[0].lines[1].y, -rho.figure.panels[0].lines[0].y);
+  EXPECT_EQ(set.jobs[4].figure.panels.size(), 2u);  // one alarm panel per estimator
+}
+
+TEST(RunFigures, AGivenBandWinsAndARunWithoutEstimatorsSkipsTheirFigures) {
+  const report::RunFigureSet given = report::standardRunFigures(quarterCarRun(true), 3.0);
+  EXPECT_DOUBLE_EQ(given.jobs[3].figure.panels[0].lines[0].y, 3.0);
+  const report::RunFigureSet plain = report::standardRunFigures(quarterCarRun(false));
+  std::vector<std::string> names;
+  for (const auto& job : plain.jobs) names.push_back(job.figure.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"forces", "outputs"}));
+  EXPECT_EQ(plain.skipped.size(), 3u);
+}
+
+TEST(RunFigures, AFullVehicleRunGetsOneSetPerCorner) {
+  const io::TimeSeries quarter = quarterCarRun(true);
+  io::TimeSeries full;
+  full.source = "full.csv";
+  full.add("t", quarter.column("t"));
+  for (const char* corner : {"_fl", "_rr"}) {
+    for (std::size_t c = 1; c < quarter.names.size(); ++c) full.add(quarter.names[c] + corner, quarter.columns[c]);
+  }
+  EXPECT_EQ(report::runCorners(full), (std::vector<std::string>{"_fl", "_rr"}));
+  EXPECT_EQ(report::runEstimators(full, "_fl"), (std::vector<std::string>{"lpv", "smo"}));
+  const report::RunFigureSet set = report::standardRunFigures(full);
+  ASSERT_EQ(set.jobs.size(), 10u);
+  EXPECT_EQ(set.jobs[0].figure.name, "alpha-fl");
+  EXPECT_EQ(set.jobs[5].figure.name, "alpha-rr");
+  EXPECT_NE(set.jobs[5].figure.title.find("corner rr"), std::string::npos);
+}
+
+TEST(RunFigures, ANonRunIsBadInput) {
+  io::TimeSeries other;
+  other.source = "other.csv";
+  other.add("t", {0.0, 1.0});
+  other.add("x", {0.0, 1.0});
+  EXPECT_THROW(report::standardRunFigures(other), InputError);
+}
+
+}  // namespace
+}  // namespace lpvfe::testing
