@@ -8,17 +8,11 @@
 #include <sstream>
 
 #include "lpvfe/error.h"
+#include "lpvfe/number_text.h"
 #include "lpvfe/estimation/derivative_filter.h"
 
 namespace lpvfe::ident {
 namespace {
-
-std::string number(double value) {
-  std::ostringstream text;
-  text.precision(10);
-  text << value;
-  return text.str();
-}
 
 bool isMat(const std::string& source) {
   std::string extension = std::filesystem::path(source).extension().string();
@@ -47,7 +41,7 @@ std::vector<double> finiteColumn(const io::TimeSeries& series, const std::string
   const std::vector<double>& values = series.column(name);
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      throw InputError(where(series.source, name, i) + ": the value " + number(values[i]) +
+      throw InputError(where(series.source, name, i) + ": the value " + numberText(values[i]) +
                        " is not a finite number (a dropped sample? fill or cut it before identifying)");
     }
   }
@@ -127,8 +121,8 @@ DamperLog makeDamperLog(const io::TimeSeries& series, const DamperLogOptions& op
   }
   for (std::size_t i = 1; i < n; ++i) {
     if (!(log.t[i] > log.t[i - 1])) {
-      throw InputError(where(series.source, "t", i) + ": t = " + number(log.t[i]) +
-                       " s is not greater than the previous t = " + number(log.t[i - 1]) +
+      throw InputError(where(series.source, "t", i) + ": t = " + numberText(log.t[i]) +
+                       " s is not greater than the previous t = " + numberText(log.t[i - 1]) +
                        " s (time must increase strictly)");
     }
   }
@@ -137,7 +131,7 @@ DamperLog makeDamperLog(const io::TimeSeries& series, const DamperLogOptions& op
     for (std::size_t i = 0; i < n; ++i) {
       const double d = log.d_c[i];
       if (d >= 0.0 && d <= 1.0) continue;
-      std::string message = where(series.source, options.duty_column, i) + ": d_c = " + number(d) +
+      std::string message = where(series.source, options.duty_column, i) + ": d_c = " + numberText(d) +
                             " is outside [0, 1]; the duty cycle is a fraction";
       if (d > 1.0 && d <= 100.0) message += " (this looks like a percentage: divide the column by 100)";
       throw InputError(message);
@@ -156,8 +150,8 @@ DamperLog makeDamperLog(const io::TimeSeries& series, const DamperLogOptions& op
   for (std::size_t i = 1; i < n; ++i) {
     const double h = log.t[i] - log.t[i - 1];
     if (std::abs(h - log.sample_time) > 0.01 * log.sample_time) {
-      throw InputError(where(series.source, "t", i) + ": the sample interval " + number(h) + " s differs from the mean " +
-                       number(log.sample_time) +
+      throw InputError(where(series.source, "t", i) + ": the sample interval " + numberText(h) + " s differs from the mean " +
+                       numberText(log.sample_time) +
                        " s by more than 1 %; z_def_dot is derived with a fixed-rate filter, so resample the log "
                        "uniformly or add a measured z_def_dot column");
     }
@@ -166,8 +160,8 @@ DamperLog makeDamperLog(const io::TimeSeries& series, const DamperLogOptions& op
   const double cutoff =
       options.derivative_cutoff_hz > 0.0 ? options.derivative_cutoff_hz : std::min(50.0, 0.4 * nyquist);
   if (!(cutoff < nyquist)) {
-    throw InputError("derivative cutoff " + number(cutoff) + " Hz must be below the log's Nyquist frequency " +
-                     number(nyquist) + " Hz");
+    throw InputError("derivative cutoff " + numberText(cutoff) + " Hz must be below the log's Nyquist frequency " +
+                     numberText(nyquist) + " Hz");
   }
   log.derivative_cutoff_hz = cutoff;
   const double zeta = options.derivative_zeta > 0.0 ? options.derivative_zeta : (options.causal_rate ? 0.7 : 0.5);

@@ -6,17 +6,11 @@
 
 #include "ident/lag_model.h"
 #include "lpvfe/error.h"
+#include "lpvfe/number_text.h"
 #include "lpvfe/vehicle/er_damper.h"
 
 namespace lpvfe::ident {
 namespace {
-
-std::string number(double value) {
-  std::ostringstream text;
-  text.precision(10);
-  text << value;
-  return text.str();
-}
 
 void checkLength(const std::vector<double>& values, std::size_t n, const char* name) {
   if (values.size() != n) {
@@ -26,7 +20,7 @@ void checkLength(const std::vector<double>& values, std::size_t n, const char* n
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(values[i])) {
       throw InputError(std::string("fault mimic: ") + name + " sample " + std::to_string(i + 1) + " is " +
-                       number(values[i]) + ", not a finite number");
+                       numberText(values[i]) + ", not a finite number");
     }
   }
 }
@@ -34,7 +28,7 @@ void checkLength(const std::vector<double>& values, std::size_t n, const char* n
 void checkFraction(const std::vector<double>& values, const std::vector<double>& t, const char* name) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!(values[i] >= 0.0 && values[i] <= 1.0)) {
-      throw InputError(std::string("fault mimic: ") + name + " = " + number(values[i]) + " at t = " + number(t[i]) +
+      throw InputError(std::string("fault mimic: ") + name + " = " + numberText(values[i]) + " at t = " + numberText(t[i]) +
                        " s is outside [0, 1] (a fraction, not a percentage)");
     }
   }
@@ -80,8 +74,8 @@ MimicResult mimicFault(const MimicInput& input, const vehicle::DamperParameters&
   checkLength(input.alpha, n, "alpha");
   for (std::size_t i = 1; i < n; ++i) {
     if (!(input.t[i] > input.t[i - 1])) {
-      throw InputError("fault mimic: t = " + number(input.t[i]) + " s (sample " + std::to_string(i + 1) +
-                       ") is not greater than the previous t = " + number(input.t[i - 1]) + " s");
+      throw InputError("fault mimic: t = " + numberText(input.t[i]) + " s (sample " + std::to_string(i + 1) +
+                       ") is not greater than the previous t = " + numberText(input.t[i - 1]) + " s");
     }
   }
   checkFraction(input.d_c_bar, input.t, "d_c_bar");

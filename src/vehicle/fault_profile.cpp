@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "lpvfe/error.h"
+#include "lpvfe/number_text.h"
 #include "vehicle/signal_table.h"
 
 namespace lpvfe::vehicle {
@@ -11,22 +12,15 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
-
 void checkAlpha(double alpha, const std::string& what) {
   if (!(alpha >= 0.0 && alpha <= 1.0)) {
-    throw InputError("Fault " + what + " " + num(alpha) + " is outside [0, 1] (alpha is the remaining fraction "
+    throw InputError("Fault " + what + " " + numberText(alpha) + " is outside [0, 1] (alpha is the remaining fraction "
                      "of the damper force: 1 healthy, 0 none).");
   }
 }
 
 void checkTime(double t, const std::string& what) {
-  if (!std::isfinite(t)) throw InputError("Fault " + what + " " + num(t) + " s must be finite.");
+  if (!std::isfinite(t)) throw InputError("Fault " + what + " " + numberText(t) + " s must be finite.");
 }
 
 }  // namespace
@@ -47,13 +41,13 @@ FaultProfile::FaultProfile(const FaultSpec& spec) : spec_(spec) {
       if (spec.kind == FaultSpec::Kind::kRamp) {
         checkTime(spec.t_end, "t_end");
         if (spec.t_end < spec.t_start) {
-          throw InputError("Fault ramp t_end = " + num(spec.t_end) + " s comes before t_start = " +
-                           num(spec.t_start) + " s.");
+          throw InputError("Fault ramp t_end = " + numberText(spec.t_end) + " s comes before t_start = " +
+                           numberText(spec.t_start) + " s.");
         }
       }
       if (spec.kind == FaultSpec::Kind::kFirstOrder &&
           (!(spec.time_constant > 0.0) || !std::isfinite(spec.time_constant))) {
-        throw InputError("Fault time_constant " + num(spec.time_constant) + " s must be a finite number > 0.");
+        throw InputError("Fault time_constant " + numberText(spec.time_constant) + " s must be a finite number > 0.");
       }
       if (spec.alpha_end != 1.0) onset_ = last_change_ = spec.t_start;
       return;
@@ -62,7 +56,7 @@ FaultProfile::FaultProfile(const FaultSpec& spec) : spec_(spec) {
       table_ = std::make_unique<Table>(Table{detail::readSignalTable(spec.file, "alpha", "fault file")});
       const auto& d = table_->data;
       for (std::size_t i = 0; i < d.t.size(); ++i) {
-        checkAlpha(d.value[i], "alpha at t = " + num(d.t[i]) + " s in fault file '" + spec.file + "', line " +
+        checkAlpha(d.value[i], "alpha at t = " + numberText(d.t[i]) + " s in fault file '" + spec.file + "', line " +
                                    std::to_string(d.line[i]) + ",");
       }
       if (d.value.front() < 1.0) onset_ = d.t.front();

@@ -5,21 +5,15 @@
 #include <sstream>
 
 #include "lpvfe/error.h"
+#include "lpvfe/number_text.h"
 #include "vehicle/signal_table.h"
 
 namespace lpvfe::vehicle {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
-
 void checkDuty(double d_c, const std::string& where) {
   if (!(d_c >= 0.0 && d_c <= 1.0)) {
-    throw InputError("PWM duty cycle " + num(d_c) + " " + where +
+    throw InputError("PWM duty cycle " + numberText(d_c) + " " + where +
                      " is outside [0, 1] (duty cycles are fractions, not percentages).");
   }
 }
@@ -42,12 +36,12 @@ DutyCycleSignal::DutyCycleSignal(const PwmSpec& spec) {
       if (spec.steps.empty()) throw InputError("PWM kind \"steps\" needs at least one [time, duty] step.");
       for (std::size_t i = 0; i < spec.steps.size(); ++i) {
         const auto [t, d_c] = spec.steps[i];
-        const std::string where = "at t = " + num(t) + " s (step " + std::to_string(i + 1) + ")";
+        const std::string where = "at t = " + numberText(t) + " s (step " + std::to_string(i + 1) + ")";
         if (!std::isfinite(t)) throw InputError("PWM step " + std::to_string(i + 1) + " has a non-finite time.");
         checkDuty(d_c, where);
         if (i > 0 && !(t > spec.steps[i - 1].first)) {
-          throw InputError("PWM step " + std::to_string(i + 1) + " at t = " + num(t) +
-                           " s does not come after the previous step at t = " + num(spec.steps[i - 1].first) +
+          throw InputError("PWM step " + std::to_string(i + 1) + " at t = " + numberText(t) +
+                           " s does not come after the previous step at t = " + numberText(spec.steps[i - 1].first) +
                            " s; step times must increase strictly.");
         }
         times_.push_back(t);
@@ -59,7 +53,7 @@ DutyCycleSignal::DutyCycleSignal(const PwmSpec& spec) {
       if (spec.file.empty()) throw InputError("PWM kind \"file\" needs a file name (pwm.file).");
       const auto table = detail::readSignalTable(spec.file, "d_c", "PWM file");
       for (std::size_t i = 0; i < table.t.size(); ++i) {
-        checkDuty(table.value[i], "at t = " + num(table.t[i]) + " s in PWM file '" + spec.file + "', line " +
+        checkDuty(table.value[i], "at t = " + numberText(table.t[i]) + " s in PWM file '" + spec.file + "', line " +
                                       std::to_string(table.line[i]) + ",");
       }
       times_ = table.t;

@@ -10,6 +10,7 @@
 #include <unsupported/Eigen/FFT>
 
 #include "lpvfe/error.h"
+#include "lpvfe/number_text.h"
 #include "vehicle/signal_table.h"
 
 namespace lpvfe::vehicle {
@@ -17,13 +18,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kIsoN0 = 0.1;  // cycles/m, ISO 8608 reference spatial frequency
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
 
 // A uniform double in [0, 1) from the top 53 bits of the engine: the same on every standard library.
 double uniform01(std::mt19937_64& engine) { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }
@@ -34,12 +28,12 @@ double uniform01(std::mt19937_64& engine) { return static_cast<double>(engine() 
 SineRoad::SineRoad(double amplitude, double frequency, double phase)
     : amplitude_(amplitude), omega_(kTwoPi * frequency), phase_(phase) {
   if (!(amplitude >= 0.0) || !std::isfinite(amplitude)) {
-    throw InputError("Sine road amplitude " + num(amplitude) + " m must be a finite number >= 0.");
+    throw InputError("Sine road amplitude " + numberText(amplitude) + " m must be a finite number >= 0.");
   }
   if (!(frequency >= 0.0) || !std::isfinite(frequency)) {
-    throw InputError("Sine road frequency " + num(frequency) + " Hz must be a finite number >= 0.");
+    throw InputError("Sine road frequency " + numberText(frequency) + " Hz must be a finite number >= 0.");
   }
-  if (!std::isfinite(phase)) throw InputError("Sine road phase " + num(phase) + " rad must be finite.");
+  if (!std::isfinite(phase)) throw InputError("Sine road phase " + numberText(phase) + " rad must be finite.");
 }
 
 double SineRoad::height(double t) const { return amplitude_ * std::sin(omega_ * t + phase_); }
@@ -48,14 +42,14 @@ double SineRoad::velocity(double t) const { return amplitude_ * omega_ * std::co
 // ---------------------------------------------------------------------------------------------------- bump
 BumpRoad::BumpRoad(double height, double length, double speed, double start)
     : height_(height), start_(start), duration_(length / speed), omega_(kTwoPi * speed / length) {
-  if (!std::isfinite(height)) throw InputError("Bump height " + num(height) + " m must be finite.");
+  if (!std::isfinite(height)) throw InputError("Bump height " + numberText(height) + " m must be finite.");
   if (!(length > 0.0) || !std::isfinite(length)) {
-    throw InputError("Bump length " + num(length) + " m must be a finite number > 0.");
+    throw InputError("Bump length " + numberText(length) + " m must be a finite number > 0.");
   }
   if (!(speed > 0.0) || !std::isfinite(speed)) {
-    throw InputError("Road speed " + num(speed) + " m/s must be a finite number > 0 for a bump.");
+    throw InputError("Road speed " + numberText(speed) + " m/s must be a finite number > 0 for a bump.");
   }
-  if (!std::isfinite(start)) throw InputError("Bump time " + num(start) + " s must be finite.");
+  if (!std::isfinite(start)) throw InputError("Bump time " + numberText(start) + " s must be finite.");
 }
 
 double BumpRoad::height(double t) const {
@@ -92,17 +86,17 @@ double Iso8608Road::referenceVariance() const {
 Iso8608Road::Iso8608Road(const Options& options) : options_(options) {
   const double g0 = referencePsd(options.iso_class);  // validates the class
   if (!(options.speed > 0.0) || !std::isfinite(options.speed)) {
-    throw InputError("ISO 8608 road speed " + num(options.speed) + " m/s must be a finite number > 0.");
+    throw InputError("ISO 8608 road speed " + numberText(options.speed) + " m/s must be a finite number > 0.");
   }
   if (!(options.n_min > 0.0) || !(options.n_max > options.n_min) || !std::isfinite(options.n_max)) {
-    throw InputError("ISO 8608 band [" + num(options.n_min) + ", " + num(options.n_max) +
+    throw InputError("ISO 8608 band [" + numberText(options.n_min) + ", " + numberText(options.n_max) +
                      "] cycles/m must satisfy 0 < n_min < n_max.");
   }
   if (!(options.min_length >= 0.0) || !std::isfinite(options.min_length)) {
-    throw InputError("ISO 8608 road length " + num(options.min_length) + " m must be a finite number >= 0.");
+    throw InputError("ISO 8608 road length " + numberText(options.min_length) + " m must be a finite number >= 0.");
   }
   if (!(options.points_per_wavelength >= 4.0) || !std::isfinite(options.points_per_wavelength)) {
-    throw InputError("ISO 8608 grid points_per_wavelength " + num(options.points_per_wavelength) +
+    throw InputError("ISO 8608 grid points_per_wavelength " + numberText(options.points_per_wavelength) +
                      " must be a finite number >= 4.");
   }
   // At least 10 periods of the longest wave, so the bottom of the band is resolved by >= 10 spectral lines.
@@ -117,7 +111,7 @@ Iso8608Road::Iso8608Road(const Options& options) : options_(options) {
   while (static_cast<double>(n_points) * max_step < length_) {
     n_points *= 2;
     if (n_points > kMaxPoints) {
-      throw InputError("ISO 8608 road of " + num(length_) + " m at a grid step of " + num(max_step) +
+      throw InputError("ISO 8608 road of " + numberText(length_) + " m at a grid step of " + numberText(max_step) +
                        " m needs more than 2^24 points; shorten the time span or lower iso_n_max.");
     }
   }
@@ -203,7 +197,7 @@ std::unique_ptr<RoadProfile> makeRoad(const RoadSpec& spec, double time_span) {
       return std::make_unique<BumpRoad>(spec.bump_height, spec.bump_length, spec.speed, spec.bump_time);
     case RoadSpec::Kind::kIso8608: {
       if (!(time_span >= 0.0) || !std::isfinite(time_span)) {
-        throw InputError("Road time span " + num(time_span) + " s must be a finite number >= 0.");
+        throw InputError("Road time span " + numberText(time_span) + " s must be a finite number >= 0.");
       }
       Iso8608Road::Options options;
       options.iso_class = spec.iso_class;
@@ -226,18 +220,18 @@ TrackInput leftTrack(const RoadProfile& road) { return TrackInput(road); }
 
 TrackInput rightTrack(const RoadProfile& road, const RoadSpec& spec) {
   if (!std::isfinite(spec.right_track_scale) || !std::isfinite(spec.right_track_delay)) {
-    throw InputError("Right track scale " + num(spec.right_track_scale) + " and delay " +
-                     num(spec.right_track_delay) + " s must be finite.");
+    throw InputError("Right track scale " + numberText(spec.right_track_scale) + " and delay " +
+                     numberText(spec.right_track_delay) + " s must be finite.");
   }
   return TrackInput(road, spec.right_track_scale, spec.right_track_delay);
 }
 
 double largestCornerDelay(const RoadSpec& spec, double wheelbase) {
   if (!(wheelbase >= 0.0) || !std::isfinite(wheelbase)) {
-    throw InputError("Wheelbase " + num(wheelbase) + " m must be a finite number >= 0.");
+    throw InputError("Wheelbase " + numberText(wheelbase) + " m must be a finite number >= 0.");
   }
   if (!(spec.speed > 0.0) || !std::isfinite(spec.speed)) {
-    throw InputError("Road speed " + num(spec.speed) + " m/s must be > 0 to delay the rear axle.");
+    throw InputError("Road speed " + numberText(spec.speed) + " m/s must be > 0 to delay the rear axle.");
   }
   return wheelbase / spec.speed + std::abs(spec.right_track_delay);
 }

@@ -6,20 +6,14 @@
 #include <string>
 
 #include "lpvfe/error.h"
+#include "lpvfe/number_text.h"
 
 namespace lpvfe::vehicle {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
-
 void checkNonNegative(double value, const std::string& field, const std::string& unit) {
   if (!(value >= 0.0) || !std::isfinite(value)) {
-    throw InputError("Sensor " + field + " = " + num(value) + " " + unit + " must be a finite number >= 0.");
+    throw InputError("Sensor " + field + " = " + numberText(value) + " " + unit + " must be a finite number >= 0.");
   }
 }
 
