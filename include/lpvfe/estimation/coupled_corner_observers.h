@@ -13,11 +13,13 @@
 // is exactly f_i / m_i whatever the geometry (coupled_corner_observers_test.cpp). Without it the other
 // corners' forces leak into a_i and bias alpha_hat_i by up to 0.14 on the paper-bench scenario (whose roll
 // inertia I_x = 0.55 M (t/2)^2 couples left and right); with it the bias is below 0.011 (docs/estimation.md).
-// (Even a body with I_y = M a b and I_x = M (t/2)^2, which behaves as four quarter-cars on a warp-free
-// road, has H_ij != 0: H = (4/M)(I - warp projection); the correction then changes nothing for exact forces.)
+// (Even a symmetric body with I_y = M a b and I_x = M (t/2)^2, which behaves as four quarter-cars on a
+// warp-free road, has H_ij != 0: H = (4/M)(I - warp projection); for exact forces the correction then gives
+// what the raw acceleration already was.)
 // What it assumes: the accelerometers sit above the suspension mounts; the geometry and inertias are
 // known (a vehicle file's [full_vehicle] table). What it costs: the other corners' force errors (noise of
-// z_def times k_s, the damper model's errors) enter through the small off-diagonal H_ij.
+// z_def times k_s, the damper model's errors) enter through the off-diagonal H_ij (of the order of 1/M,
+// against H_ii ~ 3.8/M on the Soben car).
 #include <array>
 
 #include "lpvfe/estimation/lpv_observer.h"
@@ -31,8 +33,9 @@ class CoupledCornerObservers {
 
   // One observer per corner (front-left, front-right, rear-left, rear-right), each built from `gains`
   // (a quarter-car design) with `options`; `body` gives the geometry, the inertias and each corner's
-  // sprung mass and spring. `compensate` false gives four independent observers (Remark 4 as the paper
-  // has it). Throws std::invalid_argument for a non-positive mass or inertia.
+  // sprung mass (the springs are the observers' own, from the gains file). `compensate` false gives four
+  // independent observers (Remark 4 as the paper has it). Throws std::invalid_argument for a non-positive
+  // mass or inertia.
   CoupledCornerObservers(const io::GainsFile& gains, const vehicle::FullVehicleParameters& body, bool compensate = true,
                          const LpvObserverOptions& options = {});
 
