@@ -30,7 +30,12 @@ int centredWindow(double span, double sample_time) {
 }  // namespace
 
 RateEstimator::RateEstimator(const RateOptions& options, double sample_time)
-    : options_(options), sample_time_(sample_time), causal_(causalAt(options.causal, sample_time)) {
+    : options_(options),
+      sample_time_(sample_time),
+      // Only the causal method uses (and validates) the filter: its 70 Hz default cutoff would refuse a log
+      // sampled below 140 Hz that the centred fit handles.
+      causal_(options.method == RateOptions::Method::kCausal ? causalAt(options.causal, sample_time)
+                                                              : DerivativeFilterOptions{}) {
   if (!(sample_time > 0.0) || !std::isfinite(sample_time)) {
     throw std::invalid_argument("Rate estimator sample_time " + std::to_string(sample_time) + " s must be > 0.");
   }

@@ -105,6 +105,7 @@ TEST(RateEstimator, CausalMethodIsTheTustinFilterUndelayed) {
 
 TEST(RateEstimator, WindowFollowsTheSampleTimeAndBadOptionsAreRefused) {
   EXPECT_EQ(RateEstimator({}, 5e-3).window(), 5);   // 12 ms at 200 Hz: at least 5 samples
+  EXPECT_EQ(RateEstimator({}, 1e-2).window(), 5);   // 100 Hz: the causal filter's 70 Hz cutoff is not in the way
   EXPECT_EQ(RateEstimator({}, 5e-4).window(), 25);  // 12 ms at 2 kHz
   EXPECT_THROW(RateEstimator({}, 2.5e-4), std::invalid_argument);  // 48 samples > kMaxWindow
   EXPECT_THROW(RateEstimator({}, 0.0), std::invalid_argument);
