@@ -62,6 +62,7 @@ void LpvObserver::reset() {
   previous_input_.setZero();
   previous_rho_ = 0.0;
   rho_ = 0.0;
+  spring_force_ = 0.0;
 }
 
 void LpvObserver::interpolate(double rho) {
@@ -93,11 +94,12 @@ EstimatorOutput LpvObserver::step(const SensorSample& sample) { return finish(pr
 
 const SensorSample& LpvObserver::prepare(const SensorSample& raw) {
   rho_ = std::clamp(damper_.step(raw), -rho_max_, rho_max_);
+  spring_force_ = vehicle::springForce(vehicle_, damper_.aligned().z_def);
   return damper_.aligned();
 }
 
 double LpvObserver::estimatedBodyForce() const {
-  return -vehicle::springForce(vehicle_, damper_.aligned().z_def) - alpha_filtered_ * rho_;
+  return -spring_force_ - alpha_filtered_ * rho_;
 }
 
 EstimatorOutput LpvObserver::finish(double zs_ddot) {
@@ -106,7 +108,7 @@ EstimatorOutput LpvObserver::finish(double zs_ddot) {
   out.z_def_dot = sample.z_def_dot;
   const double rho = rho_;
   const double known_force =
-      options_.compensate_spring ? vehicle::springForce(vehicle_, sample.z_def) - vehicle_.corner.k_s * sample.z_def : 0.0;
+      options_.compensate_spring ? spring_force_ - vehicle_.corner.k_s * sample.z_def : 0.0;
   const Eigen::Vector3d input(sample.z_def, zs_ddot, known_force);
   const double interval_rho = started_ ? 0.5 * (previous_rho_ + rho) : rho;
   out.alpha_updating = !(banded_ && std::abs(interval_rho) < rho_eps_) && !(banded_ && std::abs(out.z_def_dot) < rate_freeze_);

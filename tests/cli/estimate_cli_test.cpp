@@ -113,7 +113,7 @@ window = [0.5, 3.0]
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << name << " row " << k;
   }
-  // One corner alone is a different (uncoupled) estimate, and the two options exclude each other.
+  // --corner (one corner, uncoupled) and --full-vehicle exclude each other.
   EXPECT_NE(runCli("estimate --gains '" + gains.string() + "' --data '" + run.string() +
                        "' --full-vehicle soben-car-full --corner fl", scratch).exit_code, 0);
 }

@@ -100,7 +100,8 @@ class LpvObserver final : public FaultEstimator {
   bool started_ = false;
   Eigen::Vector3d previous_input_ = Eigen::Vector3d::Zero();
   double previous_rho_ = 0.0;
-  double rho_ = 0.0;  // of the prepared sample
+  double rho_ = 0.0;           // of the prepared sample, N
+  double spring_force_ = 0.0;  // F_s(z_def) of the prepared sample, N
 };
 
 }  // namespace lpvfe::estimation
