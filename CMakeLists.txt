@@ -68,6 +68,8 @@ lpvfe_module(ident DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io Ceres::ceres)
 lpvfe_module(sim DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io)
 lpvfe_module(codegen DEPS lpvfe_io lpvfe_estimation lpvfe_vehicle)
 lpvfe_module(report DEPS lpvfe_io)
+# The stress campaign: calibrate, design (GPL side, through lpv), estimate.
+lpvfe_module(stress DEPS lpvfe_lpv lpvfe_sim lpvfe_ident lpvfe_estimation lpvfe_io)
 
 add_subdirectory(apps/lpvfe)
 if(LPVFE_BUILD_TESTS)

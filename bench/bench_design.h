@@ -4,6 +4,7 @@
 // the estimator, not the dense verification, which synthesis_bench measures).
 #include <cmath>
 
+#include "lpvfe/vehicle/er_damper.h"
 #include "lpvfe/lpv/gains_export.h"
 
 namespace lpvfe::bench {
@@ -12,7 +13,7 @@ inline const io::GainsFile& defaultBenchGains() {
   static const io::GainsFile g = [] {
     const vehicle::VehicleParameters vehicle;
     const auto design = lpv::synthesizeObserver(
-        lpv::buildAugmentedModel(vehicle.corner, lpv::sineRoadModel(2 * M_PI * 6.9)), vehicle.damper.force_max, {});
+        lpv::buildAugmentedModel(vehicle.corner, lpv::sineRoadModel(2 * M_PI * 6.9)), vehicle::forceRange(vehicle.damper), {});
     io::GainsFile file = lpv::toGainsFile(design, lpv::verifyDesign(design, 11), vehicle, {});
     file.source = "the benchmarks' default design";
     return file;

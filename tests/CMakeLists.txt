@@ -24,8 +24,8 @@ lpvfe_module_tests(lmi lpvfe_lmi lpvfe_lti)
 lpvfe_module_tests(lpv lpvfe_lpv)
 lpvfe_module_tests(estimation lpvfe_estimation lpvfe_sim lpvfe_lpv)
 lpvfe_module_tests(io lpvfe_io)
-lpvfe_module_tests(ident lpvfe_ident)
-lpvfe_module_tests(sim lpvfe_sim)
+lpvfe_module_tests(ident lpvfe_ident lpvfe_sim)  # the calibration tests simulate a healthy drive
+lpvfe_module_tests(sim lpvfe_sim lpvfe_lpv)  # lpv: the tests design observers for their logs
 lpvfe_module_tests(codegen lpvfe_codegen lpvfe_sim lpvfe_lpv)
 lpvfe_module_tests(report lpvfe_report PNG::PNG)
 lpvfe_module_tests(cli lpvfe_io nlohmann_json::nlohmann_json PNG::PNG)

@@ -42,8 +42,25 @@ struct IdentifyOptions {
   std::string force_column = "F_ER";
   double derivative_cutoff = 0.0;
   double max_relative_error = 0.5;
+  std::string force_limit = "identify";  // identify | prior
   bool json = false;
 };
 int runIdentify(const IdentifyOptions& options);
+
+// lpvfe calibrate: the damper from a healthy drive's own sensors (ident/damper_calibration.h).
+struct CalibrateOptions {
+  std::string vehicle;
+  std::string data;
+  std::string output;
+  std::string fit_csv;
+  std::vector<std::string> maps;  // NAME=COLUMN
+  std::string loss = "huber";
+  double loss_scale = 0.0;
+  double derivative_cutoff = 0.0;
+  double max_relative_error = 0.5;
+  std::string force_limit = "identify";
+  bool json = false;
+};
+int runCalibrate(const CalibrateOptions& options);
 
 }  // namespace lpvfe::cli

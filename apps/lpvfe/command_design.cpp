@@ -8,6 +8,7 @@
 
 #include "command_api.h"
 #include "commands.h"
+#include "lpvfe/vehicle/er_damper.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/design_config.h"
 #include "lpvfe/io/json.h"
@@ -55,7 +56,7 @@ int runDesign(const DesignOptions& options) {
   }
   std::cerr << "design: " << vehicle.name << " (" << vehicle_file << "), " << lpv::toString(settings.scheduling)
             << " scheduling, " << lpv::toString(settings.objective) << ", road model " << road.name << "\n";
-  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle.damper.force_max, settings);
+  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle::forceRange(vehicle.damper), settings);
   std::cerr << "design: " << design.summary.BriefReport() << "\n";
   if (!design.ok()) {
     std::cerr << "design: the LMIs were not solved: " << design.summary.message << "\n";

@@ -9,6 +9,8 @@
 // checked first (sim/log_checks.h): bad time, wrong units and gaps are refused; NaN samples are held and
 // reported. Output: the log's columns plus alpha_hat_<name>, alarm_<name>, rho_<name>, updating_<name>.
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -22,6 +24,9 @@
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/sim/estimation_run.h"
 #include "lpvfe/sim/log_checks.h"
+#include "lpvfe/sim/log_sanity.h"
+#include "lpvfe/sim/verdict_summary.h"
+#include "lpvfe/number_text.h"
 #include "lpvfe/sim/metrics.h"
 #include "lpvfe/sim/plant_simulation.h"
 
@@ -34,8 +39,11 @@ struct EstimateOptions {
   std::string output;
   std::string estimators = "lpv";
   std::vector<std::string> maps;
+  std::vector<std::string> scales;
   std::string corner;
   std::string full_vehicle;
+  double alarm_threshold = estimation::AlarmOptions{}.threshold;
+  double alarm_persistence = estimation::AlarmOptions{}.persistence;
   bool json = false;
 };
 
@@ -62,10 +70,39 @@ void applyMaps(io::TimeSeries& log, const std::vector<std::string>& maps) {
   }
 }
 
+// --scale COLUMN=FACTOR: a column logged in another unit, multiplied into SI before anything else.
+void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales) {
+  for (const std::string& scale : scales) {
+    const auto equals = scale.find('=');
+    double factor = 0.0;
+    const std::string column = equals == std::string::npos ? scale : scale.substr(0, equals);
+    const std::string value = equals == std::string::npos ? std::string() : scale.substr(equals + 1);
+    const auto parsed = std::from_chars(value.data(), value.data() + value.size(), factor);
+    if (column.empty() || parsed.ec != std::errc() || parsed.ptr != value.data() + value.size() || !std::isfinite(factor) ||
+        factor == 0.0) {
+      throw InputError("--scale '" + scale + "' must read COLUMN=FACTOR with a finite, nonzero factor, e.g. --scale zs_ddot=9.80665");
+    }
+    if (!log.has(column)) throw InputError(log.source + ": --scale " + scale + ": no column '" + column + "'");
+    auto& values = log.columns[static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), column) - log.names.begin())];
+    for (double& v : values) v *= factor;
+  }
+}
+
 int runEstimate(const EstimateOptions& options) {
   const io::GainsFile gains = io::readGainsFile(options.gains);
   io::TimeSeries log = io::readTimeSeries(options.data);
   applyMaps(log, options.maps);
+  applyScales(log, options.scales);
+  estimation::VerdictOptions verdict = defaultVerdict();
+  verdict.alarm.threshold = options.alarm_threshold;
+  verdict.alarm.persistence = options.alarm_persistence;
+  if (!(verdict.alarm.threshold > verdict.alarm.hysteresis && verdict.alarm.threshold < 1.0)) {
+    throw InputError("--alarm-threshold " + numberText(options.alarm_threshold) + " must lie in (" +
+                     numberText(verdict.alarm.hysteresis) + ", 1): the loss 1 - alpha_hat that counts as a fault");
+  }
+  if (!(verdict.alarm.persistence > 0.0) || !std::isfinite(verdict.alarm.persistence)) {
+    throw InputError("--alarm-persistence " + numberText(options.alarm_persistence) + " must be a positive time in s");
+  }
   const bool full = !options.full_vehicle.empty();
   const std::vector<std::string> suffixes =
       full ? std::vector<std::string>(sim::kCornerSuffixes.begin(), sim::kCornerSuffixes.end())
@@ -81,13 +118,26 @@ int runEstimate(const EstimateOptions& options) {
     std::cerr << "estimate: " << options.data << ": column '" << filled.column << "': " << filled.count
               << " non-finite samples held at their previous value (first at row " << filled.first_row << ")\n";
   }
+  // Units by the sensors' consistency with the vehicle (InputError if wrong), noise against the design's.
+  std::vector<std::string> warnings;
+  io::Json noise = io::Json::object();
+  for (const std::string& suffix : suffixes) {
+    if (!sim::checkUnits(log, gains, suffix).decided) {
+      warnings.push_back(options.data + ": too few excited samples in the first " + numberText(sim::kUnitCheckSpan) +
+                         " s to check the units of z_def" + suffix + " and zs_ddot" + suffix + " against the vehicle");
+    }
+    const sim::SensorNoise measured = sim::estimateSensorNoise(log, suffix);
+    noise["z_def" + suffix] = measured.z_def;
+    noise["zs_ddot" + suffix] = measured.zs_ddot;
+    for (const std::string& w : sim::noiseWarnings(measured, gains, suffix)) warnings.push_back(options.data + ": " + w);
+  }
   const std::vector<std::string> names = splitList(options.estimators);
   if (names.empty()) throw InputError("--estimators is empty; known: lpv, smo, ekf, lti");
   makeEstimators(names, gains);  // checks the names before any work
   // A run written by simulate (or an earlier estimate) already holds these outputs: replace them.
   for (const std::string& suffix : suffixes) {
     for (const std::string& name : names) {
-      for (const char* prefix : {"alpha_hat_", "alarm_", "rho_", "updating_"}) {
+      for (const char* prefix : {"alpha_hat_", "alarm_", "rho_", "updating_", "verdict_"}) {
         const std::string column = prefix + name + suffix;
         const auto it = std::find(log.names.begin(), log.names.end(), column);
         if (it == log.names.end()) continue;
@@ -99,12 +149,12 @@ int runEstimate(const EstimateOptions& options) {
   }
   std::vector<std::string> per_corner = names;
   if (full && std::erase(per_corner, std::string("lpv")) > 0) {
-    sim::runCoupledLpv(log, gains, io::loadFullVehicle(io::resolveVehicle(options.full_vehicle, "")), defaultAlarm(),
+    sim::runCoupledLpv(log, gains, io::loadFullVehicle(io::resolveVehicle(options.full_vehicle, "")), verdict,
                        gains.sample_time);
   }
   for (const std::string& suffix : suffixes) {
     auto estimators = makeEstimators(per_corner, gains);
-    sim::runEstimators(log, estimators, defaultAlarm(), gains.sample_time, suffix);
+    sim::runEstimators(log, estimators, verdict, gains.sample_time, suffix);
   }
 
   std::string output = options.output;
@@ -130,6 +180,9 @@ int runEstimate(const EstimateOptions& options) {
     for (const std::string& name : names) {
       const auto& alpha_hat = log.column("alpha_hat_" + name + suffix);
       io::Json entry = {{"alpha_hat_end", alpha_hat.back()}};
+      const sim::VerdictSummary verdicts = sim::summarizeVerdicts(log, name, gains.rho_max, suffix);
+      entry.update(sim::toJson(verdicts));
+      for (const std::string& w : sim::verdictWarnings(verdicts, name + suffix, gains.rho_max)) warnings.push_back(w);
       if (truth) {
         const sim::EstimatorMetrics m = sim::computeMetrics(log, name, t.front() + 0.0625 * (t.back() - t.front()),
                                                             t.back(), timing.onset, timing.last_change, suffix);
@@ -141,6 +194,9 @@ int runEstimate(const EstimateOptions& options) {
     }
   }
   summary["estimators"] = metrics;
+  summary["sensor_noise"] = noise;
+  for (const std::string& w : warnings) std::cerr << "estimate: warning: " << w << "\n";
+  summary["warnings"] = warnings;
   if (options.json) std::cout << summary.dump() << "\n";
   return 0;
 }
@@ -155,6 +211,12 @@ void registerEstimate(CLI::App& app) {
   sub->add_option("-o,--output", options.output, "output time series (default out/<log>-estimate.csv)");
   sub->add_option("--estimators", options.estimators, "comma-separated: lpv, smo, ekf, lti")->capture_default_str();
   sub->add_option("--map", options.maps, "rename a log column: NAME=COLUMN (repeatable)");
+  sub->add_option("--scale", options.scales,
+                  "multiply a log column into SI units: COLUMN=FACTOR (repeatable), e.g. zs_ddot=9.80665 for g");
+  sub->add_option("--alarm-threshold", options.alarm_threshold, "loss 1 - alpha_hat that raises the fault alarm")
+      ->capture_default_str();
+  sub->add_option("--alarm-persistence", options.alarm_persistence, "s the loss must persist before the alarm")
+      ->capture_default_str();
   sub->add_option("--corner", options.corner, "corner of a full-vehicle run: fl, fr, rl or rr")
       ->check(CLI::IsMember({"fl", "fr", "rl", "rr"}));
   sub->add_option("--full-vehicle", options.full_vehicle,

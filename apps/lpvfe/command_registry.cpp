@@ -9,8 +9,10 @@ void registerAnalyze(CLI::App& app);
 void registerSimulate(CLI::App& app);
 void registerEstimate(CLI::App& app);
 void registerIdentify(CLI::App& app);
+void registerCalibrate(CLI::App& app);
 void registerMimic(CLI::App& app);
 void registerCodegen(CLI::App& app);
+void registerStress(CLI::App& app);
 void registerReport(CLI::App& app);
 
 void registerCommands(CLI::App& app) {
@@ -20,8 +22,10 @@ void registerCommands(CLI::App& app) {
   registerSimulate(app);
   registerEstimate(app);
   registerIdentify(app);
+  registerCalibrate(app);
   registerMimic(app);
   registerCodegen(app);
+  registerStress(app);
   registerReport(app);
 }
 

@@ -23,6 +23,7 @@
 #include "lpvfe/io/scenario_file.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/sim/plant_simulation.h"
+#include "lpvfe/sim/verdict_summary.h"
 
 namespace lpvfe::cli {
 namespace {
@@ -74,18 +75,26 @@ int runSimulate(const SimulateOptions& options) {
     // acceleration corrected for the other corners' forces (estimation/coupled_corner_observers.h).
     std::vector<std::string> per_corner = scenario.estimators;
     if (full && std::erase(per_corner, std::string("lpv")) > 0) {
-      sim::runCoupledLpv(series, gains, io::loadFullVehicle(scenario.vehicle), defaultAlarm(), scenario.dt);
+      sim::runCoupledLpv(series, gains, io::loadFullVehicle(scenario.vehicle), defaultVerdict(), scenario.dt);
     }
     for (std::size_t c = 0; c < suffixes.size(); ++c) {
       auto estimators = makeEstimators(full ? per_corner : scenario.estimators, gains);
-      sim::runEstimators(series, estimators, defaultAlarm(), scenario.dt, suffixes[c]);
+      sim::runEstimators(series, estimators, defaultVerdict(), scenario.dt, suffixes[c]);
       const vehicle::FaultProfile fault(full && c < scenario.corner_faults.size() ? scenario.corner_faults[c] : scenario.fault);
       for (const std::string& name : scenario.estimators) {
         const sim::EstimatorMetrics m = sim::computeMetrics(series, name, scenario.metrics_window[0], scenario.metrics_window[1],
                                                             fault.onset(), fault.lastChangeStart(), suffixes[c]);
-        metrics[name + suffixes[c]] = {{"rmse", m.rmse},           {"bias_end", m.bias_end},
-                                       {"settle_time", m.settle_time}, {"detect_delay", m.detect_delay},
-                                       {"false_alarms", m.false_alarms}};
+        io::Json entry = {{"rmse", m.rmse},
+                          {"bias_end", m.bias_end},
+                          {"settle_time", m.settle_time},
+                          {"detect_delay", m.detect_delay},
+                          {"false_alarms", m.false_alarms}};
+        const sim::VerdictSummary verdicts = sim::summarizeVerdicts(series, name, gains.rho_max, suffixes[c]);
+        entry.update(sim::toJson(verdicts));
+        for (const std::string& w : sim::verdictWarnings(verdicts, name + suffixes[c], gains.rho_max)) {
+          std::cerr << "simulate: warning: " << w << "\n";
+        }
+        metrics[name + suffixes[c]] = entry;
         std::cerr << "simulate: " << name << suffixes[c] << ": rmse " << m.rmse << ", bias_end " << m.bias_end
                   << ", settle_time " << m.settle_time << " s, detect_delay " << m.detect_delay << " s, false_alarms "
                   << m.false_alarms << "\n";

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "lpvfe/estimation/fault_alarm.h"
+#include "lpvfe/estimation/fault_verdict.h"
 #include "lpvfe/estimation/fault_estimator.h"
 #include "lpvfe/io/gains_file.h"
 
@@ -21,7 +22,8 @@ std::vector<std::unique_ptr<estimation::FaultEstimator>> makeEstimators(const st
 // verified. Throws std::runtime_error if it cannot be made or fails its verification.
 io::GainsFile defaultGains(const std::string& vehicle_file, double road_frequency_hz, double road_corner, double sample_time);
 
-// The alarm settings every command uses (fault_alarm.h defaults).
+// The alarm settings every command uses (fault_alarm.h defaults), and the verdict built on them.
 estimation::AlarmOptions defaultAlarm();
+estimation::VerdictOptions defaultVerdict();
 
 }  // namespace lpvfe::cli

@@ -236,7 +236,8 @@ Part generateErDamper(const Design& d, const Target& t) {
     << "static const lpvfe_real lpvfe_damper_c_nom = " << t.lit(damper.c_nom, "damper.c_nom") << "; /* N.s/m */\n"
     << "static const lpvfe_real lpvfe_damper_beta1 = " << t.lit(damper.beta1, "damper.beta1") << "; /* N */\n";
   if (!linear_duty) c << "static const lpvfe_real lpvfe_damper_beta2 = " << t.lit(damper.beta2, "damper.beta2") << ";\n";
-  c << "static const lpvfe_real lpvfe_damper_force_max = " << t.lit(damper.force_max, "damper.force_max") << "; /* N */\n";
+  const bool limited = std::isfinite(damper.force_max);  // +inf: a damper without a force limit
+  if (limited) c << "static const lpvfe_real lpvfe_damper_force_max = " << t.lit(damper.force_max, "damper.force_max") << "; /* N */\n";
   if (smooth) {
     c << "static const lpvfe_real lpvfe_damper_sign_velocity = " << t.lit(damper.smooth_sign_velocity, "damper.smooth_sign_velocity")
       << "; /* m/s */\n";
@@ -259,10 +260,9 @@ static lpvfe_real lpvfe_damper_saturated_static_force(lpvfe_real z_def, lpvfe_re
 {
   const lpvfe_real force =
       lpvfe_damper_k_nom * z_def + lpvfe_damper_c_nom * z_def_dot + controlled * lpvfe_damper_sign(z_def_dot);
-  return lpvfe_clamp(force, -lpvfe_damper_force_max, lpvfe_damper_force_max);
-}
-
-)";
+)" << (limited ? "  return lpvfe_clamp(force, -lpvfe_damper_force_max, lpvfe_damper_force_max);\n"
+               : "  return force; /* the damper has no force limit */\n")
+    << "}\n\n";
   Part p;
   p.code = c.str();
   // Per sample: the controlled force once (1 multiply) and two static forces (5 each, + the smooth sign's
@@ -490,14 +490,19 @@ Part generateLpvObserver(const Design& d, const Target& t, std::size_t* table_by
   c << "/* LpvObserver::step = prepare(raw) then finish(aligned zs_ddot). Fills alpha_hat, rho, z_def_dot and alpha_updating of *out. */\n"
     << "static void lpvfe_lpv_observer_step(lpvfe_lpv_observer *o, const lpvfe_observer_input *raw, lpvfe_observer_output *out)\n{\n"
     << "  /* prepare(): the damper model on the raw sample; the rest of the step uses the aligned sample */\n"
-    << "  const lpvfe_real rho = lpvfe_clamp(lpvfe_damper_model_step(&o->damper, raw), -lpvfe_rho_max, lpvfe_rho_max);\n"
+    << "  /* the model's own force: only the gain schedule is clamped to the design range (lpv_observer.h) */\n"
+    << "  const lpvfe_real rho = lpvfe_damper_model_step(&o->damper, raw);\n"
     << "  const lpvfe_observer_input *sample = &o->damper.rate.aligned;\n"
     << "  const lpvfe_real rate = sample->z_def_dot;\n"
-    << "  lpvfe_real input[3], interval_rho;\n"
+    << "  lpvfe_real input[3], interval_rho, schedule_rho, scale;\n"
     << "  /* finish(zs_ddot) */\n"
     << "  out->z_def_dot = rate;\n"
     << "  input[0] = sample->z_def;\n  input[1] = sample->zs_ddot;\n  input[2] = lpvfe_known_spring_force(sample->z_def);\n"
-    << "  interval_rho = o->started ? " << t.lit(0.5) << " * (o->previous_rho + rho) : rho;\n";
+    << "  interval_rho = o->started ? " << t.lit(0.5) << " * (o->previous_rho + rho) : rho;\n"
+    << "  schedule_rho = lpvfe_clamp(interval_rho, -lpvfe_rho_max, lpvfe_rho_max);\n"
+    << "  /* beyond the design range the edge observer runs on alpha scaled by s = rho / rho_max */\n"
+    << "  out->outside_design_range = lpvfe_abs(interval_rho) > lpvfe_rho_max;\n"
+    << "  scale = out->outside_design_range ? interval_rho / schedule_rho : " << t.lit(1.0) << ";\n";
   if (d.banded) {
     c << "  /* alpha is held in the band |rho| < rho_eps and where the sign of the rate is a coin toss */\n"
       << "  out->alpha_updating = !(lpvfe_abs(interval_rho) < lpvfe_rho_eps) && !(lpvfe_abs(rate) < lpvfe_rate_freeze);\n";
@@ -506,9 +511,11 @@ Part generateLpvObserver(const Design& d, const Target& t, std::size_t* table_by
   }
   c << "  if (o->started) {\n"
     << "    lpvfe_real w, next[LPVFE_OBSERVER_STATES], change[3];\n"
-    << "    const unsigned i = lpvfe_interpolate(interval_rho, &w);\n"
+    << "    const unsigned i = lpvfe_interpolate(schedule_rho, &w);\n"
+    << "    const lpvfe_real alpha_before = o->x[LPVFE_ALPHA_INDEX];\n"
     << "    const lpvfe_real w0 = " << t.lit(1.0) << " - w; /* weight of grid point i - 1 */\n"
     << "    unsigned row, col;\n"
+    << "    o->x[LPVFE_ALPHA_INDEX] = scale * alpha_before;\n"
     << "    for (col = 0; col < 3; ++col) change[col] = input[col] - o->previous_input[col];\n"
     << "    for (row = 0; row < LPVFE_OBSERVER_STATES; ++row) {\n"
     << "      /* each entry interpolated ((1 - w) M[i-1] + w M[i]) and multiplied as it is read */\n"
@@ -521,9 +528,9 @@ Part generateLpvObserver(const Design& d, const Target& t, std::size_t* table_by
     << "        held += (w0 * lpvfe_gamma[i - 1u][row][col] + w * lpvfe_gamma[i][row][col]) * o->previous_input[col];\n"
     << "        ramp += (w0 * lpvfe_gamma_ramp[i - 1u][row][col] + w * lpvfe_gamma_ramp[i][row][col]) * change[col];\n      }\n"
     << "      next[row] = free_response + held + ramp;\n    }\n"
+    << "    for (row = 0; row < LPVFE_OBSERVER_STATES; ++row) o->x[row] = next[row];\n"
     << "    /* in the band the table's alpha row is the identity row in exact arithmetic: hold alpha bit for bit */\n"
-    << "    if (!out->alpha_updating) next[LPVFE_ALPHA_INDEX] = o->x[LPVFE_ALPHA_INDEX];\n"
-    << "    for (row = 0; row < LPVFE_OBSERVER_STATES; ++row) o->x[row] = next[row];\n  }\n"
+    << "    o->x[LPVFE_ALPHA_INDEX] = out->alpha_updating ? next[LPVFE_ALPHA_INDEX] / scale : alpha_before;\n  }\n"
     << "  o->started = 1;\n"
     << "  o->previous_input[0] = input[0];\n  o->previous_input[1] = input[1];\n  o->previous_input[2] = input[2];\n"
     << "  o->previous_rho = rho;\n  out->rho = rho;\n"
@@ -686,6 +693,7 @@ typedef struct {
   lpvfe_real rho;        /* N: the force a healthy damper would deliver (the scheduling variable) */
   lpvfe_real z_def_dot;  /* m/s: the rate the damper model used */
   int alpha_updating;    /* 0 while alpha is held (|rho| < rho_eps or the rate's sign uncertain) */
+  int outside_design_range; /* 1 while |rho| > rho_max: the edge gain, outside the guarantee for a varying rho */
 } lpvfe_observer_output;
 
 )";

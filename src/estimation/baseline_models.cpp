@@ -31,7 +31,7 @@ void validateCommon(const std::string& estimator, const vehicle::VehicleParamete
   requirePositive(prefix + "vehicle k_s (N/m)", vehicle.corner.k_s);
   requirePositive(prefix + "vehicle k_t (N/m)", vehicle.corner.k_t);
   requirePositive(prefix + "damper tau (s)", vehicle.damper.tau);
-  requirePositive(prefix + "damper force_max (N)", vehicle.damper.force_max);
+  requirePositive(prefix + "damper force range (N)", vehicle::forceRange(vehicle.damper));
 }
 
 RoadQuarterCar roadQuarterCar(const vehicle::CornerParameters& corner, double omega_road) {
@@ -52,7 +52,8 @@ RoadQuarterCar roadQuarterCar(const vehicle::CornerParameters& corner, double om
 
 VehicleScales vehicleScales(const vehicle::VehicleParameters& vehicle) {
   const vehicle::QuarterCarModes modes = vehicle::quarterCarModes(vehicle.corner);
-  return {vehicle.damper.force_max / vehicle.corner.k_s, modes.wheel_hop, modes.body, vehicle.damper.force_max};
+  const double force = vehicle::forceRange(vehicle.damper);
+  return {force / vehicle.corner.k_s, modes.wheel_hop, modes.body, force};
 }
 
 Eigen::MatrixXd matrixExponential(const Eigen::MatrixXd& M) { return M.exp(); }

@@ -31,7 +31,7 @@ constexpr int kOrder[6] = {0, 1, 2, 3, 5, 6};
 KalmanEstimator::KalmanEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
                                  const KalmanEstimatorOptions& options)
     : options_(validated(options, vehicle, sample_time, omega_road)),
-      rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle.damper.force_max / 10.0),
+      rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle::forceRange(vehicle.damper) / 10.0),
       damper_(vehicle.damper, options.rate, sample_time) {
   const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, omega_road);
   const detail::VehicleScales scales = detail::vehicleScales(vehicle);

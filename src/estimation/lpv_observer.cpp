@@ -93,7 +93,7 @@ void LpvObserver::interpolate(double rho) {
 EstimatorOutput LpvObserver::step(const SensorSample& sample) { return finish(prepare(sample).zs_ddot); }
 
 const SensorSample& LpvObserver::prepare(const SensorSample& raw) {
-  rho_ = std::clamp(damper_.step(raw), -rho_max_, rho_max_);
+  rho_ = damper_.step(raw);
   spring_force_ = vehicle::springForce(vehicle_, damper_.aligned().z_def);
   return damper_.aligned();
 }
@@ -111,15 +111,22 @@ EstimatorOutput LpvObserver::finish(double zs_ddot) {
       options_.compensate_spring ? spring_force_ - vehicle_.corner.k_s * sample.z_def : 0.0;
   const Eigen::Vector3d input(sample.z_def, zs_ddot, known_force);
   const double interval_rho = started_ ? 0.5 * (previous_rho_ + rho) : rho;
+  const double schedule_rho = std::clamp(interval_rho, -rho_max_, rho_max_);
+  out.outside_design_range = std::abs(interval_rho) > rho_max_;
+  // s of the header: the edge observer runs on alpha scaled by s (exactly 1 inside the range, so the
+  // in-range step is bit for bit the plain one).
+  const double scale = out.outside_design_range ? interval_rho / schedule_rho : 1.0;
   out.alpha_updating = !(banded_ && std::abs(interval_rho) < rho_eps_) && !(banded_ && std::abs(out.z_def_dot) < rate_freeze_);
   if (started_) {
-    interpolate(interval_rho);
+    interpolate(schedule_rho);
+    const double alpha_before = x_(alpha_index_);
+    x_(alpha_index_) = scale * alpha_before;
     next_.noalias() = phi_now_ * x_;
     next_.noalias() += gamma_now_ * previous_input_;
     next_.noalias() += gamma_ramp_now_ * (input - previous_input_);
-    // In the band the table's alpha row is the identity row in exact arithmetic; hold alpha bit for bit.
-    if (!out.alpha_updating) next_(alpha_index_) = x_(alpha_index_);
     x_ = next_;
+    // In the band the table's alpha row is the identity row in exact arithmetic; hold alpha bit for bit.
+    x_(alpha_index_) = out.alpha_updating ? next_(alpha_index_) / scale : alpha_before;
   }
   started_ = true;
   previous_input_ = input;

@@ -27,7 +27,7 @@ const LtiEstimatorOptions& validated(const LtiEstimatorOptions& o, const vehicle
 LtiEstimator::LtiEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
                            const LtiEstimatorOptions& options)
     : options_(validated(options, vehicle, sample_time, omega_road)),
-      rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle.damper.force_max / 10.0),
+      rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle::forceRange(vehicle.damper) / 10.0),
       damper_(vehicle.damper, options.rate, sample_time),
       alpha_filter_decay_(options.alpha_filter_time > 0.0 ? std::exp(-sample_time / options.alpha_filter_time) : 0.0) {
   const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, omega_road);

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace lpvfe::ident::detail {
@@ -33,10 +34,13 @@ struct LagModelData {
   double force_max = std::numeric_limits<double>::infinity();
 };
 
-// Calls sink(k, F_k) for k = 0 .. N-1.
+// Calls sink(k, F_k) for k = 0 .. N-1, with the force limit `limit` (N, +infinity: none) in place of
+// data.force_max: the limit is a parameter too (force-limit identification, damper_identification.h), and
+// F depends on it through the clip of the static force (derivative: the lagged indicator of the clipped
+// samples, which Ceres' Jets carry through the recursion).
 template <typename T, typename Sink>
-void runLagModel(const LagModelData& data, const T& k_nom, const T& c_nom, const T& beta1, const T& beta2,
-                 const T& tau, Sink&& sink) {
+void runLagModelWithLimit(const LagModelData& data, const T& k_nom, const T& c_nom, const T& beta1,
+                          const T& beta2, const T& tau, const T& limit, Sink&& sink) {
   using std::abs;
   using std::exp;
   using std::expm1;
@@ -46,7 +50,6 @@ void runLagModel(const LagModelData& data, const T& k_nom, const T& c_nom, const
   const std::vector<double>& v = *data.v;
   const std::vector<double>& d = *data.duty;
   const std::size_t n = t.size();
-  const double limit = data.force_max;
   const auto clip = [&](const T& u) {
     if (u > limit) return T(limit);
     if (u < -limit) return T(-limit);
@@ -74,7 +77,7 @@ void runLagModel(const LagModelData& data, const T& k_nom, const T& c_nom, const
     const double s0 = data.sign[i], s1 = data.sign[i + 1];
     const T u_start = passive_start + control * s0;
     const T u_end = passive_end + control * s1;
-    if (data.exact_sign && s0 * s1 < 0.0 && abs(u_start) <= T(limit) && abs(u_end) <= T(limit)) {
+    if (data.exact_sign && s0 * s1 < 0.0 && abs(u_start) <= limit && abs(u_end) <= limit) {
       // The sign flips inside the interval: at theta h, where the linear interpolation of z_def_dot crosses
       // zero. The Coulomb part is piecewise constant, and its lag is integrated exactly on both pieces.
       const double theta = data.crossing.empty() || data.crossing[i] < 0.0
@@ -88,6 +91,13 @@ void runLagModel(const LagModelData& data, const T& k_nom, const T& c_nom, const
     }
     sink(i + 1, force);
   }
+}
+
+// The same with the limit data.force_max.
+template <typename T, typename Sink>
+void runLagModel(const LagModelData& data, const T& k_nom, const T& c_nom, const T& beta1, const T& beta2,
+                 const T& tau, Sink&& sink) {
+  runLagModelWithLimit(data, k_nom, c_nom, beta1, beta2, tau, T(data.force_max), std::forward<Sink>(sink));
 }
 
 }  // namespace lpvfe::ident::detail

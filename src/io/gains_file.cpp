@@ -2,6 +2,8 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -128,7 +130,7 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
         << "\nbump_stop_k = " << number(v.spring.bump_stop_k) << "\n\n";
     const vehicle::DamperParameters& d = v.damper;
     out << "[damper]\nk_nom = " << number(d.k_nom) << "\nc_nom = " << number(d.c_nom) << "\ntau = " << number(d.tau)
-        << "\nbeta1 = " << number(d.beta1) << "\nbeta2 = " << number(d.beta2) << "\nforce_max = " << number(d.force_max)
+        << "\nbeta1 = " << number(d.beta1) << "\nbeta2 = " << number(d.beta2) << "\nforce_max = " << (std::isfinite(d.force_max) ? number(d.force_max) : std::string("\"none\""))
         << "\nsmooth_sign_velocity = " << number(d.smooth_sign_velocity) << "\n\n";
     out << "[road_model]\nkind = " << quoted(g.road_model) << "\nparameter = " << number(g.road_parameter)
         << "  # sine: angular frequency, rad/s; first-order: corner, rad/s\n\n";
@@ -195,7 +197,7 @@ GainsFile readGainsFile(const std::string& path) {
   d.tau = damper.number("tau", NumberRule::kPositive);
   d.beta1 = damper.number("beta1", NumberRule::kNonNegative);
   d.beta2 = damper.number("beta2", NumberRule::kPositive);
-  d.force_max = damper.number("force_max", NumberRule::kPositive);
+  d.force_max = damper.limitOrNone("force_max", std::numeric_limits<double>::infinity());
   d.smooth_sign_velocity = damper.number("smooth_sign_velocity", NumberRule::kNonNegative);
   const TomlTable road = root.table("road_model");
   g.road_model = road.string("kind");

@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <string_view>
 #include <vector>
 
+#include "io/scenario_parse.h"
 #include "io/toml_document.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/vehicle_file.h"
@@ -92,9 +94,41 @@ vehicle::RoadSpec readRoad(const TomlTable& table) {
   return road;
 }
 
+// [pwm] kind = "random": a random staircase (vehicle/pwm.h). min, max, hold_min, hold_max are required (a
+// random profile whose range is a silent default would hide what the run tested); seed defaults to 1.
+vehicle::PwmSpec readRandomPwm(const TomlTable& table) {
+  table.rejectUnknownKeys({"kind", "min", "max", "hold_min", "hold_max", "seed"});
+  vehicle::PwmSpec pwm;
+  pwm.kind = vehicle::PwmSpec::Kind::kRandom;
+  pwm.random_min = table.number("min", NumberRule::kFraction);
+  pwm.random_max = table.number("max", NumberRule::kFraction);
+  if (pwm.random_max < pwm.random_min) {
+    table.fail("max", "must not be below min (" + formatNumber(pwm.random_min) + "), got " +
+                          formatNumber(pwm.random_max));
+  }
+  pwm.hold_min = table.number("hold_min", NumberRule::kPositive);
+  pwm.hold_max = table.number("hold_max", NumberRule::kPositive);
+  if (pwm.hold_max < pwm.hold_min) {
+    table.fail("hold_max", "must not be below hold_min (" + formatNumber(pwm.hold_min) + " s), got " +
+                               formatNumber(pwm.hold_max));
+  }
+  pwm.seed = table.unsignedInteger("seed", pwm.seed);
+  return pwm;
+}
+
 vehicle::PwmSpec readPwm(const TomlTable& table) {
   using Kind = vehicle::PwmSpec::Kind;
-  table.rejectUnknownKeys({"constant", "steps", "file"});
+  // `kind` is optional for the three original forms (the key present says which); "random" needs it.
+  if (table.contains("kind")) {
+    const std::size_t kind = table.choice("kind", {"constant", "steps", "file", "random"});
+    if (kind == 3) return readRandomPwm(table);
+    const std::string_view names[] = {"constant", "steps", "file"};
+    if (!table.contains(names[kind])) {
+      table.fail("kind", "is \"" + std::string(names[kind]) + "\" but the key '" + table.keyPath(names[kind]) +
+                             "' is missing");
+    }
+  }
+  table.rejectUnknownKeys({"kind", "constant", "steps", "file"});
   const int given = int(table.contains("constant")) + int(table.contains("steps")) + int(table.contains("file"));
   if (given != 1) {
     table.failFile("[" + table.path() + "] must give exactly one of 'constant', 'steps' or 'file', got " +
@@ -137,7 +171,7 @@ vehicle::PwmSpec readPwm(const TomlTable& table) {
 vehicle::FaultSpec readFault(const TomlTable& table) {
   using Kind = vehicle::FaultSpec::Kind;
   vehicle::FaultSpec fault;
-  switch (table.choice("kind", {"none", "step", "ramp", "first-order", "file"})) {
+  switch (table.choice("kind", {"none", "step", "ramp", "first-order", "file", "intermittent"})) {
     case 0:
       fault.kind = Kind::kNone;
       table.rejectUnknownKeys({"kind"});
@@ -166,10 +200,18 @@ vehicle::FaultSpec readFault(const TomlTable& table) {
       fault.alpha_end = table.number("alpha_end", NumberRule::kFraction);
       fault.time_constant = table.number("time_constant", NumberRule::kPositive);
       break;
-    default:
+    case 4:
       fault.kind = Kind::kFile;
       table.rejectUnknownKeys({"kind", "file"});
       fault.file = resolveDataFile(table, "file");
+      break;
+    default:
+      fault.kind = Kind::kIntermittent;
+      table.rejectUnknownKeys({"kind", "t_start", "alpha_end", "on_time", "off_time"});
+      fault.t_start = table.number("t_start", NumberRule::kNonNegative);
+      fault.alpha_end = table.number("alpha_end", NumberRule::kFraction);
+      fault.on_time = table.number("on_time", NumberRule::kPositive);
+      fault.off_time = table.number("off_time", NumberRule::kPositive);
       break;
   }
   return fault;
@@ -222,6 +264,45 @@ std::array<double, 2> readMetricsWindow(const TomlTable& table, double duration)
   return {start, end};
 }
 
+// [plant] damper_model, [plant.damper], [plant.hysteresis]: how the plant's dampers differ from the vehicle
+// file's (sim::PlantDamperSpec).
+sim::PlantDamperSpec readPlantDamper(const TomlTable& plant) {
+  using Model = sim::PlantDamperSpec::Model;
+  sim::PlantDamperSpec spec;
+  if (plant.contains("damper_model")) {
+    spec.model = plant.choice("damper_model", {"er", "bouc-wen"}) == 0 ? Model::kEr : Model::kBoucWen;
+  }
+  if (const auto damper = plant.optionalTable("damper")) {
+    damper->rejectUnknownKeys({"k_nom_scale", "c_nom_scale", "tau_scale", "beta1_scale", "beta2_scale", "force_max"});
+    spec.k_nom_scale = damper->number("k_nom_scale", spec.k_nom_scale, NumberRule::kPositive);
+    spec.c_nom_scale = damper->number("c_nom_scale", spec.c_nom_scale, NumberRule::kPositive);
+    spec.tau_scale = damper->number("tau_scale", spec.tau_scale, NumberRule::kPositive);
+    spec.beta1_scale = damper->number("beta1_scale", spec.beta1_scale, NumberRule::kPositive);
+    spec.beta2_scale = damper->number("beta2_scale", spec.beta2_scale, NumberRule::kPositive);
+    if (damper->contains("force_max")) {
+      spec.force_max = damper->limitOrNone("force_max", std::numeric_limits<double>::infinity());
+    }
+  }
+  if (const auto hysteresis = plant.optionalTable("hysteresis")) {
+    if (spec.model != Model::kBoucWen) {
+      plant.fail("hysteresis", "is only meaningful with plant.damper_model = \"bouc-wen\" (the ER model has no "
+                               "hysteresis)");
+    }
+    vehicle::HysteresisParameters& h = spec.hysteresis;
+    hysteresis->rejectUnknownKeys({"x0", "n", "beta", "gamma"});
+    h.x0 = hysteresis->number("x0", h.x0, NumberRule::kPositive);
+    h.n = hysteresis->number("n", h.n, NumberRule::kPositive);
+    if (h.n < 1.0) hysteresis->fail("n", "must be at least 1, got " + formatNumber(h.n));
+    h.beta = hysteresis->number("beta", h.beta, NumberRule::kPositive);
+    h.gamma = hysteresis->number("gamma", h.gamma, NumberRule::kAny);
+    if (!(h.gamma > -h.beta && h.gamma <= h.beta)) {
+      hysteresis->fail("gamma", "must satisfy -beta < gamma <= beta (beta = " + formatNumber(h.beta) + "), got " +
+                                    formatNumber(h.gamma));
+    }
+  }
+  return spec;
+}
+
 // Per-corner overrides: each a complete [fault] / [pwm] table; the others keep the global one.
 void readCorners(const TomlTable& table, sim::Scenario& scenario) {
   if (scenario.plant != sim::PlantModel::kFullVehicle) {
@@ -252,8 +333,10 @@ void readCorners(const TomlTable& table, sim::Scenario& scenario) {
 
 }  // namespace
 
-sim::Scenario loadScenario(const std::string& path) {
-  const TomlTable root = TomlTable::parseFile(path);
+sim::Scenario loadScenario(const std::string& path) { return detail::parseScenario(TomlTable::parseFile(path)); }
+
+sim::Scenario detail::parseScenario(const TomlTable& root) {
+  const std::string& path = root.file();
   root.rejectUnknownKeys({"duration", "dt", "vehicle", "plant", "road", "pwm", "fault", "corners", "sensors",
                           "observer", "estimators", "metrics"});
   sim::Scenario scenario;
@@ -279,10 +362,11 @@ sim::Scenario loadScenario(const std::string& path) {
 
   const auto plant = root.optionalTable("plant");
   if (!plant) root.failFile("missing required key 'plant.model'");
-  plant->rejectUnknownKeys({"model"});
+  plant->rejectUnknownKeys({"model", "damper_model", "damper", "hysteresis"});
   const sim::PlantModel models[] = {sim::PlantModel::kQuarterCarLinear, sim::PlantModel::kQuarterCarNonlinear,
                                     sim::PlantModel::kFullVehicle};
   scenario.plant = models[plant->choice("model", {"quarter-car-linear", "quarter-car-nonlinear", "full-vehicle"})];
+  scenario.plant_damper = readPlantDamper(*plant);
 
   const auto road = root.optionalTable("road");
   if (!road) root.failFile("missing required key 'road.kind'");
@@ -291,6 +375,9 @@ sim::Scenario loadScenario(const std::string& path) {
   if (const auto pwm = root.optionalTable("pwm")) scenario.pwm = readPwm(*pwm);
   if (const auto fault = root.optionalTable("fault")) scenario.fault = readFault(*fault);
   if (const auto corners = root.optionalTable("corners")) readCorners(*corners, scenario);
+  // An intermittent fault's last change is the last transition of the run (fault_profile.h).
+  scenario.fault.horizon = scenario.duration;
+  for (vehicle::FaultSpec& fault : scenario.corner_faults) fault.horizon = scenario.duration;
   if (const auto sensors = root.optionalTable("sensors")) scenario.sensors = readSensors(*sensors);
   if (const auto observer = root.optionalTable("observer")) {
     observer->rejectUnknownKeys({"road_frequency_error"});

@@ -112,6 +112,51 @@ TomlTable TomlTable::parseText(std::string_view text, const std::string& source)
   return TomlTable(std::move(document), root, source, "");
 }
 
+namespace {
+
+void overlayInto(toml::table& base, const toml::table& overlay) {
+  for (const auto& [key, node] : overlay) {
+    const toml::table* overlay_table = node.as_table();
+    toml::table* base_table = base.get_as<toml::table>(key);
+    if (overlay_table != nullptr && base_table != nullptr && !overlay_table->contains("kind")) {
+      overlayInto(*base_table, *overlay_table);
+    } else {
+      base.insert_or_assign(key, node);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<TomlTable> TomlTable::tableArray(std::string_view key) const {
+  std::vector<TomlTable> tables;
+  const toml::node* node = asNode(find(key));
+  if (node == nullptr) return tables;
+  const toml::array* array = node->as_array();
+  if (array == nullptr) fail(key, "must be an array of tables ([[" + keyPath(key) + "]]), got " + typeName(*node));
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const toml::table* element = (*array)[i].as_table();
+    if (element == nullptr) fail(key, "must hold tables only; element " + std::to_string(i) + " is " + typeName((*array)[i]));
+    tables.push_back(TomlTable(document_, element, file_, keyPath(key) + "[" + std::to_string(i) + "]"));
+  }
+  return tables;
+}
+
+TomlTable TomlTable::only(std::string_view key, const std::string& source) const {
+  auto document = std::make_shared<Document>();
+  if (const toml::node* node = asNode(find(key))) document->root.insert_or_assign(key, *node);
+  const void* root = &document->root;
+  return TomlTable(std::move(document), root, source, "");
+}
+
+TomlTable TomlTable::overlaid(const TomlTable& overlay, const std::string& source) const {
+  auto document = std::make_shared<Document>();
+  document->root = asTable(table_);
+  overlayInto(document->root, asTable(overlay.table_));
+  const void* root = &document->root;
+  return TomlTable(std::move(document), root, source, "");
+}
+
 std::string TomlTable::keyPath(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
 }
@@ -133,6 +178,20 @@ std::optional<double> TomlTable::optionalNumber(std::string_view key, NumberRule
   if (!value) fail(key, "must be " + ruleText(rule) + ", got " + typeName(*node));
   if (!satisfies(*value, rule)) fail(key, "must be " + ruleText(rule) + ", got " + formatNumber(*value));
   return value;
+}
+
+double TomlTable::limitOrNone(std::string_view key, double fallback) const {
+  const toml::node* node = asNode(find(key));
+  if (node == nullptr) return fallback;
+  if (const auto* text = node->as_string()) {
+    if (text->get() == "none") return std::numeric_limits<double>::infinity();
+    fail(key, "must be a positive number or \"none\" (no limit), got \"" + text->get() + "\"");
+  }
+  const std::optional<double> value = numericValue(*node);
+  if (!value || !satisfies(*value, NumberRule::kPositive)) {
+    fail(key, "must be a positive number or \"none\" (no limit), got " + (value ? formatNumber(*value) : typeName(*node)));
+  }
+  return *value;
 }
 
 double TomlTable::number(std::string_view key, NumberRule rule) const {

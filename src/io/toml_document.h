@@ -36,6 +36,12 @@ class TomlTable {
   // Parses `text` as if read from a file named `source` (used for messages only).
   static TomlTable parseText(std::string_view text, const std::string& source);
 
+  // A new document: this table (as a root) with `overlay`'s keys laid over it, reported as `source`
+  // (relative paths in it then resolve against `source`'s directory). Tables are merged key by key,
+  // except that an overlay table with a `kind` key replaces the base table whole (a road of another kind
+  // must not inherit the old kind's keys); every other value replaces the base's.
+  TomlTable overlaid(const TomlTable& overlay, const std::string& source) const;
+
   const std::string& file() const { return file_; }
   // Dotted path of this table ("" for the root) and of one of its keys ("road.amplitude").
   const std::string& path() const { return path_; }
@@ -48,6 +54,8 @@ class TomlTable {
   double number(std::string_view key, NumberRule rule = NumberRule::kAny) const;
   double number(std::string_view key, double fallback, NumberRule rule) const;
   std::optional<double> optionalNumber(std::string_view key, NumberRule rule = NumberRule::kAny) const;
+  // A limit: a positive number, or the string "none" for no limit (+infinity); `fallback` when absent.
+  double limitOrNone(std::string_view key, double fallback) const;
 
   // A non-negative TOML integer that fits in `unsigned` (seeds). Floats such as 1.0 are rejected.
   unsigned unsignedInteger(std::string_view key, unsigned fallback) const;
@@ -68,6 +76,10 @@ class TomlTable {
   // Sub-tables (a [header] table or a dotted key / inline table, TOML does not distinguish).
   std::optional<TomlTable> optionalTable(std::string_view key) const;
   TomlTable table(std::string_view key) const;
+  // An array of tables ([[key]] headers); each element's path is "key[i]". Empty when absent.
+  std::vector<TomlTable> tableArray(std::string_view key) const;
+  // A new document holding only `key` (and its value) of this table, reported as `source`.
+  TomlTable only(std::string_view key, const std::string& source) const;
 
   // Rejects any key not in `known`, naming it and listing `known`: a typo must not silently fall back to
   // a default.

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <limits>
 #include <optional>
 #include <string_view>
 
@@ -49,7 +50,9 @@ void readDamper(const TomlTable& table, vehicle::DamperParameters& damper, bool 
   read("tau", damper.tau, NumberRule::kPositive);
   read("beta1", damper.beta1, NumberRule::kNonNegative);
   read("beta2", damper.beta2, NumberRule::kPositive);
-  read("force_max", damper.force_max, NumberRule::kPositive);
+  // The physical force limit is a property of the damper (docs/vehicle-models.md): absent or "none" in
+  // the base table means the damper does not saturate; an override keeps the base value when absent.
+  damper.force_max = table.limitOrNone("force_max", required ? std::numeric_limits<double>::infinity() : damper.force_max);
   // Optional everywhere: 0 (the exact sign of eq 12) is the paper's model.
   damper.smooth_sign_velocity =
       table.number("smooth_sign_velocity", damper.smooth_sign_velocity, NumberRule::kNonNegative);

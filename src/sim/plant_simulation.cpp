@@ -3,12 +3,14 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lpvfe/error.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/vehicle/fault_profile.h"
 #include "lpvfe/vehicle/full_vehicle.h"
+#include "lpvfe/vehicle/hysteretic_plant.h"
 #include "lpvfe/vehicle/pwm.h"
 #include "lpvfe/vehicle/quarter_car.h"
 #include "lpvfe/vehicle/road.h"
@@ -84,11 +86,12 @@ void reportProgress(const SimulationOptions& options, std::size_t k, double t) {
   if (options.progress && k % 1000 == 0) options.progress(t);
 }
 
-io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOptions& options) {
-  const vehicle::VehicleParameters parameters = io::loadVehicle(scenario.vehicle);
-  const vehicle::QuarterCar model(parameters, scenario.plant == PlantModel::kQuarterCarNonlinear);
+// One corner: `Model` is vehicle::QuarterCar or vehicle::HystereticQuarterCar (same interface).
+template <class Model>
+io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOptions& options, const Model& model) {
+  using State = typename Model::State;
   const auto road = vehicle::makeRoad(scenario.road, scenario.duration);
-  const vehicle::DutyCycleSignal pwm(scenario.pwm);
+  const vehicle::DutyCycleSignal pwm(scenario.pwm, scenario.duration);
   const vehicle::FaultProfile fault(scenario.fault);
   vehicle::SensorModel sensors(scenario.sensors);
   ForceSensorNoise force_sensor(scenario.sensors, 0);
@@ -97,7 +100,7 @@ io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOpti
   std::vector<double> time;
   time.reserve(n);
   CornerRecord record;
-  vehicle::QuarterCar::State x = vehicle::QuarterCar::State::Zero();
+  State x = State::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * scenario.dt;
     const vehicle::CornerInputs held{road->height(t), pwm.at(t), fault.alpha(t)};
@@ -105,7 +108,7 @@ io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOpti
     record.append(truth, sensors.measure(truth.z_def, truth.zs_ddot), force_sensor.measure(truth.u_f), held.d_c,
                   held.alpha, held.z_r);
     time.push_back(t);
-    auto rhs = [&](const vehicle::QuarterCar::State& s, vehicle::QuarterCar::State& ds, double tau) {
+    auto rhs = [&](const State& s, State& ds, double tau) {
       ds = model.derivative(s, vehicle::CornerInputs{road->height(tau), held.d_c, held.alpha});
     };
     if (k + 1 < n) vehicle::advance(x, t, scenario.dt, rhs, options.integration);
@@ -118,19 +121,33 @@ io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOpti
   return series;
 }
 
-io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOptions& options) {
-  const vehicle::FullVehicleParameters parameters = io::loadFullVehicle(scenario.vehicle);
-  const vehicle::FullVehicle model(parameters);
-  const double span = scenario.duration + vehicle::largestCornerDelay(scenario.road, parameters.wheelbase);
+io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOptions& options) {
+  vehicle::VehicleParameters parameters = io::loadVehicle(scenario.vehicle);
+  parameters.damper = plantDamper(parameters.damper, scenario.plant_damper);
+  const bool nonlinear = scenario.plant == PlantModel::kQuarterCarNonlinear;
+  if (scenario.plant_damper.model == PlantDamperSpec::Model::kBoucWen) {
+    const vehicle::HystereticQuarterCar model(parameters, nonlinear, scenario.plant_damper.hysteresis);
+    return simulateQuarterCar(scenario, options, model);
+  }
+  const vehicle::QuarterCar model(parameters, nonlinear);
+  return simulateQuarterCar(scenario, options, model);
+}
+
+// `Model` is vehicle::FullVehicle or vehicle::HystereticFullVehicle (same interface).
+template <class Model>
+io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOptions& options, const Model& model,
+                                   double wheelbase) {
+  using State = typename Model::State;
+  const double span = scenario.duration + vehicle::largestCornerDelay(scenario.road, wheelbase);
   const auto road = vehicle::makeRoad(scenario.road, span);
-  const std::array<vehicle::TrackInput, 4> tracks = vehicle::cornerInputs(*road, scenario.road, parameters.wheelbase);
+  const std::array<vehicle::TrackInput, 4> tracks = vehicle::cornerInputs(*road, scenario.road, wheelbase);
 
   std::vector<vehicle::DutyCycleSignal> pwm;
   std::vector<vehicle::FaultProfile> faults;
   std::vector<vehicle::SensorModel> sensors;
   std::vector<ForceSensorNoise> force_sensors;
   for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) {
-    pwm.emplace_back(i < scenario.corner_pwm.size() ? scenario.corner_pwm[i] : scenario.pwm);
+    pwm.emplace_back(i < scenario.corner_pwm.size() ? scenario.corner_pwm[i] : scenario.pwm, scenario.duration);
     faults.emplace_back(i < scenario.corner_faults.size() ? scenario.corner_faults[i] : scenario.fault);
     sensors.emplace_back(scenario.sensors, i);  // independent noise per corner
     force_sensors.emplace_back(scenario.sensors, i);
@@ -140,7 +157,7 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
   std::vector<double> time;
   time.reserve(n);
   std::array<CornerRecord, 4> records;
-  vehicle::FullVehicle::State x = vehicle::FullVehicle::State::Zero();
+  State x = State::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * scenario.dt;
     vehicle::FullVehicleInputs held;
@@ -155,7 +172,7 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
                         force_sensors[i].measure(truth[i].u_f), held.d_c[i], held.alpha[i], held.z_r[i]);
     }
     time.push_back(t);
-    auto rhs = [&](const vehicle::FullVehicle::State& s, vehicle::FullVehicle::State& ds, double tau) {
+    auto rhs = [&](const State& s, State& ds, double tau) {
       vehicle::FullVehicleInputs now = held;
       for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) now.z_r[i] = tracks[i].heightAt(tau);
       ds = model.derivative(s, now);
@@ -170,7 +187,43 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
   return series;
 }
 
+io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOptions& options) {
+  vehicle::FullVehicleParameters parameters = io::loadFullVehicle(scenario.vehicle);
+  for (vehicle::VehicleParameters& corner : parameters.corners) {
+    corner.damper = plantDamper(corner.damper, scenario.plant_damper);
+  }
+  if (scenario.plant_damper.model == PlantDamperSpec::Model::kBoucWen) {
+    const vehicle::HystereticFullVehicle model(parameters, scenario.plant_damper.hysteresis);
+    return simulateFullVehicle(scenario, options, model, parameters.wheelbase);
+  }
+  const vehicle::FullVehicle model(parameters);
+  return simulateFullVehicle(scenario, options, model, parameters.wheelbase);
+}
+
 }  // namespace
+
+vehicle::DamperParameters plantDamper(const vehicle::DamperParameters& model, const PlantDamperSpec& spec) {
+  const std::pair<double, const char*> scales[] = {{spec.k_nom_scale, "k_nom_scale"}, {spec.c_nom_scale, "c_nom_scale"},
+                                                   {spec.tau_scale, "tau_scale"},     {spec.beta1_scale, "beta1_scale"},
+                                                   {spec.beta2_scale, "beta2_scale"}};
+  for (const auto& [scale, name] : scales) {
+    if (!(scale > 0.0) || !std::isfinite(scale)) {
+      throw InputError(std::string("Plant damper ") + name + " = " + std::to_string(scale) +
+                       " must be a finite number > 0.");
+    }
+  }
+  if (spec.force_max && !(*spec.force_max > 0.0)) {
+    throw InputError("Plant damper force_max = " + std::to_string(*spec.force_max) + " N must be > 0 (or none).");
+  }
+  vehicle::DamperParameters plant = model;
+  plant.k_nom *= spec.k_nom_scale;
+  plant.c_nom *= spec.c_nom_scale;
+  plant.tau *= spec.tau_scale;
+  plant.beta1 *= spec.beta1_scale;
+  plant.beta2 *= spec.beta2_scale;
+  if (spec.force_max) plant.force_max = *spec.force_max;
+  return plant;
+}
 
 io::TimeSeries simulatePlant(const Scenario& scenario, const SimulationOptions& options) {
   if (scenario.plant == PlantModel::kFullVehicle) return simulateFullVehicle(scenario, options);

@@ -7,6 +7,11 @@
 
 namespace lpvfe::vehicle {
 
+double forceRange(const DamperParameters& damper) {
+  constexpr double kReferenceRate = 0.25;  // m/s
+  return std::isfinite(damper.force_max) ? damper.force_max : damper.beta1 + kReferenceRate * damper.c_nom;
+}
+
 ErDamper::ErDamper(const DamperParameters& parameters) : parameters_(parameters) {
   if (!(parameters.tau > 0.0) || !(parameters.force_max > 0.0) || !(parameters.beta2 > 0.0) ||
       parameters.beta1 < 0.0 || parameters.smooth_sign_velocity < 0.0) {

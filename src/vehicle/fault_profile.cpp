@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "lpvfe/error.h"
 #include "lpvfe/number_text.h"
@@ -21,6 +23,18 @@ void checkAlpha(double alpha, const std::string& what) {
 
 void checkTime(double t, const std::string& what) {
   if (!std::isfinite(t)) throw InputError("Fault " + what + " " + numberText(t) + " s must be finite.");
+}
+
+// Intermittent: the last of the transitions t0 + k P (to alpha_end) and t0 + k P + on (back to 1) that is
+// at or before the horizon; t0 when the horizon comes first, +infinity for an endless run.
+double lastIntermittentTransition(const FaultSpec& spec) {
+  if (spec.horizon == kInf) return kInf;
+  if (spec.horizon <= spec.t_start) return spec.t_start;
+  const double period = spec.on_time + spec.off_time;
+  const double on_start = spec.t_start + std::floor((spec.horizon - spec.t_start) / period) * period;
+  if (on_start > spec.horizon) return on_start - period + spec.on_time;  // rounding put it past the horizon
+  const double off_start = on_start + spec.on_time;
+  return off_start <= spec.horizon ? off_start : on_start;
 }
 
 }  // namespace
@@ -51,6 +65,20 @@ FaultProfile::FaultProfile(const FaultSpec& spec) : spec_(spec) {
       }
       if (spec.alpha_end != 1.0) onset_ = last_change_ = spec.t_start;
       return;
+    case FaultSpec::Kind::kIntermittent: {
+      checkAlpha(spec.alpha_end, "alpha_end");
+      checkTime(spec.t_start, "t_start");
+      for (const auto& [value, name] : {std::pair{spec.on_time, "on_time"}, std::pair{spec.off_time, "off_time"}}) {
+        if (!(value > 0.0) || !std::isfinite(value)) {
+          throw InputError(std::string("Fault ") + name + " " + numberText(value) + " s must be a finite number > 0.");
+        }
+      }
+      if (std::isnan(spec.horizon)) throw InputError("Fault horizon must not be NaN.");
+      if (spec.alpha_end == 1.0) return;
+      onset_ = spec.t_start;
+      last_change_ = lastIntermittentTransition(spec);
+      return;
+    }
     case FaultSpec::Kind::kFile: {
       if (spec.file.empty()) throw InputError("Fault kind \"file\" needs a file name (fault.file).");
       table_ = std::make_unique<Table>(Table{detail::readSignalTable(spec.file, "alpha", "fault file")});
@@ -106,6 +134,12 @@ double FaultProfile::alpha(double t) const {
       return a + (1.0 - a) * std::exp(-(t - spec_.t_start) / spec_.time_constant);
     case FaultSpec::Kind::kFile:
       return table_->data.linear(t);
+    case FaultSpec::Kind::kIntermittent: {
+      if (t < spec_.t_start) return 1.0;
+      // fmod is exact: the phase inside the current period.
+      const double phase = std::fmod(t - spec_.t_start, spec_.on_time + spec_.off_time);
+      return phase < spec_.on_time ? a : 1.0;
+    }
   }
   return 1.0;
 }

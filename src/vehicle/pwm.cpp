@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <sstream>
 
 #include "lpvfe/error.h"
@@ -18,6 +19,29 @@ void checkDuty(double d_c, const std::string& where) {
   }
 }
 
+// One uniform number in [0, 1) from one 32-bit word of the engine (pwm.h: platform-independent).
+double uniform(std::mt19937& engine) {
+  constexpr double kScale = 1.0 / 4294967296.0;  // 2^-32
+  return static_cast<double>(engine()) * kScale;
+}
+
+void checkRandom(const PwmSpec& spec, double time_span) {
+  const bool finite = std::isfinite(spec.random_min) && std::isfinite(spec.random_max) &&
+                      std::isfinite(spec.hold_min) && std::isfinite(spec.hold_max);
+  if (!finite || !(spec.random_min >= 0.0) || !(spec.random_min <= spec.random_max) || !(spec.random_max <= 1.0)) {
+    throw InputError("PWM kind \"random\" needs 0 <= min <= max <= 1 (duty cycles are fractions), got min = " +
+                     numberText(spec.random_min) + ", max = " + numberText(spec.random_max) + ".");
+  }
+  if (!(spec.hold_min > 0.0) || !(spec.hold_min <= spec.hold_max)) {
+    throw InputError("PWM kind \"random\" needs 0 < hold_min <= hold_max, got hold_min = " + numberText(spec.hold_min) +
+                     " s, hold_max = " + numberText(spec.hold_max) + " s.");
+  }
+  if (!(time_span > 0.0) || !std::isfinite(time_span)) {
+    throw InputError("PWM kind \"random\" needs the finite time span (> 0 s) it is drawn over, got " +
+                     numberText(time_span) + " s.");
+  }
+}
+
 }  // namespace
 
 DutyCycleSignal DutyCycleSignal::constant(double d_c) {
@@ -27,7 +51,7 @@ DutyCycleSignal DutyCycleSignal::constant(double d_c) {
   return signal;
 }
 
-DutyCycleSignal::DutyCycleSignal(const PwmSpec& spec) {
+DutyCycleSignal::DutyCycleSignal(const PwmSpec& spec, double time_span) {
   switch (spec.kind) {
     case PwmSpec::Kind::kConstant:
       *this = constant(spec.constant);
@@ -58,6 +82,18 @@ DutyCycleSignal::DutyCycleSignal(const PwmSpec& spec) {
       }
       times_ = table.t;
       values_ = table.value;
+      return;
+    }
+    case PwmSpec::Kind::kRandom: {
+      checkRandom(spec, time_span);
+      std::mt19937 engine(spec.seed);
+      double t = 0.0;
+      while (t <= time_span) {  // hold_min > 0: terminates after at most time_span / hold_min + 1 levels
+        times_.push_back(t);
+        // min(): rounding must not carry a level or a hold an ulp past its upper bound.
+        values_.push_back(std::min(spec.random_max, spec.random_min + (spec.random_max - spec.random_min) * uniform(engine)));
+        t += std::min(spec.hold_max, spec.hold_min + (spec.hold_max - spec.hold_min) * uniform(engine));
+      }
       return;
     }
   }

@@ -169,5 +169,64 @@ TEST(EstimateCli, BadLogsAreRefusedOrHeldWithTheColumnAndRowNamed) {
   EXPECT_NE(nan.err.find("zs_ddot"), std::string::npos);
 }
 
+
+TEST(EstimateCli, AnAccelerationInGIsRefusedNamingTheColumnAndScaleFixesIt) {
+  const Fixture& f = fixture();
+  TemporaryDirectory scratch;
+  const io::TimeSeries log = io::readTimeSeries(f.run.string());
+  const auto zs = static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), "zs_ddot") - log.names.begin());
+  const std::string in_g = csvWith(log, [&](auto& c) { for (double& a : c[zs]) a /= 9.80665; }, scratch, "g.csv");
+  const std::string out = (scratch.path() / "o.csv").string();
+  const CommandResult refused = runCli("estimate --gains '" + f.gains.string() + "' --data '" + in_g + "' -o '" + out + "'", scratch);
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("'zs_ddot' looks like it is in g"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--scale zs_ddot=9.80665"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const CommandResult fixed = runCli("estimate --gains '" + f.gains.string() + "' --data '" + in_g +
+                                         "' --scale zs_ddot=9.80665 -o '" + out + "'", scratch);
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+  const auto& original = log.column("alpha_hat_lpv");
+  const io::TimeSeries rescaled_run = io::readTimeSeries(out);
+  const auto& rescaled = rescaled_run.column("alpha_hat_lpv");
+  ASSERT_EQ(original.size(), rescaled.size());
+  for (std::size_t k = 0; k < original.size(); ++k) ASSERT_NEAR(original[k], rescaled[k], 1e-9) << "row " << k;
+  EXPECT_EQ(runCli("estimate --gains '" + f.gains.string() + "' --data '" + in_g + "' --scale zs_ddot=abc", scratch).exit_code, 2);
+}
+
+TEST(EstimateCli, VerdictsAlarmOptionsAndSensorNoiseAreReported) {
+  const Fixture& f = fixture();
+  TemporaryDirectory scratch;
+  const std::string out = (scratch.path() / "o.csv").string();
+  const auto run = [&](const std::string& extra) {
+    return runCli("estimate --gains '" + f.gains.string() + "' --data '" + f.run.string() + "' -o '" + out + "' --json " + extra, scratch);
+  };
+  const CommandResult standard = run("");
+  ASSERT_EQ(standard.exit_code, 0) << standard.err;
+  const auto summary = nlohmann::json::parse(standard.out);
+  const auto& lpv = summary["estimators"]["lpv"];
+  // alpha steps to 0.8 at 2 s: a 20 % loss, alarmed after the 1 s persistence.
+  EXPECT_EQ(lpv["verdict"], "degraded");
+  double total = 0.0;
+  for (const char* v : {"not_excited", "healthy", "degraded", "model_mismatch"}) total += lpv["verdict_fractions"][v].get<double>();
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  EXPECT_GT(lpv["excitation"].get<double>(), 0.5);
+  EXPECT_EQ(lpv["outside_design_range"].get<double>(), 0.0);  // the Soben-car saturates at rho_max = 21 N
+  EXPECT_NEAR(summary["sensor_noise"]["zs_ddot"].get<double>(), 0.05, 0.01);  // the scenario's default noise
+  EXPECT_TRUE(summary["warnings"].is_array());
+  const io::TimeSeries written = io::readTimeSeries(out);
+  ASSERT_TRUE(written.has("verdict_lpv"));
+  EXPECT_EQ(written.column("verdict_lpv").back(), 2.0);  // degraded
+  EXPECT_EQ(written.column("verdict_lpv").front(), 0.0);  // not_excited before the gate's window has filled
+
+  // A loss of 0.2 is no fault with a threshold of 0.5.
+  const CommandResult lenient = run("--alarm-threshold 0.5");
+  ASSERT_EQ(lenient.exit_code, 0) << lenient.err;
+  EXPECT_EQ(nlohmann::json::parse(lenient.out)["estimators"]["lpv"]["verdict"], "healthy");
+  const CommandResult bad = run("--alarm-threshold 1.5");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--alarm-threshold"), std::string::npos) << bad.err;
+  EXPECT_EQ(run("--alarm-persistence 0").exit_code, 2);
+}
+
 }  // namespace
 }  // namespace lpvfe::testing

@@ -64,7 +64,10 @@ TEST(IdentifyCli, FitsASimulatedBenchLogAndWritesAVehicleFileThatLoadsBack) {
   EXPECT_EQ(identified.damper.beta1, summary["estimates"]["beta1"].get<double>());
   EXPECT_EQ(identified.damper.beta2, summary["estimates"]["beta2"].get<double>());
   EXPECT_EQ(identified.damper.tau, summary["estimates"]["tau"].get<double>());
-  EXPECT_EQ(identified.damper.force_max, 21.0);
+  // force_max is identified (the 4 mm road clips the static force around every stroke's peak): 21 N.
+  EXPECT_EQ(summary["force_limit"]["status"].get<std::string>(), "identified");
+  EXPECT_EQ(identified.damper.force_max, summary["estimates"]["force_max"].get<double>());
+  EXPECT_NEAR(identified.damper.force_max, 21.0, 0.03 * 21.0);
   EXPECT_EQ(identified.corner.k_s, 1396.80);  // [vehicle] copied from the prior
   for (const char* name : {"k_nom", "c_nom", "beta1", "beta2", "tau"}) {
     SCOPED_TRACE(name);

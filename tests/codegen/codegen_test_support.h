@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli/cli_test_support.h"
+#include "lpvfe/vehicle/er_damper.h"
 #include "lpvfe/codegen/observer_codegen.h"
 #include "lpvfe/estimation/fault_alarm.h"
 #include "lpvfe/estimation/lpv_observer.h"
@@ -54,7 +55,7 @@ inline const io::GainsFile& designFor(const std::string& vehicle_file, double ro
   if (auto it = cache.find(key); it != cache.end()) return it->second;
   const vehicle::VehicleParameters vehicle = io::loadVehicle(vehicle_file);
   const lpv::AugmentedModel model = lpv::buildAugmentedModel(vehicle.corner, lpv::sineRoadModel(2.0 * M_PI * road_hz));
-  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle.damper.force_max, lpv::SynthesisSettings{});
+  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle::forceRange(vehicle.damper), lpv::SynthesisSettings{});
   EXPECT_TRUE(design.ok());
   lpv::GainsExportOptions options;
   options.vehicle_file = vehicle_file;

@@ -273,7 +273,35 @@ TEST(BaselineArguments, BadCommonArgumentsNameTheValue) {
     expectInvalid([&] { makeBaseline(name, bad, 1e-3, 30.0); }, "m_s (kg) = 0");
     bad = car;
     bad.damper.force_max = -5.0;
-    expectInvalid([&] { makeBaseline(name, bad, 1e-3, 30.0); }, "force_max (N) = -5");
+    expectInvalid([&] { makeBaseline(name, bad, 1e-3, 30.0); }, "force range (N) = -5");
+  }
+}
+
+// The band comes from the caller (the gains file's rho_eps): a band above every force holds alpha at 1
+// throughout, a narrow one lets it learn most of the time.
+TEST(BaselineArguments, TheFrozenBandIsTheOneGiven) {
+  const vehicle::VehicleParameters car = sobenCar();
+  for (const std::string& name : baselineNames()) {
+    for (const double rho_eps : {0.5, 1000.0}) {
+      const auto estimator = makeBaseline(name, car, 1e-3, 2 * kPi * kRoadHz, rho_eps);
+      int updating = 0;
+      double farthest = 0.0;
+      for (int k = 0; k < 4000; ++k) {
+        SensorSample sample;
+        sample.z_def = 0.004 * std::sin(2 * kPi * kRoadHz * k * 1e-3);
+        sample.zs_ddot = -(car.corner.k_s * sample.z_def) / car.corner.m_s;
+        sample.d_c = 0.2;
+        const EstimatorOutput out = estimator->step(sample);
+        updating += out.alpha_updating ? 1 : 0;
+        farthest = std::max(farthest, std::abs(out.alpha_hat - 1.0));
+      }
+      if (rho_eps > 100.0) {
+        EXPECT_EQ(updating, 0) << name;
+        EXPECT_EQ(farthest, 0.0) << name;
+      } else {
+        EXPECT_GT(updating, 2000) << name;
+      }
+    }
   }
 }
 

@@ -83,7 +83,7 @@ TEST(CoupledCornerObservers, CorrectionRemovesTheCouplingBiasOnTheBench) {
   double worst_independent = 0.0, worst_coupled = 0.0;
   for (bool compensate : {false, true}) {
     io::TimeSeries run = plant;
-    sim::runCoupledLpv(run, gains, io::loadFullVehicle(s.vehicle), AlarmOptions{}, s.dt, compensate);
+    sim::runCoupledLpv(run, gains, io::loadFullVehicle(s.vehicle), VerdictOptions{}, s.dt, compensate);
     for (const char* corner : sim::kCornerSuffixes) {
       const sim::EstimatorMetrics m = sim::computeMetrics(run, "lpv", 10.0, 30.0, INFINITY, INFINITY, corner);
       std::printf("[coupling] %s %s: bias_end %+.4f rmse %.4f\n", compensate ? "coupled    " : "independent", corner,

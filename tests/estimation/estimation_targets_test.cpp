@@ -45,8 +45,8 @@ std::map<std::string, sim::EstimatorMetrics> run(const sim::Scenario& s, const s
       if (name == "lpv" && !full) estimators.push_back(std::make_unique<LpvObserver>(gains));
       if (name != "lpv") estimators.push_back(makeBaseline(name, gains.vehicle, gains.sample_time, gains.road_parameter));
     }
-    if (c == 0 && full) sim::runCoupledLpv(series, gains, io::loadFullVehicle(s.vehicle), AlarmOptions{}, s.dt);
-    sim::runEstimators(series, estimators, AlarmOptions{}, s.dt, suffixes[c]);
+    if (c == 0 && full) sim::runCoupledLpv(series, gains, io::loadFullVehicle(s.vehicle), VerdictOptions{}, s.dt);
+    sim::runEstimators(series, estimators, VerdictOptions{}, s.dt, suffixes[c]);
     const vehicle::FaultProfile fault(full && c < s.corner_faults.size() ? s.corner_faults[c] : s.fault);
     for (const std::string& name : names) {
       const sim::EstimatorMetrics m = sim::computeMetrics(series, name, s.metrics_window[0], s.metrics_window[1],

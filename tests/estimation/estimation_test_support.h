@@ -4,6 +4,7 @@
 // design, not the dense check).
 #include <gtest/gtest.h>
 
+#include "lpvfe/vehicle/er_damper.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/lpv/gains_export.h"
 #include "lpvfe/sim/scenario.h"
@@ -12,7 +13,7 @@ namespace lpvfe::estimation::test_support {
 
 inline io::GainsFile gainsFor(const vehicle::VehicleParameters& vehicle, const lpv::RoadModel& road) {
   const lpv::AugmentedModel model = lpv::buildAugmentedModel(vehicle.corner, road);
-  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle.damper.force_max, lpv::SynthesisSettings{});
+  const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle::forceRange(vehicle.damper), lpv::SynthesisSettings{});
   EXPECT_TRUE(design.ok());
   return lpv::toGainsFile(design, lpv::verifyDesign(design, 101), vehicle, lpv::GainsExportOptions{});
 }

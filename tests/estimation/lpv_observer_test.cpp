@@ -49,7 +49,7 @@ std::vector<double> runLpv(io::TimeSeries& run, const io::GainsFile& gains, bool
   if (use_true_rate) run.add("z_def_dot", run.column("z_def_dot_true"));
   std::vector<std::unique_ptr<FaultEstimator>> estimators;
   estimators.push_back(std::make_unique<LpvObserver>(gains));
-  sim::runEstimators(run, estimators, AlarmOptions{}, gains.sample_time);
+  sim::runEstimators(run, estimators, VerdictOptions{}, gains.sample_time);
   return run.column("alpha_hat_lpv");
 }
 

@@ -193,6 +193,70 @@ TEST_F(ScenarioFile, FaultKinds) {
   EXPECT_EQ(scenario.pwm.constant, 1.0);
 }
 
+TEST_F(ScenarioFile, RandomPwmAndIntermittentFault) {
+  std::string text = kMinimal;
+  text.replace(0, 15, "duration = 30.0");
+  sim::Scenario scenario = loadScenario(write(text + R"([pwm]
+kind = "random"
+min = 0.05
+max = 0.45
+hold_min = 0.1
+hold_max = 0.5
+seed = 3
+[fault]
+kind = "intermittent"
+t_start = 5.0
+alpha_end = 0.3
+on_time = 0.5
+off_time = 1.5
+)"));
+  EXPECT_EQ(scenario.pwm.kind, PwmKind::kRandom);
+  EXPECT_EQ(scenario.pwm.random_min, 0.05);
+  EXPECT_EQ(scenario.pwm.random_max, 0.45);
+  EXPECT_EQ(scenario.pwm.hold_min, 0.1);
+  EXPECT_EQ(scenario.pwm.hold_max, 0.5);
+  EXPECT_EQ(scenario.pwm.seed, 3u);
+  EXPECT_EQ(scenario.fault.kind, FaultKind::kIntermittent);
+  EXPECT_EQ(scenario.fault.t_start, 5.0);
+  EXPECT_EQ(scenario.fault.alpha_end, 0.3);
+  EXPECT_EQ(scenario.fault.on_time, 0.5);
+  EXPECT_EQ(scenario.fault.off_time, 1.5);
+  // The run's end is where lastChangeStart() looks back from (fault_profile.h).
+  EXPECT_EQ(scenario.fault.horizon, 30.0);
+  // The seed is optional; `kind` may also name the original forms.
+  scenario = loadScenario(write(kMinimal + "[pwm]\nkind = \"random\"\nmin = 0.2\nmax = 0.2\nhold_min = 1\nhold_max = 1\n"));
+  EXPECT_EQ(scenario.pwm.seed, 1u);
+  scenario = loadScenario(write(kMinimal + "[pwm]\nkind = \"constant\"\nconstant = 0.25\n"));
+  EXPECT_EQ(scenario.pwm.kind, PwmKind::kConstant);
+  EXPECT_EQ(scenario.pwm.constant, 0.25);
+}
+
+TEST_F(ScenarioFile, PerCornerIntermittentFaultsGetTheRunsEnd) {
+  std::string text = kMinimal;
+  text.replace(text.find("quarter-car-nonlinear"), 21, "full-vehicle");
+  const sim::Scenario scenario = loadScenario(write(text + R"([corners.rear-right.fault]
+kind = "intermittent"
+t_start = 10.0
+alpha_end = 0.5
+on_time = 2.0
+off_time = 3.0
+[corners.front-left.pwm]
+kind = "random"
+min = 0.1
+max = 0.3
+hold_min = 0.2
+hold_max = 0.4
+)"));
+  ASSERT_EQ(scenario.corner_faults.size(), 4u);
+  EXPECT_EQ(scenario.corner_faults[vehicle::kRearRight].kind, FaultKind::kIntermittent);
+  EXPECT_EQ(scenario.corner_faults[vehicle::kRearRight].horizon, 80.0);
+  EXPECT_EQ(scenario.corner_faults[vehicle::kFrontLeft].kind, FaultKind::kNone);
+  ASSERT_EQ(scenario.corner_pwm.size(), 4u);
+  EXPECT_EQ(scenario.corner_pwm[vehicle::kFrontLeft].kind, PwmKind::kRandom);
+  EXPECT_EQ(scenario.corner_pwm[vehicle::kFrontLeft].random_max, 0.3);
+  EXPECT_EQ(scenario.corner_pwm[vehicle::kRearLeft].kind, PwmKind::kConstant);
+}
+
 TEST_F(ScenarioFile, PerCornerOverridesFillFourEntries) {
   std::string text = kMinimal;
   text.replace(text.find("quarter-car-nonlinear"), 21, "full-vehicle");
@@ -311,7 +375,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"RampWithoutEnd", kMinimal + "[fault]\nkind = \"ramp\"\nt_start = 25\nalpha_end = 0.5\n",
                     "missing required key 'fault.t_end'"},
         BadScenario{"UnknownFaultKind", kMinimal + "[fault]\nkind = \"sudden\"\n",
-                    "'fault.kind' is 'sudden'; expected one of none, step, ramp, first-order, file"},
+                    "'fault.kind' is 'sudden'; expected one of none, step, ramp, first-order, file, intermittent"},
         BadScenario{"FaultKeyOfAnotherKind", kMinimal + "[fault]\nkind = \"step\"\nt_start = 1\nalpha_end = 0.5\nt_end = 3\n",
                     "unknown key 'fault.t_end'; known keys in [fault]: kind, t_start, alpha_end"},
         BadScenario{"WindowOutside", kMinimal + "[metrics]\nwindow = [5.0, 90.0]\n",
@@ -330,6 +394,33 @@ INSTANTIATE_TEST_SUITE_P(
                     "key 'vehicle' cannot be resolved: unknown vehicle 'soben-kar'", false},
         BadScenario{"MissingRoadFile", minimalWith("kind = \"sine\"", "kind = \"file\"\nfile = \"nowhere.csv\""),
                     "key 'road.file' names the file 'nowhere.csv', which does not exist", false},
+        BadScenario{"RandomPwmWithoutRange", kMinimal + "[pwm]\nkind = \"random\"\nhold_min = 0.1\nhold_max = 0.5\n",
+                    "missing required key 'pwm.min'"},
+        BadScenario{"RandomPwmMaxBelowMin", kMinimal + "[pwm]\nkind = \"random\"\nmin = 0.4\nmax = 0.2\nhold_min = 0.1\nhold_max = 0.5\n",
+                    "key 'pwm.max' must not be below min (0.4), got 0.2"},
+        BadScenario{"RandomPwmPercent", kMinimal + "[pwm]\nkind = \"random\"\nmin = 5\nmax = 45\nhold_min = 0.1\nhold_max = 0.5\n",
+                    "key 'pwm.min' must be a number in [0, 1], got 5"},
+        BadScenario{"RandomPwmZeroHold", kMinimal + "[pwm]\nkind = \"random\"\nmin = 0.1\nmax = 0.2\nhold_min = 0\nhold_max = 0.5\n",
+                    "key 'pwm.hold_min' must be a positive number, got 0"},
+        BadScenario{"RandomPwmHoldsReversed", kMinimal + "[pwm]\nkind = \"random\"\nmin = 0.1\nmax = 0.2\nhold_min = 0.5\nhold_max = 0.1\n",
+                    "key 'pwm.hold_max' must not be below hold_min (0.5 s), got 0.1"},
+        BadScenario{"RandomPwmSeed", kMinimal + "[pwm]\nkind = \"random\"\nmin = 0.1\nmax = 0.2\nhold_min = 0.1\nhold_max = 0.5\nseed = -1\n",
+                    "key 'pwm.seed' must be an integer in [0, 4294967295], got -1"},
+        BadScenario{"RandomPwmWithConstant", kMinimal + "[pwm]\nkind = \"random\"\nconstant = 0.3\n",
+                    "unknown key 'pwm.constant'; known keys in [pwm]: kind, min, max, hold_min, hold_max, seed"},
+        BadScenario{"UnknownPwmKind", kMinimal + "[pwm]\nkind = \"chirp\"\n",
+                    "'pwm.kind' is 'chirp'; expected one of constant, steps, file, random"},
+        BadScenario{"PwmKindWithoutItsKey", kMinimal + "[pwm]\nkind = \"steps\"\nconstant = 0.3\n",
+                    "key 'pwm.kind' is \"steps\" but the key 'pwm.steps' is missing"},
+        BadScenario{"IntermittentWithoutOffTime",
+                    kMinimal + "[fault]\nkind = \"intermittent\"\nt_start = 5\nalpha_end = 0.5\non_time = 1\n",
+                    "missing required key 'fault.off_time'"},
+        BadScenario{"IntermittentZeroOnTime",
+                    kMinimal + "[fault]\nkind = \"intermittent\"\nt_start = 5\nalpha_end = 0.5\non_time = 0\noff_time = 1\n",
+                    "key 'fault.on_time' must be a positive number, got 0"},
+        BadScenario{"IntermittentWithRampEnd",
+                    kMinimal + "[fault]\nkind = \"intermittent\"\nt_start = 5\nalpha_end = 0.5\non_time = 1\noff_time = 1\nt_end = 9\n",
+                    "unknown key 'fault.t_end'; known keys in [fault]: kind, t_start, alpha_end, on_time, off_time"},
         BadScenario{"SyntaxError", kMinimal + "[fault\nkind = \"none\"\n", "TOML syntax error at line 7, column", false}),
     [](const ::testing::TestParamInfo<BadScenario>& param_info) { return std::string(param_info.param.what); });
 

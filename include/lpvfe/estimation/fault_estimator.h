@@ -25,6 +25,10 @@ struct EstimatorOutput {
   double rho = 0.0;             // N: the healthy damper force the online model computes (the scheduling variable)
   double z_def_dot = 0.0;       // m/s: the rate the damper model used
   bool alpha_updating = false;  // false while the estimate is held (|rho| too small to tell)
+  // true while |rho| (the interval's mean) is beyond the design's scheduling range rho_max: the gain is the
+  // range edge's, outside the design's guarantee for a varying rho (LPV observer; always false for the
+  // baselines, which have no design range)
+  bool outside_design_range = false;
 };
 
 class FaultEstimator {

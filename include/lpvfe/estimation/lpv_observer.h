@@ -3,12 +3,23 @@
 //
 // Per sample k, with the gains file's exact first-order-hold table (io/gains_file.h), k counting the samples
 // aligned by the rate estimator (rate_estimator.h: the outputs lag the sensors by its delay()):
-//   rho[k]   = sat(F_ER[k])            online damper model (online_damper_model.h), saturated to +-rho_max
+//   rho[k]   = F_ER[k]                 online damper model (online_damper_model.h): the model's own force,
+//                                      limited only by the damper model's own force_max (if it has one)
 //   u[k]     = F_s(z_def[k]) - k_s z_def[k]   the known nonlinear part of the spring (0 for a linear spring),
 //                                              which acts exactly where the damper force acts (NOTES.md 4.5)
-//   v[k]     = [z_def[k]; z_s''[k]; u[k]],  r = (rho[k-1] + rho[k]) / 2
-//   x_hat[k] = Phi(r) x_hat[k-1] + Gamma(r) v[k-1] + GammaRamp(r) (v[k] - v[k-1])
+//   v[k]     = [z_def[k]; z_s''[k]; u[k]],  r = (rho[k-1] + rho[k]) / 2,  r_s = sat(r, +-rho_max)
+//   s        = r / r_s (1 inside the design range, > 1 beyond it),  T_s = diag(I, s, I) (s on alpha)
+//   x_hat[k] = T_s^-1 ( Phi(r_s) T_s x_hat[k-1] + Gamma(r_s) v[k-1] + GammaRamp(r_s) (v[k] - v[k-1]) )
 //   alpha_hat[k] = x_hat[k](alpha)     the estimate at t[k], using the samples up to k
+// Only the gain schedule is clamped to the design range, never the force in the model (docs/estimation.md,
+// "The force range"). Beyond rho_max the model's output is alpha * r = (s alpha) * r_s: the plant at force
+// r with fault alpha is exactly the plant at r_s with fault s alpha (alpha enters only as the product
+// alpha rho). So the observer runs the design's edge observer on the scaled state T_s x_hat and scales back.
+// For frozen |r| > rho_max its error dynamics are T_s^-1 (A_cl(r_s)) T_s: the same eigenvalues (decay rate
+// beta) as at the edge, and the noise-to-e_alpha norms of the edge divided by s. Clamping the force as well
+// (the observer before) made alpha_hat read r / rho_max times too high. What is not covered: a force that
+// varies while beyond the range (T_s varies) has no common-P certificate; the samples are counted
+// (outside_design_range) and reported.
 // Phi, Gamma, GammaRamp are linearly interpolated in rho inside one segment of the schedule (banded:
 // rho <= -rho_eps, |rho| < rho_eps where alpha is frozen and held exactly, rho >= rho_eps; paper-vertex:
 // one segment). Why not forward Euler: the wheel-hop mode (~234 rad/s) and the observer's fast poles (up to

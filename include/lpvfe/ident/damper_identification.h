@@ -3,8 +3,9 @@
 // d_c and the force F_ER a force sensor measured (damper_log.h), by robust nonlinear least squares (Ceres).
 //
 // Model. tau dF/dt + F = u(t),  u = sat( k_nom z_def + c_nom z_def_dot + beta1 d_c^beta2 S(z_def_dot) ),
-// |u| <= force_max (from the prior, not identified), S = sign (or tanh(v / v0) if the prior damper has a
-// smooth_sign_velocity v0). Parameters theta = (k_nom, c_nom, beta1, beta2, tau).
+// |u| <= force_max (identified: "Force limit" below; or from the prior), S = sign (or tanh(v / v0) if the
+// prior damper has a smooth_sign_velocity v0). Parameters theta = (k_nom, c_nom, beta1, beta2, tau) and the
+// force limit L = force_max (+infinity: no limit).
 //
 // Discretisation of the lag (simulated over the whole log, F_0 = u_0): over [t_k, t_k+1], h = t_k+1 - t_k,
 // the input u is taken linear between its values at the interval's ends (first-order hold) and the ODE is
@@ -54,6 +55,27 @@
 // condition number below 1e-7) holds the parameter with the largest share of the null direction; a
 // relative standard error se / max(|theta|, |prior|) above max_relative_standard_error holds the worst such
 // parameter; after each hold the remaining ones are fitted again.
+//
+// Force limit (ForceLimitMode::kIdentify, the default). The static force is clipped at +-L before the lag,
+// so the delivered force approaches L smoothly and stays there while |u| > L; whether the damper has a
+// limit at all is a model choice, made by an information criterion:
+//   1. fit theta with no limit (L = +infinity): robust cost C0 = sum rho, residual long-run factor cf;
+//   2. profile L over candidates at the top of the observed |F| distribution (its 80, 90, 95, 98, 99, 99.5,
+//      99.8, 99.9 % quantiles and its maximum, plus the prior's finite force_max), keeping those below the
+//      largest static force U of fit 1 (a limit above U clips nothing); theta is refitted at each
+//      candidate, giving C(L);
+//   3. from the best candidate, fit theta and L together (L free: its standard error and 95 % interval come
+//      from the covariance like the others'): cost C1;
+//   4. with n_eff = N / cf samples' worth of independent residuals, D = n_eff ln(C0 / C1) is the Gaussian
+//      log-likelihood gain (times 2) of the limit; BIC charges ln(n_eff) for the one extra parameter. The
+//      limit is chosen when D > ln(n_eff) and the model clips the static force on at least 0.5 % of the
+//      samples (a limit "found" on a few peaks would fit noise or one stroke's model error).
+// Otherwise the result is "no limit" (force_max = +infinity) and the report says up to what force the data
+// exclude one: the largest candidate L whose refitted cost is worse than no limit by more than the same
+// criterion (n_eff ln(C(L) / C0) > ln(n_eff)). "none (never reached)": the prior's finite limit lies at or
+// above U, or no candidate changes the fit beyond the criterion either way: the log never drives the static
+// force far enough for a limit to show, so the data cannot say whether the damper has one.
+// ForceLimitMode::kPrior keeps the prior's force_max, as fixed and not identified.
 #include <array>
 #include <cstddef>
 #include <string>
@@ -71,8 +93,25 @@ enum class RobustLoss { kSquared, kHuber, kCauchy };
 std::string toString(RobustLoss loss);
 RobustLoss parseRobustLoss(const std::string& name);
 
+// kIdentify: decide between "no limit" and a limit value from the data (see the header comment);
+// kPrior: force_max from the prior, held.
+enum class ForceLimitMode { kIdentify, kPrior };
+// "identify", "prior"; parseForceLimitMode throws lpvfe::InputError for anything else.
+std::string toString(ForceLimitMode mode);
+ForceLimitMode parseForceLimitMode(const std::string& name);
+
+// Which z_def_dot the viscous term c_nom z_def_dot uses when the rate is derived (not measured):
+// kChord: the chord slope (z_k+1 - z_k)/h, exact through the lag and without filter error, but it puts the
+// deflection sensor's noise into the static force before the clip at c_nom sqrt(2) sigma_z / h per sample
+// (0.85 N at 10 um, 8.5 N at 0.1 mm and 1 kHz): where the model clips, that noise is clipped asymmetrically
+// and biases the fit; kFiltered: the zero-phase filtered rate (damper_log.h, gain flat to r^4, no phase);
+// kAuto: the chord slope when that per-sample noise is below 1 N (bench sensors), else the filtered rate.
+enum class ViscousRate { kAuto, kChord, kFiltered };
+
 struct IdentificationOptions {
   RobustLoss loss = RobustLoss::kHuber;
+  ViscousRate viscous_rate = ViscousRate::kAuto;
+  ForceLimitMode force_limit = ForceLimitMode::kIdentify;
   double loss_scale = 0.0;  // N; 0: 1.345 (Huber) or 2.385 (Cauchy) times 1.4826 MAD of the initial fit
   double max_relative_standard_error = 0.5;  // above it a parameter is "not identifiable"
   int max_iterations = 200;                  // Ceres iterations per solve
@@ -97,9 +136,35 @@ struct ParameterEstimate {
   std::string note;             // e.g. "at its lower bound", "fitted with beta2 held at 1"
 };
 
+// The force limit force_max: identified, none, or from the prior.
+struct ForceLimitEstimate {
+  // "identified": a limit value, with its standard error and interval;
+  // "none": no limit (the data prefer none; `excluded_below` says up to where a limit is ruled out);
+  // "none (never reached)": no limit can be identified: the static force never goes far enough;
+  // "prior": held at the prior's value (ForceLimitMode::kPrior).
+  std::string status;
+  double value = 0.0;                 // N; +infinity for no limit (status none...)
+  bool identifiable = false;          // true only for "identified"
+  double standard_error = 0.0;        // N; NaN unless identified
+  double ci_low = 0.0, ci_high = 0.0; // 95 % interval, N; NaN unless identified
+  double prior = 0.0;                 // the prior's force_max, N (+infinity: none)
+  double largest_static_force = 0.0;  // max |u| of the model without a limit, N
+  double excluded_below = 0.0;        // N: every tested limit at or below it fits significantly worse; NaN if none
+  double cost_no_limit = 0.0;         // C0 = sum rho without a limit, N^2
+  double cost_limit = 0.0;            // C1 with the best limit, N^2 (NaN if no candidate)
+  double criterion = 0.0;             // D = n_eff ln(C0 / C1)
+  double penalty = 0.0;               // ln(n_eff), the BIC charge of one parameter
+  double clipped_fraction = 0.0;      // share of samples the best limit clips
+  std::vector<double> candidates;     // tested limits, N
+  std::vector<double> candidate_gain; // n_eff ln(C0 / C(L)) per candidate (> 0: the limit fits better)
+  std::string note;                   // one sentence saying what the data show
+};
+
 struct IdentificationResult {
   std::array<ParameterEstimate, kParameterCount> parameters;
-  vehicle::DamperParameters damper;  // the prior with the estimates in place (held ones keep the prior)
+  ForceLimitEstimate force_limit;
+  vehicle::DamperParameters damper;  // the prior with the estimates in place (held ones keep the prior),
+                                     // force_max = force_limit.value
   std::string loss;                  // "huber", ...
   double loss_scale = 0.0;           // N (0 for squared)
   double initial_sigma = 0.0;        // 1.4826 MAD of the initial fit's residuals, N
@@ -114,6 +179,7 @@ struct IdentificationResult {
   std::vector<double> duty_levels;   // distinct d_c values present while moving (up to 12, rounded 1e-4)
   double saturated_fraction = 0.0;   // share of samples where the model's static force is clipped
   std::string rate_source;           // how z_def_dot was obtained
+  std::string viscous_rate;          // what the viscous term used: "measured", "chord slope", "filtered rate"
   std::string derivative_choice;     // how the derivative cutoff was chosen (series overload), or empty
   std::size_t samples = 0;
   std::vector<std::string> warnings;
@@ -140,7 +206,10 @@ IdentificationResult identifyDamper(const io::TimeSeries& series, const DamperLo
 
 // The model's force F_ER over the log for given parameters (the same recursion as the fit), N. Uses
 // log.d_c, or `duty` if it is not empty (same length as the log).
+// `viscous` as in the identification (IdentificationResult::viscous_rate: kFiltered for "filtered rate";
+// kAuto is taken as kChord here).
 std::vector<double> simulateDamperForce(const DamperLog& log, const vehicle::DamperParameters& damper,
-                                        const std::vector<double>& duty = {});
+                                        const std::vector<double>& duty = {},
+                                        ViscousRate viscous = ViscousRate::kChord);
 
 }  // namespace lpvfe::ident

@@ -4,7 +4,9 @@
 //
 // Sampling: one row every scenario.dt from t = 0 to t = duration. The duty cycle and alpha are held over
 // each sample interval (the controller's zero-order hold); the road is evaluated continuously inside the
-// integrator. The plant starts at rest at static equilibrium.
+// integrator. The plant starts at rest at static equilibrium (and a Bouc-Wen damper at z = 0).
+// The plant's dampers are the vehicle file's with the scenario's plant_damper applied (plantDamper(), every
+// corner of a full vehicle), with the ER or the hysteretic force law (vehicle/hysteretic_plant.h).
 // Columns (quarter-car):
 //   t                  s
 //   z_def, zs_ddot     measured (noisy, quantised) deflection m and chassis acceleration m/s^2
@@ -19,6 +21,7 @@
 
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/sim/scenario.h"
+#include "lpvfe/vehicle/parameters.h"
 #include "lpvfe/vehicle/time_integration.h"
 
 namespace lpvfe::sim {
@@ -32,5 +35,9 @@ struct SimulationOptions {
 };
 
 io::TimeSeries simulatePlant(const Scenario& scenario, const SimulationOptions& options = {});
+
+// The damper parameters the plant uses: `model` (the vehicle file's) with spec's scales and force_max
+// applied. Throws lpvfe::InputError for a scale that is not finite and > 0 or a force_max that is not > 0.
+vehicle::DamperParameters plantDamper(const vehicle::DamperParameters& model, const PlantDamperSpec& spec);
 
 }  // namespace lpvfe::sim

@@ -4,6 +4,7 @@
 // Units: SI, time in seconds, duty cycles as fractions in [0, 1].
 #include <array>
 
+#include "lpvfe/vehicle/hysteretic_damper.h"
 #include "lpvfe/vehicle/signal_specs.h"
 
 #include <optional>
@@ -14,6 +15,21 @@
 namespace lpvfe::sim {
 
 enum class PlantModel { kQuarterCarLinear, kQuarterCarNonlinear, kFullVehicle };
+
+// How the simulated plant's dampers differ from the vehicle file's damper, which the estimators keep
+// (docs/vehicle-models.md, "Plants that differ from the model"). The defaults change nothing.
+struct PlantDamperSpec {
+  enum class Model { kEr, kBoucWen } model = Model::kEr;  // ErDamper, or HystereticDamper
+  // Factors on the vehicle file's values (every corner's for a full vehicle), > 0.
+  double k_nom_scale = 1.0;
+  double c_nom_scale = 1.0;
+  double tau_scale = 1.0;
+  double beta1_scale = 1.0;
+  double beta2_scale = 1.0;
+  // Replaces the vehicle file's force_max (N; +infinity: no saturation); empty keeps it.
+  std::optional<double> force_max;
+  vehicle::HysteresisParameters hysteresis;  // Model::kBoucWen only
+};
 
 using vehicle::FaultSpec;
 using vehicle::PwmSpec;
@@ -26,6 +42,7 @@ struct Scenario {
   double dt = 0.001;         // estimator / output sample time, s
   std::string vehicle = "soben-car";  // built-in vehicle name or a path
   PlantModel plant = PlantModel::kQuarterCarNonlinear;
+  PlantDamperSpec plant_damper;  // the plant's dampers only; the estimators use the vehicle file's
   RoadSpec road;
   PwmSpec pwm;
   // One fault for a quarter-car; for a full vehicle `corner_faults` may give one per corner

@@ -19,6 +19,12 @@ struct DutyForForce {
   double force_error = 0.0; // produced minus requested static force at the clamped d_c, N
 };
 
+// The damper's force range, N: force_max when the damper saturates; for a damper without a force limit
+// (force_max = +infinity) the force a healthy damper delivers at full duty and a deflection rate of
+// 0.25 m/s, beta1 + 0.25 c_nom (+ k_nom x 0 at zero deflection). It is a scale, not a limit: the default
+// scheduling range rho_max of an observer design and the force scale of the baselines.
+double forceRange(const DamperParameters& damper);
+
 class ErDamper {
  public:
   explicit ErDamper(const DamperParameters& parameters);

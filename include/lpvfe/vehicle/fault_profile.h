@@ -9,9 +9,14 @@
 //   first-order  alpha = 1 for t <= t0, a + (1 - a) exp(-(t - t0)/tc) for t >= t0 (tc = time_constant > 0)
 //   file         CSV with a header row and columns t, alpha: linear interpolation (a fault develops
 //                continuously; a ramp is two rows), held at the end values outside the file's span
+//   intermittent alpha = a on [t0 + k P, t0 + k P + on) for k = 0, 1, 2, ..., 1 otherwise, with
+//                P = on + off (on_time, off_time > 0): a damper that fails and recovers (a loose connector,
+//                an overheating driver). Endless; FaultSpec::horizon only tells lastChangeStart() where
+//                the run ends.
 //
-// All parameters and file values are validated (alpha in [0, 1], finite times, t_end >= t_start, tc > 0):
-// lpvfe::InputError names the bad value (and for a file, the file and line).
+// All parameters and file values are validated (alpha in [0, 1], finite times, t_end >= t_start, tc > 0,
+// on_time and off_time finite and > 0): lpvfe::InputError names the bad value (and for a file, the file
+// and line).
 #include <limits>
 #include <memory>
 #include <string>
@@ -35,7 +40,10 @@ class FaultProfile {
   // Metrics use it: detect_delay counts from it, false alarms are those raised before it.
   double onset() const;
   // The time the last change of alpha starts (s), +infinity when alpha never changes: where settle_time
-  // counts from (DESIGN.md section 4). Equal to onset() except for files with several separate changes.
+  // counts from (DESIGN.md section 4). Equal to onset() except for files with several separate changes
+  // and for the intermittent kind. Intermittent: the last transition (on or off) at or before
+  // spec().horizon, so settle_time measures how fast the estimate follows the last jump of the run (t_start
+  // if the horizon comes before t_start); +infinity when the horizon is infinite (no last change exists).
   double lastChangeStart() const;
   bool faulty() const { return onset() < std::numeric_limits<double>::infinity(); }
   const FaultSpec& spec() const { return spec_; }

@@ -2,6 +2,7 @@
 // Pure-data descriptions of the signals that drive a simulation: road, PWM duty cycle, fault, sensors.
 // Parsed from scenario files by io/scenario_file.h; turned into time functions by road.h, pwm.h,
 // fault_profile.h and sensors.h. Units: SI, time in s, duty cycles and alpha as fractions in [0, 1].
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,22 +37,36 @@ struct RoadSpec {
   double right_track_delay = 0.0;  // s
 };
 
-// PWM duty cycle d_c(t), a fraction in [0, 1]: a constant, a series of steps [time, duty], or a file.
+// PWM duty cycle d_c(t), a fraction in [0, 1]: a constant, a series of steps [time, duty], a file, or a
+// random staircase (levels uniform in [random_min, random_max], each held for a time uniform in
+// [hold_min, hold_max], reproducible from `seed`; vehicle/pwm.h gives the draw order).
 struct PwmSpec {
-  enum class Kind { kConstant, kSteps, kFile } kind = Kind::kConstant;
+  enum class Kind { kConstant, kSteps, kFile, kRandom } kind = Kind::kConstant;
   double constant = 0.3;
   std::vector<std::pair<double, double>> steps;  // (t, d_c), held from t until the next step
   std::string file;                              // CSV with columns t, d_c
+  // random
+  double random_min = 0.05;  // lowest level, fraction
+  double random_max = 0.45;  // highest level, fraction
+  double hold_min = 0.1;     // shortest hold, s
+  double hold_max = 0.5;     // longest hold, s
+  unsigned seed = 1;
 };
 
 // Loss-of-effectiveness fault alpha(t) in [0, 1]; 1 is healthy.
 struct FaultSpec {
-  enum class Kind { kNone, kStep, kRamp, kFirstOrder, kFile } kind = Kind::kNone;
+  enum class Kind { kNone, kStep, kRamp, kFirstOrder, kFile, kIntermittent } kind = Kind::kNone;
   double t_start = 0.0;    // s: onset
   double t_end = 0.0;      // s: end of the ramp
-  double alpha_end = 1.0;  // final alpha
+  double alpha_end = 1.0;  // final alpha (intermittent: alpha while the fault is on)
   double time_constant = 1.0;  // s: first-order response time constant
   std::string file;        // CSV with columns t, alpha
+  // intermittent: alpha = alpha_end for on_time s, then 1 for off_time s, repeated from t_start
+  double on_time = 1.0;    // s
+  double off_time = 1.0;   // s
+  // intermittent: the end of the run (s), from which FaultProfile::lastChangeStart() looks back for the
+  // last transition; the scenario loader sets it to the scenario's duration. +infinity: no end known.
+  double horizon = std::numeric_limits<double>::infinity();
 };
 
 struct SensorSpec {

@@ -1,0 +1,65 @@
+#pragma once
+// Checks of a log against the gains file it is to be estimated with, after log_checks.h has made it
+// structurally sound (columns, time base, held NaN samples):
+//
+// Sensor noise. The white-noise std of z_def and zs_ddot is estimated from the log itself, robustly, from
+// the fourth differences d_k = z[k-2] - 4 z[k-1] + 6 z[k] - 4 z[k+1] + z[k+2]: for white noise of std sigma
+// their std is sqrt(70) sigma, while a signal's part is (w T)^4 times its amplitude (3e-3 at the Soben-car's
+// 37 Hz wheel hop at 1 kHz): sigma_hat = 1.4826 median|d| / sqrt(70), the median so that the odd spike or
+// force jump does not count. The design assumed the gains file's [noise] z_def and zs_ddot; a log noisier
+// than that by more than kNoiseWarningFactor gets a warning with the command that redesigns for it (the
+// observer's H2 bound is for the design's noise; more noise is more variance and, through the rate estimate
+// and the sign of the Coulomb term, bias).
+//
+// Units, by the consistency of the two sensors with the vehicle. With the damper delivering alpha F,
+//   -(m_s zs_ddot + F_s(z_def)) = alpha F_ER(z_def, z_def_dot, d_c)          (docs/conventions.md)
+// must hold for one alpha in [0, 1] up to noise and model error. For each reading of the columns (zs_ddot in
+// m/s^2 or in g, z_def in m or in mm) the online damper model (estimation/online_damper_model.h) is run
+// over the first kUnitCheckSpan seconds and alpha fitted by least squares over the samples where
+// |rho| >= rho_eps; the relative residual ||lhs - alpha F|| / ||lhs|| says how well that reading fits. A
+// log whose as-read residual is more than twice that of another reading, which itself fits (relative
+// residual below 0.5, alpha in [0.2, 1.5]), is in the wrong unit: InputError naming the column, the unit
+// it is in and the fix (`--scale COLUMN=FACTOR`). A magnitude test alone cannot tell 2 m/s^2 from 2 g;
+// the vehicle can. Too few excited samples: no verdict (the check is skipped, and says so).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lpvfe/io/gains_file.h"
+#include "lpvfe/io/time_series.h"
+
+namespace lpvfe::sim {
+
+inline constexpr double kNoiseWarningFactor = 2.0;
+inline constexpr double kUnitCheckSpan = 60.0;  // s
+
+struct SensorNoise {
+  double z_def = 0.0;    // m
+  double zs_ddot = 0.0;  // m/s^2
+};
+
+// White-noise std of the z_def and zs_ddot columns (with `suffix`). Columns must be finite (checkLog).
+SensorNoise estimateSensorNoise(const io::TimeSeries& log, const std::string& suffix = "");
+// Fourth-difference estimate of one uniformly sampled signal's white-noise std; 0 for fewer than 5 samples.
+double whiteNoiseFromFourthDifferences(const std::vector<double>& signal);
+
+// Warnings (empty if none) for a log noisier than the design by more than kNoiseWarningFactor; each names
+// the column, both figures and the redesign command.
+std::vector<std::string> noiseWarnings(const SensorNoise& noise, const io::GainsFile& gains, const std::string& suffix = "");
+
+// How well one reading of the units fits the vehicle (see the header comment).
+struct UnitFit {
+  double zs_ddot_scale = 1.0;  // factor to m/s^2
+  double z_def_scale = 1.0;    // factor to m
+  double relative_residual = 0.0;
+  double alpha = 0.0;          // the least-squares alpha of that reading
+};
+struct UnitCheck {
+  bool decided = false;        // false: too few excited samples to tell
+  std::vector<UnitFit> fits;   // as read first, then the alternatives
+};
+
+// Throws lpvfe::InputError if a column is in the wrong unit; otherwise returns the fits.
+UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix = "");
+
+}  // namespace lpvfe::sim

@@ -1,0 +1,53 @@
+#pragma once
+// One case of a stress campaign (io/stress_campaign_file.h), run as a user would on a car whose damper
+// the project did not model itself:
+//   1. simulate the healthy calibration drive of the case's plant (its damper may be scaled, unlimited or
+//      hysteretic, its sensors noisier: sim/scenario.h's PlantDamperSpec);
+//   2. calibrate the damper from that drive with the car's own sensors (ident/damper_calibration.h), or,
+//      with calibrate = false, keep the vehicle file's damper (what an uncalibrated user gets);
+//   3. design the default observer for the calibrated vehicle and the drive's road model
+//      (lpv/default_design.h; the road model as `lpvfe simulate` chooses it);
+//   4. simulate the case's drive (its fault) and run every estimator on it (the baselines only on sine
+//      roads: their road model is a sine), with the verdicts (estimation/fault_verdict.h);
+//   5. the metrics (sim/metrics.h) and the verdict summary (sim/verdict_summary.h) per estimator.
+// A failing case is recorded with its error; it does not stop the others.
+#include <string>
+#include <vector>
+
+#include "lpvfe/estimation/fault_verdict.h"
+#include "lpvfe/io/stress_campaign_file.h"
+#include "lpvfe/sim/metrics.h"
+#include "lpvfe/sim/verdict_summary.h"
+#include "lpvfe/vehicle/parameters.h"
+
+namespace lpvfe::stress {
+
+struct StressOptions {
+  bool calibrate = true;
+  estimation::VerdictOptions verdict;
+};
+
+struct EstimatorOutcome {
+  std::string estimator;
+  sim::EstimatorMetrics metrics;
+  sim::VerdictSummary verdicts;
+};
+
+struct StressCaseResult {
+  std::string name;
+  bool faulty = false;             // the drive has a fault
+  double onset = 0.0;              // s; +inf without a fault
+  double smallest_alpha = 1.0;     // the fault's deepest alpha (1 without a fault)
+  vehicle::DamperParameters damper;  // the damper the observer was designed with (calibrated or nominal)
+  double calibration_fit_percent = 0.0;  // of the calibration's force fit (NaN without calibration)
+  std::vector<EstimatorOutcome> outcomes;
+  double wall_seconds = 0.0;
+  std::string error;               // non-empty: the case failed, nothing else is valid
+
+  const EstimatorOutcome* outcome(const std::string& estimator) const;
+};
+
+StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector<std::string>& estimators,
+                               const StressOptions& options = {});
+
+}  // namespace lpvfe::stress

@@ -1,0 +1,169 @@
+// Damper calibration from the force balance (no force sensor). See damper_calibration.h.
+#include "lpvfe/ident/damper_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "lpvfe/error.h"
+#include "lpvfe/number_text.h"
+#include "lpvfe/vehicle/corner_forces.h"
+
+namespace lpvfe::ident {
+namespace {
+
+constexpr double kMadToSigma = 1.482602218505602;
+
+std::string sourceName(const io::TimeSeries& series) {
+  return series.source.empty() ? std::string("log") : series.source;
+}
+
+// The column, every value finite; InputError naming the file, the column and the row (header = row 1).
+const std::vector<double>& finiteColumn(const io::TimeSeries& series, const std::string& name) {
+  const std::vector<double>& values = series.column(name);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i])) {
+      throw InputError(sourceName(series) + ": column '" + name + "', row " + std::to_string(i + 2) + ": the value " +
+                       numberText(values[i]) + " is not a finite number (a dropped sample? fill or cut it before calibrating)");
+    }
+  }
+  return values;
+}
+
+// sigma of white noise from 1.4826 MAD of the second differences / sqrt(6) (robust to the Coulomb jumps).
+double robustNoiseFromSecondDifferences(const std::vector<double>& x) {
+  if (x.size() < 3) return 0.0;
+  std::vector<double> dd(x.size() - 2);
+  for (std::size_t i = 1; i + 1 < x.size(); ++i) dd[i - 1] = x[i + 1] - 2.0 * x[i] + x[i - 1];
+  const auto middle = dd.begin() + static_cast<std::ptrdiff_t>(dd.size() / 2);
+  std::nth_element(dd.begin(), middle, dd.end());
+  const double centre = *middle;
+  for (double& v : dd) v = std::abs(v - centre);
+  std::nth_element(dd.begin(), middle, dd.end());
+  return kMadToSigma * *middle / std::sqrt(6.0);
+}
+
+std::string trimmed(const std::string& line) {
+  const std::size_t first = line.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  const std::size_t last = line.find_last_not_of(" \t\r");
+  return line.substr(first, last - first + 1);
+}
+
+// "[damper]" with optional spaces inside the brackets and an optional trailing comment.
+bool isDamperHeader(const std::string& line) {
+  const std::string text = trimmed(line);
+  if (text.empty() || text[0] != '[' || (text.size() > 1 && text[1] == '[')) return false;
+  const std::size_t close = text.find(']');
+  if (close == std::string::npos) return false;
+  if (trimmed(text.substr(1, close - 1)) != "damper") return false;
+  const std::string rest = trimmed(text.substr(close + 1));
+  return rest.empty() || rest[0] == '#';
+}
+
+bool isHeader(const std::string& line) {
+  const std::string text = trimmed(line);
+  return !text.empty() && text[0] == '[';
+}
+
+}  // namespace
+
+std::vector<double> derivedDamperForce(const std::vector<double>& z_def, const std::vector<double>& zs_ddot,
+                                       const vehicle::VehicleParameters& vehicle) {
+  if (z_def.size() != zs_ddot.size()) {
+    throw InputError("z_def has " + std::to_string(z_def.size()) + " samples, zs_ddot " + std::to_string(zs_ddot.size()));
+  }
+  std::vector<double> force(z_def.size());
+  for (std::size_t i = 0; i < z_def.size(); ++i) {
+    force[i] = -(vehicle.corner.m_s * zs_ddot[i] + vehicle::springForce(vehicle, z_def[i]));
+  }
+  return force;
+}
+
+CalibrationResult calibrateDamper(const io::TimeSeries& series, const vehicle::VehicleParameters& vehicle,
+                                  const CalibrationOptions& options) {
+  // Every required column first, so a missing one is named before any other complaint.
+  for (const std::string& name : {std::string("t"), std::string("z_def"), options.acceleration_column,
+                                  options.log.duty_column}) {
+    series.column(name);
+  }
+  const std::vector<double>& z_def = finiteColumn(series, "z_def");
+  const std::vector<double>& zs_ddot = finiteColumn(series, options.acceleration_column);
+
+  CalibrationResult result;
+  result.m_s = vehicle.corner.m_s;
+  result.k_s = vehicle.corner.k_s;
+  result.nonlinear_spring = !vehicle.spring.is_linear();
+  result.z_def_noise = whiteNoiseFromSecondDifferences(z_def);
+  result.zs_ddot_noise = robustNoiseFromSecondDifferences(zs_ddot);
+  result.force_noise_bound = result.m_s * result.zs_ddot_noise + result.k_s * result.z_def_noise;
+  result.force_noise_rss = std::hypot(result.m_s * result.zs_ddot_noise, result.k_s * result.z_def_noise);
+
+  io::TimeSeries log;
+  log.source = series.source;
+  log.add("t", series.column("t"));
+  log.add("z_def", z_def);
+  if (series.has("z_def_dot")) log.add("z_def_dot", series.column("z_def_dot"));
+  log.add(options.log.duty_column, series.column(options.log.duty_column));
+  const std::string force_column = "F_damper (derived: -(m_s zs_ddot + F_spring(z_def)))";
+  log.add(force_column, derivedDamperForce(z_def, zs_ddot, vehicle));
+  DamperLogOptions log_options = options.log;
+  log_options.require_force = true;
+  log_options.require_duty = true;
+  log_options.force_column = force_column;
+  result.identification = identifyDamper(log, log_options, vehicle.damper, options.identification);
+  return result;
+}
+
+std::string replaceDamperTable(const std::string& vehicle_text, const std::string& damper_table,
+                               const std::string& source) {
+  std::vector<std::string> lines;
+  {
+    std::size_t start = 0;
+    while (start <= vehicle_text.size()) {
+      const std::size_t end = vehicle_text.find('\n', start);
+      if (end == std::string::npos) {
+        if (start < vehicle_text.size()) lines.push_back(vehicle_text.substr(start));
+        break;
+      }
+      lines.push_back(vehicle_text.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  std::size_t header = lines.size();
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (isDamperHeader(lines[i])) {
+      header = i;
+      break;
+    }
+  }
+  if (header == lines.size()) {
+    throw InputError(source + ": no [damper] table header; the calibrated damper replaces the [damper] table, "
+                              "so write it as a [damper] header with its keys below (not an inline table or "
+                              "dotted damper.* keys)");
+  }
+  std::size_t next = lines.size();
+  for (std::size_t i = header + 1; i < lines.size(); ++i) {
+    if (isHeader(lines[i])) {
+      next = i;
+      break;
+    }
+  }
+  // Keep the comment block that directly precedes the next header (it describes that table): walk back
+  // over comment lines, stopping at a blank line or a key.
+  std::size_t keep_from = next;
+  while (keep_from > header + 1 && next < lines.size()) {
+    const std::string text = trimmed(lines[keep_from - 1]);
+    if (text.empty() || text[0] != '#') break;
+    --keep_from;
+  }
+  std::string out;
+  for (std::size_t i = 0; i < header; ++i) out += lines[i] + "\n";
+  out += damper_table;
+  if (!damper_table.empty() && damper_table.back() != '\n') out += "\n";
+  if (keep_from < lines.size()) out += "\n";
+  for (std::size_t i = keep_from; i < lines.size(); ++i) out += lines[i] + "\n";
+  return out;
+}
+
+}  // namespace lpvfe::ident

@@ -1,0 +1,127 @@
+#include "lpvfe/sim/log_sanity.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "lpvfe/error.h"
+#include "lpvfe/estimation/online_damper_model.h"
+#include "lpvfe/number_text.h"
+#include "lpvfe/vehicle/corner_forces.h"
+
+namespace lpvfe::sim {
+namespace {
+
+constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
+constexpr std::size_t kMinExcitedSamples = 500;
+
+UnitFit fitUnits(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix, double zs_ddot_scale,
+                 double z_def_scale, std::size_t rows, std::size_t& excited) {
+  const auto& z_def = log.column("z_def" + suffix);
+  const auto& zs_ddot = log.column("zs_ddot" + suffix);
+  const auto& d_c = log.column("d_c" + suffix);
+  const bool rate = log.has("z_def_dot" + suffix);
+  const std::vector<double>* z_def_dot = rate ? &log.column("z_def_dot" + suffix) : nullptr;
+  estimation::OnlineDamperModel model(gains.vehicle.damper, estimation::RateOptions{}, gains.sample_time);
+  double force_rho = 0.0, rho_rho = 0.0, force_force = 0.0;
+  std::vector<double> lhs, rho;
+  for (std::size_t k = 0; k < rows; ++k) {
+    estimation::SensorSample sample;
+    sample.z_def = z_def_scale * z_def[k];
+    sample.zs_ddot = zs_ddot_scale * zs_ddot[k];
+    sample.d_c = std::clamp(d_c[k], 0.0, 1.0);
+    if (rate) sample.z_def_dot = z_def_scale * (*z_def_dot)[k];
+    const double force = model.step(sample);
+    if (static_cast<int>(k) < model.delay() || std::abs(force) < gains.rho_eps) continue;
+    const estimation::SensorSample& aligned = model.aligned();
+    const double delivered = -(gains.vehicle.corner.m_s * aligned.zs_ddot + vehicle::springForce(gains.vehicle, aligned.z_def));
+    lhs.push_back(delivered);
+    rho.push_back(force);
+    force_rho += delivered * force;
+    rho_rho += force * force;
+    force_force += delivered * delivered;
+  }
+  excited = lhs.size();
+  UnitFit fit{zs_ddot_scale, z_def_scale, 1.0, 0.0};
+  if (lhs.empty() || !(rho_rho > 0.0) || !(force_force > 0.0)) return fit;
+  fit.alpha = force_rho / rho_rho;
+  double squares = 0.0;
+  for (std::size_t i = 0; i < lhs.size(); ++i) squares += (lhs[i] - fit.alpha * rho[i]) * (lhs[i] - fit.alpha * rho[i]);
+  fit.relative_residual = std::sqrt(squares / force_force);
+  return fit;
+}
+
+}  // namespace
+
+double whiteNoiseFromFourthDifferences(const std::vector<double>& signal) {
+  if (signal.size() < 5) return 0.0;
+  std::vector<double> magnitude(signal.size() - 4);
+  for (std::size_t k = 2; k + 2 < signal.size(); ++k) {
+    magnitude[k - 2] = std::abs(signal[k - 2] - 4.0 * signal[k - 1] + 6.0 * signal[k] - 4.0 * signal[k + 1] + signal[k + 2]);
+  }
+  auto middle = magnitude.begin() + static_cast<std::ptrdiff_t>(magnitude.size() / 2);
+  std::nth_element(magnitude.begin(), middle, magnitude.end());
+  return 1.4826 * *middle / std::sqrt(70.0);
+}
+
+SensorNoise estimateSensorNoise(const io::TimeSeries& log, const std::string& suffix) {
+  return {whiteNoiseFromFourthDifferences(log.column("z_def" + suffix)),
+          whiteNoiseFromFourthDifferences(log.column("zs_ddot" + suffix))};
+}
+
+std::vector<std::string> noiseWarnings(const SensorNoise& noise, const io::GainsFile& gains, const std::string& suffix) {
+  std::vector<std::string> warnings;
+  const auto check = [&](const std::string& column, double measured, double design, const char* unit, const char* key) {
+    if (!(design > 0.0) || !(measured > kNoiseWarningFactor * design)) return;
+    warnings.push_back("column '" + column + suffix + "': its noise is about " + numberText(measured, 3) + " " + unit + ", " +
+                       numberText(measured / design, 3) + " times the design's assumption (" + numberText(design, 3) + " " +
+                       unit + " in " + gains.source + "); alpha_hat will be noisier and may be biased. Redesign for it: " +
+                       "a design config with [noise] " + key + " = " + numberText(measured, 3) +
+                       ", then `lpvfe design --vehicle " + (gains.vehicle_file.empty() ? std::string("VEHICLE") : gains.vehicle_file) +
+                       " --config CONFIG -o GAINS`");
+  };
+  check("z_def", noise.z_def, gains.noise_z_def, "m", "z_def");
+  check("zs_ddot", noise.zs_ddot, gains.noise_zs_ddot, "m/s^2", "zs_ddot");
+  return warnings;
+}
+
+UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix) {
+  const auto& t = log.column("t");
+  std::size_t rows = t.size();
+  while (rows > 1 && t[rows - 1] - t.front() > kUnitCheckSpan) --rows;
+  UnitCheck check;
+  std::size_t excited = 0;
+  // As read first; then acceleration in g, deflection in mm, both.
+  const double readings[4][2] = {{1.0, 1.0}, {kStandardGravity, 1.0}, {1.0, 1e-3}, {kStandardGravity, 1e-3}};
+  for (const auto& reading : readings) {
+    std::size_t count = 0;
+    check.fits.push_back(fitUnits(log, gains, suffix, reading[0], reading[1], rows, count));
+    if (check.fits.size() == 1) excited = count;
+  }
+  check.decided = excited >= kMinExcitedSamples;
+  if (!check.decided) return check;
+  const UnitFit& as_read = check.fits.front();
+  const auto best = std::min_element(check.fits.begin() + 1, check.fits.end(), [](const UnitFit& a, const UnitFit& b) {
+    return a.relative_residual < b.relative_residual;
+  });
+  const bool fits = best->relative_residual < 0.5 && best->alpha >= 0.2 && best->alpha <= 1.5;
+  if (!fits || !(best->relative_residual * 2.0 < as_read.relative_residual)) return check;
+  // Appended piece by piece: GCC 12 reports a false -Wrestrict on "literal" + std::string&& at -O2.
+  std::string columns, fix;
+  if (best->zs_ddot_scale != 1.0) {
+    columns.append("'zs_ddot").append(suffix).append("' looks like it is in g, not m/s^2");
+    fix.append("--scale zs_ddot").append(suffix).append("=9.80665");
+  }
+  if (best->z_def_scale != 1.0) {
+    if (!columns.empty()) columns.append(", and ");
+    columns.append("'z_def").append(suffix).append("' in mm, not m");
+    if (!fix.empty()) fix.append(" ");
+    fix.append("--scale z_def").append(suffix).append("=0.001");
+  }
+  throw InputError(log.source + ": column " + columns + ": read that way the force balance of the vehicle in " +
+                   gains.source + " fits with a relative residual of " + numberText(best->relative_residual, 2) +
+                   " (alpha " + numberText(best->alpha, 2) + "), as logged " + numberText(as_read.relative_residual, 2) +
+                   " (alpha " + numberText(as_read.alpha, 2) + "). Convert the column to SI units, or pass " + fix +
+                   " to lpvfe estimate");
+}
+
+}  // namespace lpvfe::sim

@@ -1,0 +1,97 @@
+#include "lpvfe/stress/stress_case.h"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include "lpvfe/error.h"
+#include "lpvfe/estimation/estimator_factory.h"
+#include "lpvfe/ident/damper_calibration.h"
+#include "lpvfe/io/vehicle_file.h"
+#include "lpvfe/lpv/default_design.h"
+#include "lpvfe/sim/estimation_run.h"
+#include "lpvfe/sim/plant_simulation.h"
+#include "lpvfe/vehicle/fault_profile.h"
+
+namespace lpvfe::stress {
+namespace {
+
+// The observer's road model as `lpvfe simulate` chooses it: the sine's frequency off by the scenario's
+// road_frequency_error, or the first-order model for any other road.
+lpv::RoadModel observerRoadModel(const sim::Scenario& s) {
+  if (s.road.kind == vehicle::RoadSpec::Kind::kSine) {
+    return lpv::sineRoadModel(2.0 * M_PI * s.road.frequency * (1.0 + s.road_frequency_error));
+  }
+  return lpv::firstOrderRoadModel(2.0 * M_PI * s.road.iso_n_min * s.road.speed);
+}
+
+double deepestAlpha(const io::TimeSeries& run) {
+  double alpha = 1.0;
+  for (const double a : run.column("alpha")) alpha = std::min(alpha, a);
+  return alpha;
+}
+
+}  // namespace
+
+const EstimatorOutcome* StressCaseResult::outcome(const std::string& estimator) const {
+  for (const EstimatorOutcome& o : outcomes) {
+    if (o.estimator == estimator) return &o;
+  }
+  return nullptr;
+}
+
+StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector<std::string>& estimators,
+                               const StressOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  StressCaseResult result;
+  result.name = spec.name;
+  result.calibration_fit_percent = std::numeric_limits<double>::quiet_NaN();
+  try {
+    if (spec.drive.plant == sim::PlantModel::kFullVehicle) {
+      throw InputError(spec.drive.source + ": the stress runner takes quarter-car plants only");
+    }
+    vehicle::VehicleParameters vehicle = io::loadVehicle(spec.drive.vehicle);
+    if (options.calibrate) {
+      const io::TimeSeries healthy = sim::simulatePlant(spec.calibration);
+      ident::CalibrationOptions calibration;
+      calibration.identification.prior_source = spec.drive.vehicle;
+      const ident::CalibrationResult calibrated = ident::calibrateDamper(healthy, vehicle, calibration);
+      vehicle.damper = calibrated.identification.damper;
+      result.calibration_fit_percent = calibrated.identification.fit_percent;
+    }
+    result.damper = vehicle.damper;
+    const io::GainsFile gains =
+        lpv::defaultGains(vehicle, spec.drive.vehicle + (options.calibrate ? " (calibrated)" : ""),
+                          observerRoadModel(spec.drive), spec.drive.dt);
+
+    io::TimeSeries run = sim::simulatePlant(spec.drive);
+    const bool sine = gains.road_model == "sine";
+    std::vector<std::string> names;
+    for (const std::string& name : estimators) {
+      if (name == "lpv" || sine) names.push_back(name);
+    }
+    auto running = estimation::makeEstimators(names, gains);
+    sim::runEstimators(run, running, options.verdict, spec.drive.dt);
+
+    const vehicle::FaultProfile fault(spec.drive.fault);
+    result.onset = fault.onset();
+    result.faulty = std::isfinite(result.onset);
+    result.smallest_alpha = deepestAlpha(run);
+    for (const std::string& name : names) {
+      EstimatorOutcome outcome;
+      outcome.estimator = name;
+      outcome.metrics = sim::computeMetrics(run, name, spec.drive.metrics_window[0], spec.drive.metrics_window[1],
+                                            fault.onset(), fault.lastChangeStart());
+      outcome.verdicts = sim::summarizeVerdicts(run, name, gains.rho_max);
+      result.outcomes.push_back(outcome);
+    }
+  } catch (const std::exception& error) {
+    result.error = error.what();
+    result.outcomes.clear();
+  }
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace lpvfe::stress

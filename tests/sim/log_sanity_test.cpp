@@ -1,0 +1,109 @@
+// Log sanity (sim/log_sanity.h): the sensor noise measured from a simulated log against the noise it was
+// simulated with; the warning for a log noisier than the design; wrong units found by the consistency of
+// the two sensors with the vehicle, not by magnitude: an acceleration in g (within the magnitude checks of
+// log_checks.h) and a deflection in mm are refused naming the column.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "lpvfe/error.h"
+#include "lpvfe/io/scenario_file.h"
+#include "lpvfe/io/vehicle_file.h"
+#include "lpvfe/lpv/gains_export.h"
+#include "lpvfe/sim/log_sanity.h"
+#include "lpvfe/sim/plant_simulation.h"
+
+namespace lpvfe::sim {
+namespace {
+
+Scenario shortAppendixA(double duration = 12.0) {
+  io::setDataDirectory(LPVFE_SOURCE_DIR);
+  Scenario s = io::loadScenario(std::string(LPVFE_SOURCE_DIR) + "/scenarios/paper-appendix-a.toml");
+  s.duration = duration;
+  s.pwm.steps = {{0.0, 0.1}, {4.0, 0.25}, {8.0, 0.4}};
+  s.fault.kind = vehicle::FaultSpec::Kind::kNone;
+  return s;
+}
+
+const io::GainsFile& sobenGains() {
+  static const io::GainsFile gains = [] {
+    const vehicle::VehicleParameters car = io::loadVehicle(std::string(LPVFE_SOURCE_DIR) + "/vehicles/soben-car.toml");
+    const lpv::AugmentedModel model = lpv::buildAugmentedModel(car.corner, lpv::sineRoadModel(2 * M_PI * 6.9));
+    const lpv::ObserverDesign design = lpv::synthesizeObserver(model, car.damper.force_max, lpv::SynthesisSettings{});
+    io::GainsFile g = lpv::toGainsFile(design, lpv::verifyDesign(design, 101), car, lpv::GainsExportOptions{});
+    g.source = "soben-gains.toml";
+    return g;
+  }();
+  return gains;
+}
+
+void scaleColumn(io::TimeSeries& log, const std::string& name, double factor) {
+  for (std::size_t c = 0; c < log.names.size(); ++c) {
+    if (log.names[c] == name) {
+      for (double& v : log.columns[c]) v *= factor;
+    }
+  }
+}
+
+TEST(LogSanity, FourthDifferencesRecoverWhiteNoiseUnderASmoothSignal) {
+  Scenario s = shortAppendixA();
+  s.sensors.z_def_noise = 2e-4;
+  s.sensors.zs_ddot_noise = 0.1;
+  const io::TimeSeries log = simulatePlant(s);
+  const SensorNoise noise = estimateSensorNoise(log);
+  std::printf("[log sanity] noise z_def %.3g m (true 2e-4), zs_ddot %.3g m/s^2 (true 0.1)\n", noise.z_def, noise.zs_ddot);
+  EXPECT_NEAR(noise.z_def, 2e-4, 0.1 * 2e-4);
+  EXPECT_NEAR(noise.zs_ddot, 0.1, 0.1 * 0.1);
+}
+
+TEST(LogSanity, ALogNoisierThanTheDesignByMoreThanTwiceIsWarnedAbout) {
+  Scenario s = shortAppendixA();
+  EXPECT_TRUE(noiseWarnings(estimateSensorNoise(simulatePlant(s)), sobenGains()).empty());
+  s.sensors.zs_ddot_noise = 3.0 * sobenGains().noise_zs_ddot;
+  const std::vector<std::string> warnings = noiseWarnings(estimateSensorNoise(simulatePlant(s)), sobenGains());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("'zs_ddot'"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("lpvfe design"), std::string::npos) << warnings[0];
+}
+
+TEST(LogSanity, SensorsInSiUnitsPass) {
+  const io::TimeSeries log = simulatePlant(shortAppendixA());
+  const UnitCheck check = checkUnits(log, sobenGains());
+  ASSERT_TRUE(check.decided);
+  std::printf("[log sanity] as logged: relative residual %.3f, alpha %.3f; in g: %.3f; in mm: %.3f\n",
+              check.fits[0].relative_residual, check.fits[0].alpha, check.fits[1].relative_residual,
+              check.fits[2].relative_residual);
+  EXPECT_LT(check.fits[0].relative_residual, 0.2);
+  EXPECT_NEAR(check.fits[0].alpha, 1.0, 0.05);
+}
+
+TEST(LogSanity, AnAccelerationInGIsRefusedNamingTheColumn) {
+  io::TimeSeries log = simulatePlant(shortAppendixA());
+  log.source = "drive.csv";
+  scaleColumn(log, "zs_ddot", 1.0 / 9.80665);
+  try {
+    checkUnits(log, sobenGains());
+    FAIL() << "an acceleration in g was accepted";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("drive.csv"), std::string::npos) << message;
+    EXPECT_NE(message.find("'zs_ddot' looks like it is in g"), std::string::npos) << message;
+    EXPECT_NE(message.find("--scale zs_ddot=9.80665"), std::string::npos) << message;
+  }
+}
+
+TEST(LogSanity, ADeflectionInMillimetresIsRefusedByConsistencyNamingTheColumn) {
+  // checkUnits looks at no magnitude: the verdict comes from the force balance alone.
+  io::TimeSeries log = simulatePlant(shortAppendixA());
+  log.source = "drive.csv";
+  scaleColumn(log, "z_def", 1000.0);
+  try {
+    checkUnits(log, sobenGains());
+    FAIL() << "a deflection in mm was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'z_def' in mm"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lpvfe::sim
