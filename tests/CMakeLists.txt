@@ -28,4 +28,5 @@ lpvfe_module_tests(ident lpvfe_ident lpvfe_sim)  # the calibration tests simulat
 lpvfe_module_tests(sim lpvfe_sim lpvfe_lpv)  # lpv: the tests design observers for their logs
 lpvfe_module_tests(codegen lpvfe_codegen lpvfe_sim lpvfe_lpv)
 lpvfe_module_tests(report lpvfe_report PNG::PNG)
+lpvfe_module_tests(stress lpvfe_stress)
 lpvfe_module_tests(cli lpvfe_io nlohmann_json::nlohmann_json PNG::PNG)

@@ -59,6 +59,7 @@ struct CalibrateOptions {
   double derivative_cutoff = 0.0;
   double max_relative_error = 0.5;
   std::string force_limit = "identify";
+  std::string rate = "estimator";  // estimator | filter (ident/damper_calibration.h, estimator_rate)
   bool json = false;
 };
 int runCalibrate(const CalibrateOptions& options);

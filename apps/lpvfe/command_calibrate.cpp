@@ -12,6 +12,7 @@
 
 #include "command_api.h"
 #include "commands.h"
+#include "log_columns.h"
 #include "damper_report.h"
 #include "lpvfe/error.h"
 #include "lpvfe/ident/damper_calibration.h"
@@ -30,20 +31,6 @@ std::string readText(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-void applyMaps(io::TimeSeries& log, const std::vector<std::string>& maps) {
-  for (const std::string& map : maps) {
-    const auto equals = map.find('=');
-    if (equals == std::string::npos || equals == 0 || equals + 1 == map.size()) {
-      throw InputError("--map '" + map + "' must read NAME=COLUMN, e.g. --map z_def=deflection");
-    }
-    const std::string name = map.substr(0, equals), column = map.substr(equals + 1);
-    const auto it = std::find(log.names.begin(), log.names.end(), column);
-    if (it == log.names.end()) throw InputError(log.source + ": --map " + map + ": no column '" + column + "'");
-    if (log.has(name)) throw InputError(log.source + ": --map " + map + ": the log already has a column '" + name + "'");
-    *it = name;
-  }
 }
 
 // Corners of the file whose damper overrides the base [damper] (they keep precedence in the full-vehicle view).
@@ -114,6 +101,10 @@ int runCalibrate(const CalibrateOptions& options) {
   fit.prior_source = vehicle_path;
   fit.force_limit = ident::parseForceLimitMode(options.force_limit);
   calibration_options.log.derivative_cutoff_hz = options.derivative_cutoff;
+  if (options.rate != "estimator" && options.rate != "filter") {
+    throw InputError("--rate '" + options.rate + "': expected estimator or filter");
+  }
+  calibration_options.estimator_rate = options.rate == "estimator";
   // The damper table can only be replaced in place if the file has one (checked before the fit).
   ident::replaceDamperTable(original, "[damper]\n", vehicle_path);
 
@@ -202,8 +193,13 @@ void registerCalibrate(CLI::App& app) {
   sub->add_option("--map", options.maps, "rename a log column: NAME=COLUMN (repeatable)");
   sub->add_option("--loss", options.loss, "robust loss: huber (default), cauchy or squared");
   sub->add_option("--loss-scale", options.loss_scale, "robust loss scale, N (default: from a MAD of the initial fit)");
+  sub->add_option("--rate", options.rate,
+                  "z_def_dot when the log has none: estimator (default: the run-time estimator's centred fit, so the\n"
+                  "calibrated model is the one the observer evaluates) or filter (the identification's zero-phase\n"
+                  "filter: the physical parameters)")
+      ->capture_default_str();
   sub->add_option("--derivative-cutoff", options.derivative_cutoff,
-                  "cutoff of the z_def_dot filter, Hz (default: chosen from 50, 100, 150, 200 Hz by the fit)");
+                  "cutoff of the z_def_dot filter (--rate filter), Hz (default: chosen from 50, 100, 150, 200 Hz by the fit)");
   sub->add_option("--max-relative-error", options.max_relative_error,
                   "relative standard error above which a parameter is not identifiable (default 0.5)");
   sub->add_option("--force-limit", options.force_limit,

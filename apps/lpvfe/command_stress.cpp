@@ -4,10 +4,10 @@
 // DIR/stress.csv (one row per case and estimator) and checks the targets (stress/stress_targets.h).
 // --check: exit 1 when a target is missed.
 #include <chrono>
+#include <optional>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
 #include "commands.h"
 #include "estimator_setup.h"
@@ -30,6 +30,7 @@ struct StressCommandOptions {
   bool quick = false;
   bool no_calibrate = false;
   bool check = false;
+  std::optional<double> decay_rate;  // replaces every case's and the campaign's
   bool json = false;
 };
 
@@ -38,14 +39,15 @@ std::string csvNumber(double value) { return std::isfinite(value) ? numberText(v
 void writeTable(const std::vector<stress::StressCaseResult>& results, const std::string& path) {
   io::writeFileAtomically(path, [&](std::ostream& out) {
     out << "case,estimator,faulty,rmse,bias_end,settle_time,detect_delay,false_alarms,verdict,excitation,"
-           "outside_design_range,not_excited,healthy,degraded,model_mismatch,c_nom,beta1,tau,force_max,wall_seconds,error\n";
+           "outside_design_range,not_excited,healthy,degraded,model_mismatch,decay_rate,c_nom,beta1,tau,force_max,wall_seconds,"
+           "error\n";
     for (const stress::StressCaseResult& r : results) {
       if (!r.error.empty()) {
         std::string error = r.error;
         for (char& c : error) {
           if (c == ',' || c == '\n' || c == '"') c = ' ';
         }
-        out << r.name << ",,,,,,,,,,,,,,,,,,," << csvNumber(r.wall_seconds) << "," << error << "\n";
+        out << r.name << ",,,,,,,,,,,,,,,,,,,," << csvNumber(r.wall_seconds) << "," << error << "\n";
         continue;
       }
       for (const stress::EstimatorOutcome& o : r.outcomes) {
@@ -55,7 +57,7 @@ void writeTable(const std::vector<stress::StressCaseResult>& results, const std:
             << m.false_alarms << "," << estimation::toString(o.verdicts.final_verdict) << ","
             << csvNumber(o.verdicts.excitation) << "," << csvNumber(o.verdicts.outside_design_range);
         for (const double f : o.verdicts.fraction) out << "," << csvNumber(f);
-        out << "," << csvNumber(r.damper.c_nom) << "," << csvNumber(r.damper.beta1) << "," << csvNumber(r.damper.tau) << ","
+        out << "," << csvNumber(r.decay_rate) << "," << csvNumber(r.damper.c_nom) << "," << csvNumber(r.damper.beta1) << "," << csvNumber(r.damper.tau) << ","
             << (std::isfinite(r.damper.force_max) ? csvNumber(r.damper.force_max) : std::string("none")) << ","
             << csvNumber(r.wall_seconds) << ",\n";
       }
@@ -64,14 +66,15 @@ void writeTable(const std::vector<stress::StressCaseResult>& results, const std:
 }
 
 int runStress(const StressCommandOptions& options) {
-  const std::string path = options.campaign.empty() ? io::dataDirectories().front() + "/scenarios/stress/stress.toml"
-                                                    : options.campaign;
+  std::string path = options.campaign;
+  if (path.empty()) {
+    const std::vector<std::string> directories = io::dataDirectories();
+    if (directories.empty()) throw InputError("no data directory to find scenarios/stress/stress.toml in: name the campaign file");
+    path = directories.front() + "/scenarios/stress/stress.toml";
+  }
   io::StressCampaign campaign = io::loadStressCampaign(path);
   std::vector<io::StressCaseSpec> cases;
-  std::vector<std::string> wanted;
-  for (std::stringstream list(options.only); std::getline(list, wanted.emplace_back(), ',');) {
-  }
-  std::erase(wanted, std::string());
+  const std::vector<std::string> wanted = commaSeparated(options.only);
   for (const io::StressCaseSpec& spec : campaign.cases) {
     const bool named = wanted.empty() || std::find(wanted.begin(), wanted.end(), spec.name) != wanted.end();
     if (named && (!options.quick || spec.quick)) cases.push_back(spec);
@@ -87,6 +90,13 @@ int runStress(const StressCommandOptions& options) {
   stress::StressOptions stress_options;
   stress_options.calibrate = !options.no_calibrate;
   stress_options.verdict = defaultVerdict();
+  if (options.decay_rate) {
+    if (!(*options.decay_rate > 0.0) || !std::isfinite(*options.decay_rate)) {
+      throw InputError("--decay-rate " + numberText(*options.decay_rate) + " must be a positive rate in 1/s");
+    }
+    stress_options.synthesis.decay_rate = *options.decay_rate;
+    stress_options.override_decay_rate = true;
+  }
   std::vector<stress::StressCaseResult> results;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -143,6 +153,8 @@ void registerStress(CLI::App& app) {
   sub->add_flag("--quick", options.quick, "only the cases marked quick = true (the test suite's subset)");
   sub->add_flag("--no-calibrate", options.no_calibrate, "design for the vehicle file's damper (what an uncalibrated user gets)");
   sub->add_flag("--check", options.check, "exit 1 if a target is missed");
+  sub->add_option("--decay-rate", options.decay_rate,
+                  "every design's guaranteed decay rate beta, 1/s, replacing the campaign's (what the guarantee costs)");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
   addCommand(sub, [] { return guarded("stress", [] { return runStress(options); }); });
 }

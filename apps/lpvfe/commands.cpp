@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <utility>
 
 #include "lpvfe/error.h"
@@ -35,6 +36,15 @@ int guarded(const std::string& command, const std::function<int()>& body) {
     std::cerr << "lpvfe " << command << ": error: " << error.what() << "\n";
     return 1;
   }
+}
+
+std::vector<std::string> commaSeparated(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
 }
 
 }  // namespace lpvfe::cli

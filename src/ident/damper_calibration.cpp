@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "lpvfe/error.h"
+#include "lpvfe/estimation/rate_estimator.h"
 #include "lpvfe/number_text.h"
 #include "lpvfe/vehicle/corner_forces.h"
 
@@ -66,6 +67,25 @@ bool isHeader(const std::string& line) {
   return !text.empty() && text[0] == '[';
 }
 
+// The run-time estimator's rate (estimation/rate_estimator.h) for every sample, aligned: its output for raw
+// sample k + delay is the rate of sample k; the last `delay` samples are flushed by holding the last one.
+std::vector<double> estimatorRate(const std::vector<double>& t, const std::vector<double>& z_def) {
+  const std::size_t n = z_def.size();
+  if (n < 2) throw InputError("calibration: the log has fewer than 2 samples");
+  const double sample_time = (t.back() - t.front()) / static_cast<double>(n - 1);
+  estimation::RateEstimator rate(estimation::RateOptions{}, sample_time);
+  const auto delay = static_cast<std::size_t>(rate.delay());
+  std::vector<double> rates;
+  rates.reserve(n);
+  for (std::size_t k = 0; k < n + delay; ++k) {
+    estimation::SensorSample raw;
+    raw.z_def = z_def[std::min(k, n - 1)];
+    const estimation::SensorSample& aligned = rate.step(raw);
+    if (k >= delay) rates.push_back(aligned.z_def_dot);
+  }
+  return rates;
+}
+
 }  // namespace
 
 std::vector<double> derivedDamperForce(const std::vector<double>& z_def, const std::vector<double>& zs_ddot,
@@ -103,7 +123,11 @@ CalibrationResult calibrateDamper(const io::TimeSeries& series, const vehicle::V
   log.source = series.source;
   log.add("t", series.column("t"));
   log.add("z_def", z_def);
-  if (series.has("z_def_dot")) log.add("z_def_dot", series.column("z_def_dot"));
+  if (series.has("z_def_dot")) {
+    log.add("z_def_dot", series.column("z_def_dot"));
+  } else if (options.estimator_rate) {
+    log.add("z_def_dot", estimatorRate(series.column("t"), z_def));
+  }
   log.add(options.log.duty_column, series.column(options.log.duty_column));
   const std::string force_column = "F_damper (derived: -(m_s zs_ddot + F_spring(z_def)))";
   log.add(force_column, derivedDamperForce(z_def, zs_ddot, vehicle));

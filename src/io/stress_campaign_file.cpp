@@ -44,7 +44,8 @@ TomlTable pick(const TomlTable& table, const std::vector<std::string_view>& keys
 
 StressCampaign loadStressCampaign(const std::string& path) {
   const TomlTable root = TomlTable::parseFile(path);
-  root.rejectUnknownKeys({"calibration", "estimators", "case"});
+  root.rejectUnknownKeys({"calibration", "estimators", "decay_rate", "case"});
+  const std::optional<double> campaign_decay = root.optionalNumber("decay_rate", detail::NumberRule::kPositive);
   StressCampaign campaign;
   campaign.source = path;
   const std::string calibration_path = relativeTo(root, "calibration");
@@ -54,23 +55,23 @@ StressCampaign loadStressCampaign(const std::string& path) {
   if (cases.empty()) root.failFile("has no [[case]]");
   std::set<std::string> names;
   for (const TomlTable& entry : cases) {
-    entry.rejectUnknownKeys({"name", "scenario", "quick", "set"});
+    entry.rejectUnknownKeys({"name", "scenario", "calibration", "decay_rate", "quick", "set"});
     StressCaseSpec spec;
     spec.name = entry.string("name");
     if (!validName(spec.name)) entry.fail("name", "must be letters, digits and _ . + - only, got '" + spec.name + "'");
     if (!names.insert(spec.name).second) entry.fail("name", "'" + spec.name + "' is used by another case");
     spec.quick = entry.boolean("quick", false);
+    spec.decay_rate = entry.optionalNumber("decay_rate", detail::NumberRule::kPositive);
+    if (!spec.decay_rate) spec.decay_rate = campaign_decay;
     const std::string scenario_path = relativeTo(entry, "scenario");
     const TomlTable base = TomlTable::parseFile(scenario_path);
     const auto set = entry.optionalTable("set");
     // Messages name the case and the base scenario; relative paths resolve against the base scenario.
+    const std::string own_path = entry.contains("calibration") ? relativeTo(entry, "calibration") : calibration_path;
     try {
       spec.drive = detail::parseScenario(set ? base.overlaid(*set, scenario_path) : base);
-      TomlTable calibration = calibration_base;
-      if (set) {
-        calibration = calibration_base.overlaid(pick(*set, {"vehicle", "dt", "plant", "sensors"}, calibration_path),
-                                                calibration_path);
-      }
+      TomlTable calibration = entry.contains("calibration") ? TomlTable::parseFile(own_path) : calibration_base;
+      if (set) calibration = calibration.overlaid(pick(*set, {"vehicle", "dt", "plant", "sensors"}, own_path), own_path);
       spec.calibration = detail::parseScenario(calibration);
     } catch (const InputError& error) {
       throw InputError(path + ": " + entry.path() + " '" + spec.name + "': " + error.what());
@@ -78,7 +79,7 @@ StressCampaign loadStressCampaign(const std::string& path) {
     spec.drive.source = path + " case '" + spec.name + "' (" + scenario_path + ")";
     spec.calibration.fault = vehicle::FaultSpec{};
     spec.calibration.corner_faults.clear();
-    spec.calibration.source = path + " case '" + spec.name + "' calibration (" + calibration_path + ")";
+    spec.calibration.source = path + " case '" + spec.name + "' calibration (" + own_path + ")";
     campaign.cases.push_back(std::move(spec));
   }
   return campaign;

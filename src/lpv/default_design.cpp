@@ -10,9 +10,9 @@
 namespace lpvfe::lpv {
 
 io::GainsFile defaultGains(const vehicle::VehicleParameters& vehicle, const std::string& vehicle_file,
-                           const RoadModel& road, double sample_time) {
+                           const RoadModel& road, double sample_time, const SynthesisSettings& settings) {
   const AugmentedModel model = buildAugmentedModel(vehicle.corner, road);
-  const ObserverDesign design = synthesizeObserver(model, vehicle::forceRange(vehicle.damper), SynthesisSettings{});
+  const ObserverDesign design = synthesizeObserver(model, vehicle::forceRange(vehicle.damper), settings);
   if (!design.ok()) throw std::runtime_error("the default observer design failed: " + design.summary.message);
   const VerificationReport report = verifyDesign(design, kDefaultVerificationPoints);
   if (!report.guaranteeHolds()) {

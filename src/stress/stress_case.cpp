@@ -26,10 +26,14 @@ lpv::RoadModel observerRoadModel(const sim::Scenario& s) {
   return lpv::firstOrderRoadModel(2.0 * M_PI * s.road.iso_n_min * s.road.speed);
 }
 
-double deepestAlpha(const io::TimeSeries& run) {
-  double alpha = 1.0;
-  for (const double a : run.column("alpha")) alpha = std::min(alpha, a);
-  return alpha;
+// The deepest alpha of the run, and when the loss first reached kDetectableLoss.
+void trueFault(const io::TimeSeries& run, StressCaseResult& result) {
+  const auto& t = run.column("t");
+  const auto& alpha = run.column("alpha");
+  for (std::size_t k = 0; k < alpha.size(); ++k) {
+    result.smallest_alpha = std::min(result.smallest_alpha, alpha[k]);
+    if (1.0 - alpha[k] >= kDetectableLoss - 1e-12 && !std::isfinite(result.detectable_onset)) result.detectable_onset = t[k];
+  }
 }
 
 }  // namespace
@@ -61,9 +65,12 @@ StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector
       result.calibration_fit_percent = calibrated.identification.fit_percent;
     }
     result.damper = vehicle.damper;
+    lpv::SynthesisSettings synthesis = options.synthesis;
+    if (spec.decay_rate && !options.override_decay_rate) synthesis.decay_rate = *spec.decay_rate;
+    result.decay_rate = synthesis.decay_rate;
     const io::GainsFile gains =
         lpv::defaultGains(vehicle, spec.drive.vehicle + (options.calibrate ? " (calibrated)" : ""),
-                          observerRoadModel(spec.drive), spec.drive.dt);
+                          observerRoadModel(spec.drive), spec.drive.dt, synthesis);
 
     io::TimeSeries run = sim::simulatePlant(spec.drive);
     const bool sine = gains.road_model == "sine";
@@ -77,7 +84,7 @@ StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector
     const vehicle::FaultProfile fault(spec.drive.fault);
     result.onset = fault.onset();
     result.faulty = std::isfinite(result.onset);
-    result.smallest_alpha = deepestAlpha(run);
+    trueFault(run, result);
     for (const std::string& name : names) {
       EstimatorOutcome outcome;
       outcome.estimator = name;

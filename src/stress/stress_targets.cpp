@@ -27,10 +27,12 @@ TargetReport evaluateTargets(const std::vector<StressCaseResult>& results, const
       miss(r.name, "bias", "bias_end " + numberText(m.bias_end, 3) + " at excitation " + numberText(excitation, 3));
     }
     if (!r.faulty && m.false_alarms > 0) miss(r.name, "false_alarm", std::to_string(m.false_alarms) + " false alarms");
-    if (r.faulty && 1.0 - r.smallest_alpha >= settings.detectable_loss - 1e-12 &&
-        !(m.detect_delay <= settings.max_detect_delay)) {
-      miss(r.name, "detection", "loss " + numberText(1.0 - r.smallest_alpha, 3) + " detected after " +
-                                    (std::isnan(m.detect_delay) ? std::string("never") : numberText(m.detect_delay, 3) + " s"));
+    // Counted from when the loss reached the detectable size (a ramp crosses it after its start).
+    const double delay = r.onset + m.detect_delay - r.detectable_onset;
+    if (std::isfinite(r.detectable_onset) && !(delay <= settings.max_detect_delay)) {
+      miss(r.name, "detection", "loss " + numberText(1.0 - r.smallest_alpha, 3) + " detected " +
+                                    (std::isnan(delay) ? std::string("never") : numberText(delay, 3) + " s after it reached " +
+                                                                                      numberText(kDetectableLoss, 2)));
     }
     if (excitation < settings.min_excitation_for_verdict && lpv->verdicts.final_verdict == estimation::Verdict::kHealthy) {
       miss(r.name, "excitation", "ends healthy with alpha updated " + numberText(100.0 * excitation, 3) + " % of the time");

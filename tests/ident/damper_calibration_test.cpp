@@ -49,8 +49,12 @@ io::TimeSeries sensorsOnly(const io::TimeSeries& run) {
   return log;
 }
 
+// The physical calibration: z_def_dot derived by the identification's zero-phase filter, not the run-time
+// estimator's rate (the default, which is consistent with the observer but reads the parameters through
+// that rate: measured on moderateDrive, c_nom +2.6 %, beta1 +3.9 %, beta2 +5.9 %, tau -2.2 %).
 CalibrationOptions fixedCutoff() {
   CalibrationOptions options;
+  options.estimator_rate = false;
   options.log.derivative_cutoff_hz = 100.0;  // the cutoff the bench log's search picks; saves the search
   return options;
 }

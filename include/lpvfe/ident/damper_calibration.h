@@ -53,6 +53,14 @@ struct CalibrationOptions {
   IdentificationOptions identification;  // prior_source: name the vehicle file here
   DamperLogOptions log;                  // derivative cutoff; the force column is the derived force
   std::string acceleration_column = "zs_ddot";  // m/s^2
+  // Without a logged z_def_dot: true (default) takes the rate the run-time estimator itself computes, the
+  // centred 12 ms cubic fit of estimation/rate_estimator.h, aligned to its sample; false lets the
+  // identification derive its own (zero-phase filter, damper_log.h). Why the estimator's: the observer
+  // will evaluate the damper model on exactly that rate, so a calibration on it is consistent with the
+  // observer (its small gain and sign errors at reversals are absorbed, not turned into alpha errors),
+  // and the fit is far less noisy than with the chord slope of a 0.1 mm sensor (measured on the stress
+  // campaign's calibration drive: docs/identification.md).
+  bool estimator_rate = true;
 };
 
 struct CalibrationResult {

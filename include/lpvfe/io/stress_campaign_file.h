@@ -7,9 +7,13 @@
 //                                            scenario file, relative to this file)
 //   estimators = ["lpv", "smo", "ekf"]       default for every case (a case's scenario may narrow it:
 //                                            the baselines need a sine road)
+//   decay_rate = 10.0                        (optional) the designs' guaranteed decay rate beta, 1/s
+//                                            (default: the built-in design's)
 //   [[case]]
 //   name = "c_nom-15"                        unique, [A-Za-z0-9_.+-]
 //   scenario = "step.toml"                   the base scenario of the drive (relative to this file)
+//   calibration = "other-drive.toml"         (optional) this case's own calibration drive
+//   decay_rate = 2.0                         (optional) this case's design decay rate
 //   quick = true                             (optional, default false) part of the shortened subset the
 //                                            test suite runs (`lpvfe stress --quick`)
 //   set.plant.damper.c_nom_scale = 0.85      (optional) any scenario keys, laid over the base scenario
@@ -19,6 +23,7 @@
 // and `sensors` laid over it: the same car, damper and sensors, driven on the calibration road, healthy
 // (its fault is forced to none). Every error is an lpvfe::InputError naming the file and the dotted key
 // (case[3].set.road.frequency), as the scenario reader reports it.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +34,7 @@ namespace lpvfe::io {
 struct StressCaseSpec {
   std::string name;
   bool quick = false;
+  std::optional<double> decay_rate;  // 1/s: the case's, else the campaign's; empty: the built-in default
   sim::Scenario drive;        // the drive to estimate on (the case's fault)
   sim::Scenario calibration;  // the healthy drive of the same plant
 };

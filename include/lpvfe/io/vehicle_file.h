@@ -4,7 +4,8 @@
 // Format (DESIGN.md section 4; SI units; vehicles/soben-car.toml is the built-in default, Tables 1-2 of
 // the paper):
 //   [vehicle]  name (optional, default: the file name without .toml), m_s, m_us, k_s, k_t      (required)
-//   [damper]   k_nom, c_nom, tau, beta1, beta2, force_max (required), smooth_sign_velocity (optional)
+//   [damper]   k_nom, c_nom, tau, beta1, beta2 (required); force_max (optional: a number in N, or "none";
+//              absent or "none" is a damper without a force limit, +infinity), smooth_sign_velocity (optional)
 //   [spring]   k_s3, bump_stop_gap, bump_stop_k                       (optional table, each key optional)
 //   [tyre]     lift_off                                               (optional table)
 //   [full_vehicle] wheelbase, cg_to_front, track_front, track_rear, inertia_pitch, inertia_roll

@@ -7,6 +7,7 @@
 
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/lpv/augmented_model.h"
+#include "lpvfe/lpv/observer_synthesis.h"
 #include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::lpv {
@@ -15,7 +16,8 @@ inline constexpr int kDefaultVerificationPoints = 1001;
 
 // `vehicle_file` is recorded as the provenance and in the gains file's `source`. Throws std::runtime_error
 // if the synthesis fails or the design fails its verification anywhere in its scope.
+// `settings`: the synthesis settings (default: the built-in ones).
 io::GainsFile defaultGains(const vehicle::VehicleParameters& vehicle, const std::string& vehicle_file,
-                           const RoadModel& road, double sample_time);
+                           const RoadModel& road, double sample_time, const SynthesisSettings& settings = {});
 
 }  // namespace lpvfe::lpv

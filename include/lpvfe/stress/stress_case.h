@@ -11,20 +11,28 @@
 //      roads: their road model is a sine), with the verdicts (estimation/fault_verdict.h);
 //   5. the metrics (sim/metrics.h) and the verdict summary (sim/verdict_summary.h) per estimator.
 // A failing case is recorded with its error; it does not stop the others.
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "lpvfe/estimation/fault_verdict.h"
 #include "lpvfe/io/stress_campaign_file.h"
+#include "lpvfe/lpv/observer_synthesis.h"
 #include "lpvfe/sim/metrics.h"
 #include "lpvfe/sim/verdict_summary.h"
 #include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::stress {
 
+// The loss of effectiveness every alarm must catch (stress_targets.h): 1 - alpha >= 0.2.
+inline constexpr double kDetectableLoss = 0.2;
+
 struct StressOptions {
   bool calibrate = true;
   estimation::VerdictOptions verdict;
+  lpv::SynthesisSettings synthesis;  // of every case's design (the built-in defaults)
+  // false: a case's (or the campaign's) decay_rate replaces synthesis.decay_rate; true: it does not
+  bool override_decay_rate = false;
 };
 
 struct EstimatorOutcome {
@@ -38,7 +46,10 @@ struct StressCaseResult {
   bool faulty = false;             // the drive has a fault
   double onset = 0.0;              // s; +inf without a fault
   double smallest_alpha = 1.0;     // the fault's deepest alpha (1 without a fault)
+  // s: when the true loss first reaches kDetectableLoss (a step's onset; later for a ramp); +inf if never
+  double detectable_onset = std::numeric_limits<double>::infinity();
   vehicle::DamperParameters damper;  // the damper the observer was designed with (calibrated or nominal)
+  double decay_rate = 0.0;           // 1/s: the design's guaranteed decay rate beta
   double calibration_fit_percent = 0.0;  // of the calibration's force fit (NaN without calibration)
   std::vector<EstimatorOutcome> outcomes;
   double wall_seconds = 0.0;

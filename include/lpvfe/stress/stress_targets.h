@@ -3,7 +3,8 @@
 // by case for the LPV observer, and the comparison with the baselines over the campaign:
 //   bias         |bias_end| <= 0.02 wherever alpha was updated at least 30 % of the time;
 //   false alarm  none in a fault-free case;
-//   detection    every loss of 0.2 or more alarmed within 2 s of its onset;
+//   detection    every loss of 0.2 or more alarmed within 2 s of its onset (of the time the true loss
+//                reached 0.2: later than the start of a ramp);
 //   excitation   a case whose alpha was updated less than the verdict gate's share never ends "healthy";
 //   versus smo   LPV rmse below the sliding-mode estimator's in at least 90 % of the cases both ran;
 //   versus ekf   LPV rmse within 10 % of the EKF's (or below) in at least 75 % of the cases both ran.
@@ -18,7 +19,6 @@ namespace lpvfe::stress {
 struct TargetSettings {
   double max_bias = 0.02;
   double min_excitation_for_bias = 0.3;
-  double detectable_loss = 0.2;
   double max_detect_delay = 2.0;  // s
   double min_excitation_for_verdict = 0.3;  // the verdict gate's min_excited_fraction
   double smo_share = 0.9;
