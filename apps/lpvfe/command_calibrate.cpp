@@ -150,12 +150,7 @@ int runCalibrate(const CalibrateOptions& options) {
   });
   std::cerr << "calibrate: wrote " << output << "\n";
   if (!options.fit_csv.empty()) {
-    io::TimeSeries figure;
-    figure.source = options.fit_csv;
-    figure.add("t", result.t);
-    figure.add("F_derived", result.force_measured);
-    figure.add("F_model", result.force_model);
-    io::writeTimeSeries(figure, options.fit_csv);
+    writeFitSeries(result, options.fit_csv, "F_derived");
     std::cerr << "calibrate: wrote the model-versus-derived-force series to " << options.fit_csv << "\n";
   }
   if (options.json) {

@@ -93,12 +93,7 @@ int runIdentify(const IdentifyOptions& options) {
   io::writeFileAtomically(output, [&](std::ostream& out) { out << text; });
   std::cerr << "identify: wrote " << output << "\n";
   if (!options.fit_csv.empty()) {
-    io::TimeSeries fig3;
-    fig3.source = options.fit_csv;
-    fig3.add("t", result.t);
-    fig3.add("F_measured", result.force_measured);
-    fig3.add("F_model", result.force_model);
-    io::writeTimeSeries(fig3, options.fit_csv);
+    writeFitSeries(result, options.fit_csv, "F_measured");
     std::cerr << "identify: wrote the model-versus-measurement series to " << options.fit_csv << "\n";
   }
   if (options.json) std::cout << io::toJsonLine(jsonSummary(result, options, output, prior_path)) << "\n";

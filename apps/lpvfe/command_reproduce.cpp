@@ -326,7 +326,7 @@ std::string estimatorTable(const io::Json& summary, const std::string& file) {
   t << "</table>\n<p class=\"files\">From <code>" << escapeHtml(file)
     << "</code>. rmse over the metrics window; bias_end = mean(alpha_hat - alpha) over its last fifth; settle_time "
        "from the last fault change until |alpha_hat - alpha| stays within 0.05; detect_delay from the fault onset to "
-       "the first alarm; false_alarms before the onset (DESIGN.md section 4). \"-\": not reached.</p>\n";
+       "the first alarm; false_alarms before the onset (docs/interfaces.md). \"-\": not reached.</p>\n";
   return t.str();
 }
 
@@ -545,7 +545,7 @@ int runReproduce(const ReproduceOptions& options) {
                            "The force a (simulated) force sensor measures on the bench and the force of the damper model "
                            "identified from that log, over a two-second window in the middle of the record" + quick_note + ".",
                            {r.stages()[5].command, r.stages()[6].command}, m.str(),
-                           "The paper's bench data are not public (NOTES.md 4.7): the “measured” force here is the simulated "
+                           "The paper's bench data are not public (docs/paper-notes.md 4.7): the “measured” force here is the simulated "
                            "Soben-car corner on a simulated road rig (" + shown["bench-identification"] +
                            ") with force-sensor noise, and the model is the one <code>lpvfe identify</code> fits to it. The "
                            "comparison shows the identification, not the paper's experiment.", ""}});
@@ -567,8 +567,8 @@ int runReproduce(const ReproduceOptions& options) {
         "The paper plots its vertex design at rho = {rho_min, -10, 0, 10, rho_max}. Here both designs are shown: the "
         "default banded design holds alpha for |rho| &lt; rho_eps (the curve there has no meaning and is left out, "
         "see the status column) and the paper's vertex design, whose alpha mode is unobservable at rho = 0 (an "
-        "eigenvalue at exactly 0, NOTES.md 4.1: no finite curve). The levels depend on noise weights and units the "
-        "paper does not state (NOTES.md 3), so the dB values are not expected to match the paper's.";
+        "eigenvalue at exactly 0, docs/paper-notes.md 4.1: no finite curve). The levels depend on noise weights and units the "
+        "paper does not state (docs/paper-notes.md 3), so the dB values are not expected to match the paper's.";
     plots.push_back({f6, {"fig06", "Fig. 6", "Estimation Error Frequency Plot - H_inf Bounds on Disturbance", "Section 4",
                           "sigma_max of the frozen transfer from the road-model error dw to e_alpha, in dB, for the "
                           "figure's rho values; the dashed line is the banded design's gamma_inf.",
@@ -592,8 +592,8 @@ int runReproduce(const ReproduceOptions& options) {
     const io::Json& s = r.summary("paper-sim.json");
     const std::string sim_differs =
         "The paper's vehicle model, road amplitude and frequency are not given. This is the nonlinear Soben-car corner "
-        "(NOTES.md 1) on the sine road the scenario file documents (chosen so that the damper does not stick: "
-        "NOTES.md 4.4); the fault is the paper's ramp and the observer's road model is 15 % off, as in Sec 5.1.";
+        "(docs/paper-notes.md 1) on the sine road the scenario file documents (chosen so that the damper does not stick: "
+        "docs/paper-notes.md 4.4); the fault is the paper's ramp and the observer's road model is 15 % off, as in Sec 5.1.";
     plots.push_back({f8, {"fig08", "Fig. 8", "Simulation Scenario: PWM signal and Road Profile Disturbance", "Section 5.1",
                           "The duty cycle d_c (steps of a control law) and the road profile w. " + scen, sim_cmd,
                           runFacts(s, "paper-sim.json"), sim_differs, ""}});
@@ -618,7 +618,7 @@ int runReproduce(const ReproduceOptions& options) {
     const io::Json& b = r.summary("paper-bench.json");
     const std::string scen = "From <code>" + escapeHtml(shown["paper-bench"]) + "</code>, front-left corner" + quick_note + ".";
     const std::string bench_differs =
-        "The paper's experiment is on a real 1/5 car test bench whose data are not public (NOTES.md 4.7). This is a "
+        "The paper's experiment is on a real 1/5 car test bench whose data are not public (docs/paper-notes.md 4.7). This is a "
         "simulation of the full vehicle (four corners, pitch and roll), scaled from the paper's 120 km/h and 20 mm "
         "bumps as the scenario file explains, with one quarter-car observer per corner (Remark 4). It shows what the "
         "method does on such a vehicle, not the paper's measurements.";
@@ -779,7 +779,7 @@ int runReproduce(const ReproduceOptions& options) {
        << "</tr>\n<tr><td>solver iterations</td><td class=\"paper\">-</td>" << jsonCell(design, "design.json", "/solver/iterations")
        << jsonCell(vertex, "design-paper-vertex.json", "/solver/iterations") << "</tr>\n</table>\n"
        << "<p class=\"files\">Data: <a href=\"table3.csv\">table3.csv</a>. Made by:</p>" << commandList({r.stages()[0].command, r.stages()[1].command})
-       << "<p class=\"diff\"><b>Differs from the paper:</b> the digits are not expected to match (NOTES.md 3). The paper "
+       << "<p class=\"diff\"><b>Differs from the paper:</b> the digits are not expected to match (docs/paper-notes.md 3). The paper "
           "does not state its noise weights B_nu and D_nu, its road model, decay rate, the unit of dw or any margin; "
           "trace(N) scales with the square of the noise weights, gamma_inf with the unit of dw, and the fixed gamma_inf "
           "level is a free choice (lpvfe fixes it at a multiple of the smallest reachable level). The paper-vertex column "

@@ -1,6 +1,6 @@
 // lpvfe simulate SCENARIO [--gains G] [-o RUN.csv] [--json]: runs a scenario file's plant, road, PWM, fault
 // and sensors, then the estimators it names on the measured signals (exactly as `lpvfe estimate` runs them
-// on a log), and writes the time series of DESIGN.md section 4 (columns: sim/plant_simulation.h and
+// on a log), and writes the time series of docs/interfaces.md (columns: sim/plant_simulation.h and
 // sim/estimation_run.h) and the metrics (sim/metrics.h). Without --gains the LPV observer is designed with
 // the built-in defaults for the scenario's vehicle and a road model whose frequency is off by the
 // scenario's observer.road_frequency_error (the paper's 15 %).

@@ -1,6 +1,6 @@
 #pragma once
 // Registry of the subcommands. Each command_*.cpp registers its options and a run function.
-// Exit codes (DESIGN.md section 4): 0 success, 2 bad input (InputError), 1 any other failure.
+// Exit codes (docs/interfaces.md): 0 success, 2 bad input (InputError), 1 any other failure.
 #include <CLI/CLI.hpp>
 
 #include <functional>

@@ -7,6 +7,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "lpvfe/io/time_series.h"
+
 namespace lpvfe::cli {
 
 std::string tomlNumber(double value) {
@@ -237,6 +239,15 @@ void addIdentificationJson(const ident::IdentificationResult& result, io::Json& 
   summary["duty_levels"] = result.duty_levels;
   summary["saturated_fraction"] = result.saturated_fraction;
   summary["warnings"] = result.warnings;
+}
+
+void writeFitSeries(const ident::IdentificationResult& result, const std::string& path, const std::string& measured_name) {
+  io::TimeSeries figure;
+  figure.source = path;
+  figure.add("t", result.t);
+  figure.add(measured_name, result.force_measured);
+  figure.add("F_model", result.force_model);
+  io::writeTimeSeries(figure, path);
 }
 
 }  // namespace lpvfe::cli

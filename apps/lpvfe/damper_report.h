@@ -35,4 +35,7 @@ void printIdentification(const ident::IdentificationResult& result, const std::s
 // residual_std, iterations, converged, brief_report, duty_levels, saturated_fraction, warnings.
 void addIdentificationJson(const ident::IdentificationResult& result, io::Json& summary);
 
+// The fit figure's series (t, <measured_name>, F_model) written to `path` (--fit-csv; the paper's Fig 3).
+void writeFitSeries(const ident::IdentificationResult& result, const std::string& path, const std::string& measured_name);
+
 }  // namespace lpvfe::cli

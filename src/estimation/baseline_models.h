@@ -22,7 +22,7 @@ void requirePositive(const std::string& what, double value, bool allow_zero = fa
 void validateCommon(const std::string& estimator, const vehicle::VehicleParameters& vehicle, double sample_time,
                     double omega_road);
 
-// Quarter-car with the sine road model appended (NOTES.md 1 and 2), 6 states
+// Quarter-car with the sine road model appended (docs/paper-notes.md 1 and 2), 6 states
 //   s = [z_s, z_s', z_us, z_us', z_r, z_r'],   s' = A s + B_force u_f,   y = [z_def, z_s''] = C s + D u_f,
 // with z_r'' = -omega_road^2 z_r. B_force = [B2; 0; 0], D = D2: the damper force u_f = alpha F_ER enters
 // exactly like the paper's B2 / D2.

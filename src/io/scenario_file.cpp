@@ -1,4 +1,4 @@
-// Scenario files: parsing and validation of the DESIGN.md section 4 schema. See scenario_file.h.
+// Scenario files: parsing and validation of the docs/interfaces.md schema. See scenario_file.h.
 #include "lpvfe/io/scenario_file.h"
 
 #include <algorithm>

@@ -20,7 +20,7 @@ Discrete discretizeWithGain(const ObserverDesign& design, double rho, const Eige
   const Eigen::MatrixXd M = m.A(rho) - L * m.C(rho);
   const Eigen::Index n = M.rows();
   // Inputs: y (2 columns) and a known force u (N) acting where the damper force acts (B2 in the dynamics,
-  // D2 in the outputs): the known part of a nonlinear spring (NOTES.md 4.5).
+  // D2 in the outputs): the known part of a nonlinear spring (docs/paper-notes.md 4.5).
   Eigen::MatrixXd B(n, L.cols() + 1);
   B << L, m.A1.col(m.alpha_index) - L * m.C1.col(m.alpha_index);
   const Eigen::Index r = B.cols();

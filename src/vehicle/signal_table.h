@@ -2,7 +2,7 @@
 // Internal helper of the vehicle module (not a public header): a sampled scalar signal v(t) read from a
 // two-column slice of a CSV file, shared by the file variants of the road, PWM and fault signals.
 //
-// File format (DESIGN.md section 4, "Time series"): a header row naming the columns, then one row per sample,
+// File format (docs/interfaces.md, "Time series"): a header row naming the columns, then one row per sample,
 // comma separated, SI units. The columns are found by name, so any log that has `t` and the wanted column
 // (e.g. a full `t, z_def, zs_ddot, d_c` log used as a PWM file) works. Blank lines and lines starting with '#'
 // are skipped. Every value must be a finite number and t must increase strictly. Any violation throws

@@ -1,4 +1,4 @@
-// `lpvfe simulate`: the contract of DESIGN.md section 4 seen from a user's shell: exit codes, messages
+// `lpvfe simulate`: the contract of docs/interfaces.md seen from a user's shell: exit codes, messages
 // that name the file and the key, the JSON summary, and the time series it writes.
 #include <gtest/gtest.h>
 

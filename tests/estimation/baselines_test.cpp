@@ -181,7 +181,7 @@ TEST_P(Baselines, StayBoundedAndNearAlphaWithSensorNoise) {
   EXPECT_LT(after.max_abs, 0.1);
   // Healthy (alpha = 1) all three read +5..8 % high with noise, after the step (alpha = 0.7) +0.15 %: the
   // bias comes from the online damper model fed a noisy differentiated rate (sign(z_def_dot) chatters near
-  // every zero crossing of the rate, NOTES.md 4.4), not from the estimators: it is absent with the exact
+  // every zero crossing of the rate, docs/paper-notes.md 4.4), not from the estimators: it is absent with the exact
   // rate. The baselines learn alpha from those samples too (the LPV observer holds alpha there:
   // lpv_observer.h); with the causal 70 Hz rate filter they read +3..5 % high before and -0.5 % after.
   EXPECT_LT(before.rmse, 0.10);

@@ -79,7 +79,7 @@ TEST(LpvObserver, ConvergesToAlphaOnTheLinearPlantWithAnExactModelAndNoNoise) {
 }
 
 TEST(LpvObserver, KnownSpringNonlinearityIsCompensated) {
-  // A progressive spring missing from the model biases alpha by dF / rho (NOTES.md 4.5); known, it does not.
+  // A progressive spring missing from the model biases alpha by dF / rho (docs/paper-notes.md 4.5); known, it does not.
   sim::Scenario s = scenario(sim::PlantModel::kQuarterCarNonlinear, 12.0);
   s.sensors.z_def_noise = 0.0;
   s.sensors.zs_ddot_noise = 0.0;

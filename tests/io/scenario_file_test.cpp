@@ -1,4 +1,4 @@
-// Scenario files: the DESIGN.md section 4 schema parses into sim::Scenario, paths resolve relative to the
+// Scenario files: the docs/interfaces.md schema parses into sim::Scenario, paths resolve relative to the
 // scenario file, and every invalid value is rejected with a message naming the file and the key.
 #include "lpvfe/io/scenario_file.h"
 

@@ -1,4 +1,4 @@
-// The augmented model of NOTES.md section 2: structure, the T-symmetry, and the rho = 0 trap.
+// The augmented model of docs/paper-notes.md section 2: structure, the T-symmetry, and the rho = 0 trap.
 #include "lpvfe/lpv/augmented_model.h"
 
 #include <gtest/gtest.h>

@@ -76,7 +76,7 @@ TEST(ObserverSynthesis, PaperVertexDesignMeetsItsBoundsAtTheVerticesAndFailsAtRh
   for (const FrozenRhoCheck& p : report.points) {
     in_scope += p.in_scope;
     if (p.rho == 0.0) {
-      EXPECT_TRUE(p.alpha_unobservable);  // the trap of NOTES.md 4.1, reported
+      EXPECT_TRUE(p.alpha_unobservable);  // the trap of docs/paper-notes.md 4.1, reported
       EXPECT_FALSE(p.decay_ok);
       EXPECT_NEAR(p.spectral_abscissa, 0.0, 1e-9);
     }

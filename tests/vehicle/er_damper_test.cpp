@@ -17,7 +17,7 @@ TEST(ErDamper, StaticForceMatchesHandComputedValues) {
   EXPECT_NEAR(damper.staticForce(0.002, 0.05, 0.25), 0.0944916 + 2.9985 + 8.95, 1e-12);
   // Negative rate flips the controlled part only.
   EXPECT_NEAR(damper.staticForce(0.002, -0.05, 0.25), 0.0944916 - 2.9985 - 8.95, 1e-12);
-  // d_c = 0.1..0.4 gives a controlled force of 3.58..14.32 N (NOTES.md 1: d_c is a fraction).
+  // d_c = 0.1..0.4 gives a controlled force of 3.58..14.32 N (docs/paper-notes.md 1: d_c is a fraction).
   EXPECT_NEAR(damper.controlledForce(0.1), 3.58, 1e-12);
   EXPECT_NEAR(damper.controlledForce(0.4), 14.32, 1e-12);
   // Saturation at force_max = 21 N.

@@ -19,7 +19,7 @@ TEST(LinearQuarterCar, OutputRowTwoIsTheAccelerationRowOfTheDynamics) {
   EXPECT_TRUE(m.C.row(1).isApprox(m.A.row(1), 1e-15));
   EXPECT_DOUBLE_EQ(m.D2(1), m.B2(1));
   EXPECT_DOUBLE_EQ(m.D2(0), 0.0);
-  // Structural fact of NOTES.md 2: m_s y2 + k_s y1 = -u_f.
+  // Structural fact of docs/paper-notes.md 2: m_s y2 + k_s y1 = -u_f.
   const CornerParameters c;
   EXPECT_NEAR((c.m_s * m.C.row(1) + c.k_s * m.C.row(0)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(c.m_s * m.D2(1), -1.0, 1e-15);
@@ -40,7 +40,7 @@ TEST(LinearQuarterCar, EigenvaluesAreTheAnalyticBodyAndWheelHopModes) {
     EXPECT_NEAR(frequencies[0], modes.body, 1e-9 * modes.body);
     EXPECT_NEAR(frequencies[1], modes.wheel_hop, 1e-9 * modes.wheel_hop);
   }
-  // For the Soben-car: body ~ sqrt(k_s k_t / (k_s + k_t) / m_s)-ish, wheel hop ~ 234 rad/s (NOTES.md 4.6).
+  // For the Soben-car: body ~ sqrt(k_s k_t / (k_s + k_t) / m_s)-ish, wheel hop ~ 234 rad/s (docs/paper-notes.md 4.6).
   const QuarterCarModes soben = quarterCarModes(CornerParameters{});
   EXPECT_NEAR(soben.wheel_hop, 234.0, 2.0);
 }

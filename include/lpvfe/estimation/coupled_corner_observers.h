@@ -1,6 +1,6 @@
 #pragma once
 // Four quarter-car LPV observers on a full vehicle (the paper's Remark 4), with the pitch/roll coupling
-// taken out of each corner's chassis acceleration (NOTES.md 4.8).
+// taken out of each corner's chassis acceleration (docs/paper-notes.md 4.8).
 //
 // A rigid body (mass M, pitch and roll inertias I_y, I_x about its centre of gravity) moved by the four
 // suspension forces f_j (on the body, N) has, at the accelerometer above corner i (vehicle/full_vehicle.h),

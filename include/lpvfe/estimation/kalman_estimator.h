@@ -1,9 +1,9 @@
 #pragma once
 // Baseline "ekf": a Kalman filter that carries alpha as a random-walk state, what many engineers would use
-// for this problem. Same model as the LPV observer (the augmented model of eq (21), NOTES.md 2), but the gain
+// for this problem. Same model as the LPV observer (the augmented model of eq (21), docs/paper-notes.md 2), but the gain
 // comes from the Riccati recursion run on line instead of an LMI design.
 //
-// Model (7 states, SI: m, m/s, -, m, m/s; NOTES.md 1 conventions):
+// Model (7 states, SI: m, m/s, -, m, m/s; docs/paper-notes.md 1 conventions):
 //   s = [z_s, z_s', z_us, z_us', alpha, z_r, z_r']
 //   s' = F(rho) s + G w,   F(rho) = [[A, rho B2, B1, 0], [0 0 0 0 | 0 | 0 0], [0 | 0 | 0 1; -omega^2 0]]
 //   y  = [z_def, z_s''] = H(rho) s + v,   H(rho) = [C, rho D2, 0, 0],

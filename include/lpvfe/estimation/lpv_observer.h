@@ -6,7 +6,7 @@
 //   rho[k]   = F_ER[k]                 online damper model (online_damper_model.h): the model's own force,
 //                                      limited only by the damper model's own force_max (if it has one)
 //   u[k]     = F_s(z_def[k]) - k_s z_def[k]   the known nonlinear part of the spring (0 for a linear spring),
-//                                              which acts exactly where the damper force acts (NOTES.md 4.5)
+//                                              which acts exactly where the damper force acts (docs/paper-notes.md 4.5)
 //   v[k]     = [z_def[k]; z_s''[k]; u[k]],  r = (rho[k-1] + rho[k]) / 2,  r_s = sat(r, +-rho_max)
 //   s        = r / r_s (1 inside the design range, > 1 beyond it),  T_s = diag(I, s, I) (s on alpha)
 //   x_hat[k] = T_s^-1 ( Phi(r_s) T_s x_hat[k-1] + Gamma(r_s) v[k-1] + GammaRamp(r_s) (v[k] - v[k-1]) )
@@ -23,7 +23,7 @@
 // Phi, Gamma, GammaRamp are linearly interpolated in rho inside one segment of the schedule (banded:
 // rho <= -rho_eps, |rho| < rho_eps where alpha is frozen and held exactly, rho >= rho_eps; paper-vertex:
 // one segment). Why not forward Euler: the wheel-hop mode (~234 rad/s) and the observer's fast poles (up to
-// max_pole_magnitude) make it inaccurate or unstable at 1 kHz (NOTES.md 4.6). The hold is exact for frozen
+// max_pole_magnitude) make it inaccurate or unstable at 1 kHz (docs/paper-notes.md 4.6). The hold is exact for frozen
 // rho and inputs linear over the sample; rho at the interval's mean makes the scheme second order in T.
 // Initial state: at rest, alpha_hat = 1 (a healthy damper until the data say otherwise).
 // The sample time is the gains file's: feeding data at another rate is refused by the callers.
@@ -43,7 +43,7 @@ struct LpvObserverOptions {
   double alpha_initial = 1.0;
   // Alpha is also held while |z_def_dot| < this many standard deviations of the rate's noise (the rate
   // estimator's output for the gains file's z_def noise): there the sign of the rate, and so the Coulomb
-  // part of rho (+-beta1 d_c), is a coin toss (NOTES.md 4.4). Holding alpha at any rho keeps the banded
+  // part of rho (+-beta1 d_c), is a coin toss (docs/paper-notes.md 4.4). Holding alpha at any rho keeps the banded
   // guarantee: P is block-diagonal, so the other error states still decay at rate beta. 0: off.
   double rate_uncertainty_factor = 3.0;
   // s: first-order low-pass on the reported alpha_hat (0: off). The online damper model's errors at each

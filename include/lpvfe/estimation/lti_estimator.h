@@ -4,7 +4,7 @@
 // extra state: the classic unknown-input / proportional-integral / disturbance observer), with ONE constant
 // gain, and only afterwards divides by the healthy force rho to get alpha.
 //
-// Model (7 states, SI: m, m/s, N; NOTES.md 1 conventions, road model of NOTES.md 2):
+// Model (7 states, SI: m, m/s, N; docs/paper-notes.md 1 conventions, road model of docs/paper-notes.md 2):
 //   s = [z_s, z_s', z_us, z_us', f, z_r, z_r']
 //   s' = F s + G w:   [x' ] = [A  B2 B1 0] s + noise,   f' = w_f (random walk, intensity q_f  N^2/s),
 //                     z_r'' = -omega_road^2 z_r + noise (intensities road_noise^2, (road_noise omega)^2)
@@ -20,7 +20,7 @@
 // rho comes from the OnlineDamperModel (measured or filtered z_def rate, d_c); it is used only for the
 // division. Default q_f = force_max^2 * omega_wheel_hop: f may move by the damper's whole range within
 // 1/omega_wheel_hop, i.e. the f channel is wide enough to follow the force through wheel hop; with the
-// structural fact of NOTES.md 2 (m_s y2 + k_s y1 = -f) the gain on f is then close to that static
+// structural fact of docs/paper-notes.md 2 (m_s y2 + k_s y1 = -f) the gain on f is then close to that static
 // combination, so f_hat is nearly the instantaneous force "measured" by the two sensors.
 //
 // Why this is the honest LTI alternative: it uses the same sensors, the same road model and the same online

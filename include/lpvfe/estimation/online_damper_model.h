@@ -11,7 +11,7 @@
 //   F[k] = a F[k-1] + (1 - a) S0 + (S1 - S0) (1 - (tau/T)(1 - a)),
 //   S0 = F_static at t[k-1] (the duty of that interval), S1 = F_static at t[k] with the same duty.
 //   A zero-order hold instead lags rho by half a sample, which shows up as an alpha bias of about 1 %.
-// sign() is the damper's own (exact, or tanh(v/v0) when its smooth_sign_velocity v0 > 0: NOTES.md 4.4,
+// sign() is the damper's own (exact, or tanh(v/v0) when its smooth_sign_velocity v0 > 0: docs/paper-notes.md 4.4,
 // worth it on a differentiated, noisy rate). No allocation; depends on the standard library only.
 #include <cmath>
 

@@ -7,7 +7,7 @@
 // (the OnlineDamperModel's healthy force, N) is a known input and the actuator fault f = u_f - rho =
 // (alpha - 1) rho is reconstructed. Then u_f_hat = rho + f_hat and alpha_hat = u_f_hat / rho.
 //
-// Plant for the observer (7 states, SI), NOTES.md 1 conventions and the LPV observer's sine road model:
+// Plant for the observer (7 states, SI), docs/paper-notes.md 1 conventions and the LPV observer's sine road model:
 //   xi = [z_s, z_s', z_us, z_us', z_r, z_r', z_f],   xi' = A xi + B (rho + f),   y_o = [z_def, z_f] = C xi
 //   z_r'' = -omega_road^2 z_r;  z_f' = a_f (z_s'' - z_f)  (z_s'' = -(k_s z_def + u_f) / m_s).
 // Why the filtered acceleration z_f: the accelerometer sees u_f through the feed-through D2 (relative degree
@@ -49,7 +49,7 @@
 // chain (the layer lag and the tau_eq low-pass): since alpha is slow, lowpass(alpha rho) ~ alpha lowpass(rho),
 // so dividing two equally filtered signals removes the lag-induced bias that dividing a filtered force by
 // the unfiltered rho would leave (rho changes sign at wheel-hop frequency). Then
-//   alpha_raw = u_f_eq / rho_eq while |rho_eq| >= rho_eps (held otherwise; NOTES.md 4.1), and
+//   alpha_raw = u_f_eq / rho_eq while |rho_eq| >= rho_eps (held otherwise; docs/paper-notes.md 4.1), and
 //   alpha_hat = low-pass_{alpha_filter_time}(alpha_raw).
 // Discretisation: the linear part (observer plus the measurement filter of z_f) is discretised exactly by
 // ZOH over substeps h = T / substeps; within a sample the inputs rho, z_def, z_s'' are interpolated linearly

@@ -1,5 +1,5 @@
 #pragma once
-// JSON for machine-readable output (`--json` summaries, DESIGN.md section 4). `Json` keeps keys in
+// JSON for machine-readable output (`--json` summaries, docs/interfaces.md). `Json` keeps keys in
 // insertion order so summaries read in the order they were built (nlohmann::json would sort them).
 #include <nlohmann/json.hpp>
 #include <string>

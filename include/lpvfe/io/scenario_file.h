@@ -1,5 +1,5 @@
 #pragma once
-// Scenario files (TOML, scenarios/*.toml): what `lpvfe simulate SCENARIO` runs. Schema (DESIGN.md
+// Scenario files (TOML, scenarios/*.toml): what `lpvfe simulate SCENARIO` runs. Schema (docs/interfaces.md
 // section 4; SI units, times in s, duty cycles and alpha as fractions in [0, 1]):
 //
 //   duration = 80.0  dt = 0.001  vehicle = "soben-car"     duration, dt required; vehicle: a built-in name

@@ -1,5 +1,5 @@
 #pragma once
-// Time series: named columns of doubles, as read from and written to logs and runs (DESIGN.md section 4:
+// Time series: named columns of doubles, as read from and written to logs and runs (docs/interfaces.md:
 // CSV with a header row, SI units, `t` first; MAT files hold the same names as variables).
 //
 // CSV conventions (read):

@@ -1,7 +1,7 @@
 #pragma once
 // Vehicle files (TOML, vehicles/*.toml): the physical parameters of a quarter-car or a full vehicle.
 //
-// Format (DESIGN.md section 4; SI units; vehicles/soben-car.toml is the built-in default, Tables 1-2 of
+// Format (docs/interfaces.md; SI units; vehicles/soben-car.toml is the built-in default, Tables 1-2 of
 // the paper):
 //   [vehicle]  name (optional, default: the file name without .toml), m_s, m_us, k_s, k_t      (required)
 //   [damper]   k_nom, c_nom, tau, beta1, beta2 (required); force_max (optional: a number in N, or "none";

@@ -93,7 +93,7 @@ AffineMatrix operator*(const AffineMatrix& operand, double scale);
 AffineMatrix operator*(const AffineMatrix& left, const AffineMatrix& right);
 
 AffineMatrix transpose(const AffineMatrix& operand);
-// He(X) = X + X^T (square X): the "Hermitian part" shorthand of the LMI literature (NOTES.md 3).
+// He(X) = X + X^T (square X): the "Hermitian part" shorthand of the LMI literature (docs/paper-notes.md 3).
 AffineMatrix He(const AffineMatrix& operand);
 // (X + X^T) / 2 (square X).
 AffineMatrix symmetrize(const AffineMatrix& operand);

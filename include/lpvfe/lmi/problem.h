@@ -25,10 +25,10 @@
 //   was tried: on the SI-unit quarter-car bounded real lemma the large rows of A'P + PA got absolute
 //   margins of ~1e-4, and the minimal gamma came out 377 instead of ||G||_inf = 12.04. Even the absolute
 //   default margin 1e-6 gives 60.8 there: in SI units the worst-case state is ~1e4 times the input, and
-//   the optimum moves by ~margin |x|^2/|w|^2 (NOTES.md 4.2). Callers must scale states and outputs to
+//   the optimum moves by ~margin |x|^2/|w|^2 (docs/paper-notes.md 4.2). Callers must scale states and outputs to
 //   comparable sizes before synthesis; then margin 1e-6 moves such optima by ~1e-6 relative.
 //
-// Scaling, done inside solve() (SI-unit LMIs are badly scaled; NOTES.md 4.2):
+// Scaling, done inside solve() (SI-unit LMIs are badly scaled; docs/paper-notes.md 4.2):
 //   1. Each constraint, written in positive form M(x) = M0 + sum x_i M_i >= margin I (M = -F for F < 0),
 //      is replaced by the congruence D M D, D = diag(d) > 0. Congruence keeps the inertia of every matrix,
 //      so D M(x) D > 0 exactly when M(x) > 0: feasibility of the strict LMI is unchanged. d is found by

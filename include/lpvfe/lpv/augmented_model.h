@@ -1,5 +1,5 @@
 #pragma once
-// The augmented (extended-state) LPV fault model of eq (21), in the reading of NOTES.md section 2:
+// The augmented (extended-state) LPV fault model of eq (21), in the reading of docs/paper-notes.md section 2:
 //
 //   x_a = [x; alpha; w_m],  x = [z_s, z_s', z_us, z_us'],  w_m = the road model's state (z_r = h w_m)
 //   x_a' = A_a(rho) x_a + B_w dw + B_nu nu,     A_a(rho) = A0 + rho A1
@@ -12,7 +12,7 @@
 // z_r (B_w = [B1; 0; 0], D_w = 0). The noise nu = [nu_road; nu_y] is unit-intensity white noise shaped by
 // the design weights of NoiseWeights: it drives the road-model rows and the outputs.
 //
-// Symmetry (NOTES.md 4.1): with T = diag(I4, -1, I), A_a(-rho) = T A_a(rho) T and C_a(-rho) = C_a(rho) T
+// Symmetry (docs/paper-notes.md 4.1): with T = diag(I4, -1, I), A_a(-rho) = T A_a(rho) T and C_a(-rho) = C_a(rho) T
 // (T = T^-1), so a gain L designed for rho > 0 gives L(-rho) = T L(rho) for rho < 0.
 #include <Eigen/Dense>
 #include <string>

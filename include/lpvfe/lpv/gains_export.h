@@ -1,6 +1,6 @@
 #pragma once
 // Turns a verified observer design into the gains file the run-time observer reads (io/gains_file.h):
-// provenance, the model, the vertex gains, and the exact zero-order-hold discretisation of the frozen
+// provenance, the model, the vertex gains, and the exact first-order-hold discretisation of the frozen
 // observer tabulated on a rho grid.
 //
 // Discretisation: for frozen rho, x_hat' = M(rho) x_hat + B(rho) v with M = A_a - L C_a, v = [y; u] and

@@ -1,5 +1,5 @@
 #pragma once
-// Mixed H2/H-infinity synthesis of the extended-state LPV observer (Lemma 1, reconstructed in NOTES.md 3):
+// Mixed H2/H-infinity synthesis of the extended-state LPV observer (Lemma 1, reconstructed in docs/paper-notes.md 3):
 //
 //   x_a_hat' = A_a(rho) x_a_hat + L(rho) (y - C_a(rho) x_a_hat),    alpha_hat = E x_a_hat,
 //   e' = (A_a - L C_a) e + B_w dw + (B_nu - L D_nu) nu,              e_alpha = E e.
@@ -15,7 +15,7 @@
 // kWeightedSum minimises theta trace(N) + (1 - theta) g (Remark 5.1's convex sum).
 //
 // Two scheduling designs, with what each guarantees (verification.h checks it independently):
-//  - kBanded (default, NOTES.md 4.1): one constant Q on [rho_eps, rho_max]; then Q C_a is affine in rho and
+//  - kBanded (default, docs/paper-notes.md 4.1): one constant Q on [rho_eps, rho_max]; then Q C_a is affine in rho and
 //    the vertex LMIs cover the whole interval. P is constrained to commute with T = diag(I4, -1, I)
 //    (no P entries couple alpha to the other states), so the same P also certifies L(-rho) = T L(rho) on
 //    [-rho_max, -rho_eps]: decay >= beta and both norm bounds hold for every frozen rho and, P being common,
@@ -26,7 +26,7 @@
 //    interpolated by eq (49). It guarantees nothing between the vertices: the LMIs are quadratic in rho
 //    there, and at rho = 0 the alpha mode is unobservable (an eigenvalue at exactly 0 whatever L is).
 //
-// Conditioning (NOTES.md 4.2): the LMIs are written in scaled coordinates x~ = S x, y~ = W y, dw~ = dw/z_ref
+// Conditioning (docs/paper-notes.md 4.2): the LMIs are written in scaled coordinates x~ = S x, y~ = W y, dw~ = dw/z_ref
 // with z_ref = force_max / k_s and velocities scaled by the body mode, so a 1/5-scale car and a full-size
 // corner both give O(1) data; the gains are mapped back to SI. Units of the results: gamma_inf in 1/m
 // (alpha error per metre of road error), trace(N) dimensionless (nu is unit white noise through B_nu, D_nu).
@@ -56,7 +56,7 @@ struct SynthesisSettings {
   Objective objective = Objective::kFixedHinf;
   // 1/m, the fixed H-inf level (kFixedHinf). 0: automatic, gamma_inf_factor times the smallest level
   // reachable under the decay and pole constraints (found by a first solve that minimises g with a tiny
-  // weight on trace N: pure g minimisation is ill-posed, NOTES.md 4.3).
+  // weight on trace N: pure g minimisation is ill-posed, docs/paper-notes.md 4.3).
   double gamma_inf = 0.0;
   double gamma_inf_factor = 2.0;
   double theta = 0.5;                  // weight of trace(N) (kWeightedSum)

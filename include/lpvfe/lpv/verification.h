@@ -1,5 +1,5 @@
 #pragma once
-// Verification of an observer design independent of its LMI certificate (NOTES.md 4.2: solver status is not
+// Verification of an observer design independent of its LMI certificate (docs/paper-notes.md 4.2: solver status is not
 // proof). On a dense grid of frozen rho over [-rho_max, rho_max] it computes, from the gains alone:
 //   - the spectral abscissa of A_a(rho) - L(rho) C_a(rho) (Eigen), and whether it is <= -beta;
 //   - the frozen H2 norm nu -> e_alpha (SLICOT AB13BD) against sqrt(trace N);

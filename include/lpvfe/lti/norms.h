@@ -2,7 +2,7 @@
 // System norms and Lyapunov equations of continuous-time LTI models, computed with SLICOT.
 //
 // H-infinity norm  ||G||_inf = sup_w sigma_max(C (j w I - A)^-1 B + D): the worst-case L2 (energy) gain
-//   from u to y, the quantity bounded by gamma_inf in the observer synthesis (NOTES.md 3). SLICOT AB13DD
+//   from u to y, the quantity bounded by gamma_inf in the observer synthesis (docs/paper-notes.md 3). SLICOT AB13DD
 //   (Bruinsma-Steinbuch: Hamiltonian eigenvalues locate the frequencies where sigma_max crosses a level,
 //   then the level is raised to the best of them; quadratic convergence). The result is a verified lower
 //   bound attained at `peak_frequency`, within `tolerance` (relative) of the supremum.

@@ -1,5 +1,5 @@
 #pragma once
-// The standard figures of a run (a `simulate` or `estimate` output, DESIGN.md section 4): what
+// The standard figures of a run (a `simulate` or `estimate` output, docs/interfaces.md): what
 // `lpvfe report` draws and what `lpvfe reproduce` builds the paper's simulation figures from.
 //
 // Each figure comes with its data in plot units (mm, mm/s, N, m/s^2): the CSV written beside the image.

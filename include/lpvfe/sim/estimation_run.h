@@ -1,6 +1,6 @@
 #pragma once
 // Runs fault estimators over a logged or simulated time series, sample by sample, exactly as they would
-// run online, and appends their outputs (DESIGN.md section 4):
+// run online, and appends their outputs (docs/interfaces.md):
 //   alpha_hat_<name>   the estimate after each sample
 //   alarm_<name>       1 while the fault alarm is raised (fault_alarm.h), else 0
 //   rho_<name>         the healthy damper force its damper model computed, N

@@ -1,5 +1,5 @@
 #pragma once
-// Checks a user's log before the estimators see it (DESIGN.md section 4: t, z_def, zs_ddot, d_c, optional
+// Checks a user's log before the estimators see it (docs/interfaces.md: t, z_def, zs_ddot, d_c, optional
 // z_def_dot), so that nothing is answered silently from bad data:
 //   - required columns present (after the caller's renaming); InputError naming the missing one;
 //   - t finite and strictly increasing, and regularly sampled at the expected sample time (within 1 %):

@@ -1,5 +1,5 @@
 #pragma once
-// Accuracy and detection metrics of one estimator against the true alpha (DESIGN.md section 4):
+// Accuracy and detection metrics of one estimator against the true alpha (docs/interfaces.md):
 //   rmse          sqrt(mean (alpha_hat - alpha)^2) over the metrics window
 //   bias_end      mean(alpha_hat - alpha) over the last fifth of the window
 //   settle_time   from the start of the last change of alpha (a step's time, a ramp's start) until

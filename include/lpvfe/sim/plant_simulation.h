@@ -1,6 +1,6 @@
 #pragma once
 // Runs a scenario's plant (quarter-car or full vehicle), road, PWM, fault and sensors, and returns the time
-// series that `lpvfe simulate` writes (DESIGN.md section 4).
+// series that `lpvfe simulate` writes (docs/interfaces.md).
 //
 // Sampling: one row every scenario.dt from t = 0 to t = duration. The duty cycle and alpha are held over
 // each sample interval (the controller's zero-order hold); the road is evaluated continuously inside the

@@ -1,5 +1,5 @@
 #pragma once
-// A simulation scenario: what `lpvfe simulate SCENARIO` reads from a scenario file (DESIGN.md section 4).
+// A simulation scenario: what `lpvfe simulate SCENARIO` reads from a scenario file (docs/interfaces.md).
 // Pure data; io/scenario_file.h parses it from TOML and validates it; sim/ runs it.
 // Units: SI, time in seconds, duty cycles as fractions in [0, 1].
 #include <array>

@@ -3,7 +3,7 @@
 // of the run, the share of time in each verdict, how much of the time alpha was being updated, and how
 // much of it the damper model's force was beyond the design's scheduling range (outside the guarantee
 // for a varying rho: estimation/lpv_observer.h). Both `simulate` and `estimate` report it in their JSON
-// summaries (DESIGN.md section 4's keys, extended) and warn on stderr.
+// summaries (docs/interfaces.md's keys, extended) and warn on stderr.
 #include <array>
 #include <string>
 #include <vector>

@@ -3,9 +3,9 @@
 //
 //   tau dF_ER/dt + F_ER = sat( k_nom z_def + c_nom z_def_dot + beta1 d_c^beta2 sign(z_def_dot) )
 //
-// F_ER opposes the deflection rate (positive when z_def_dot > 0, NOTES.md 1). The static force
+// F_ER opposes the deflection rate (positive when z_def_dot > 0, docs/paper-notes.md 1). The static force
 // (right-hand side) is saturated at +-force_max before the lag, so F_ER itself stays in range (eq 22).
-// sign() is the exact sign, or tanh(v / v0) when smooth_sign_velocity = v0 > 0 (NOTES.md 4.4: the sign of
+// sign() is the exact sign, or tanh(v / v0) when smooth_sign_velocity = v0 > 0 (docs/paper-notes.md 4.4: the sign of
 // a noisy differentiated z_def_dot chatters).
 // Units: m, m/s, N, s; d_c is a fraction in [0, 1].
 #include "lpvfe/vehicle/parameters.h"

@@ -1,6 +1,6 @@
 #pragma once
 // Loss-of-effectiveness fault alpha(t) in [0, 1] of one damper (1 healthy, 0 no damper force at all): the
-// plant applies u_f = alpha * F_ER (NOTES.md section 1). With t0 = t_start, t1 = t_end, a = alpha_end:
+// plant applies u_f = alpha * F_ER (docs/paper-notes.md section 1). With t0 = t_start, t1 = t_end, a = alpha_end:
 //
 //   none         alpha = 1
 //   step         alpha = 1 for t < t0, a for t >= t0
@@ -40,7 +40,7 @@ class FaultProfile {
   // Metrics use it: detect_delay counts from it, false alarms are those raised before it.
   double onset() const;
   // The time the last change of alpha starts (s), +infinity when alpha never changes: where settle_time
-  // counts from (DESIGN.md section 4). Equal to onset() except for files with several separate changes
+  // counts from (docs/interfaces.md). Equal to onset() except for files with several separate changes
   // and for the intermittent kind. Intermittent: the last transition (on or off) at or before
   // spec().horizon, so settle_time measures how fast the estimate follows the last jump of the run (t_start
   // if the horizon comes before t_start); +infinity when the horizon is infinite (no last change exists).

@@ -1,5 +1,5 @@
 #pragma once
-// PWM duty cycle d_c(t) of the ER damper's high-voltage driver, a fraction in [0, 1] (NOTES.md section 1).
+// PWM duty cycle d_c(t) of the ER damper's high-voltage driver, a fraction in [0, 1] (docs/paper-notes.md section 1).
 //
 //   constant  d_c(t) = c
 //   steps     d_c(t) = d_i for t_i <= t < t_{i+1}; d_0 before t_0; the last value after the last step

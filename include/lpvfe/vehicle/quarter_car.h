@@ -1,5 +1,5 @@
 #pragma once
-// Quarter-car (one corner) models with the ER damper, in the conventions of NOTES.md section 1:
+// Quarter-car (one corner) models with the ER damper, in the conventions of docs/paper-notes.md section 1:
 //
 //   m_s  z_s''  = -F_s(z_def) - u_f
 //   m_us z_us'' =  F_s(z_def) + u_f - F_t          u_f = alpha F_ER,  z_def = z_s - z_us
@@ -16,7 +16,7 @@
 
 namespace lpvfe::vehicle {
 
-// x' = A x + B1 z_r + B2 u_f,  y = [z_def, z_s''] = C x + D2 u_f   (eqs 5-9, signs fixed per NOTES.md 1).
+// x' = A x + B1 z_r + B2 u_f,  y = [z_def, z_s''] = C x + D2 u_f   (eqs 5-9, signs fixed per docs/paper-notes.md 1).
 struct QuarterCarMatrices {
   Eigen::Matrix4d A;
   Eigen::Vector4d B1;

@@ -121,7 +121,7 @@ class Iso8608Road final : public RoadProfile {
 
 class FileRoad final : public RoadProfile {
  public:
-  // CSV with a header row and columns t (s) and z_r (m); see DESIGN.md section 4. Linear interpolation, held
+  // CSV with a header row and columns t (s) and z_r (m); see docs/interfaces.md Linear interpolation, held
   // at the end values outside the file's time span; velocity() is the slope of the interpolant (piecewise
   // constant, 0 outside). Throws lpvfe::InputError naming the file and the line for bad content.
   explicit FileRoad(const std::string& path);

@@ -1,5 +1,5 @@
 #pragma once
-// The two sensors a car already has (DESIGN.md section 1): suspension deflection z_def (m) and chassis
+// The two sensors a car already has (docs/architecture.md): suspension deflection z_def (m) and chassis
 // acceleration z_s_ddot (m/s^2), each as the true value plus zero-mean Gaussian white noise of the standard
 // deviation SensorSpec gives, then optionally quantised like an ADC:
 //
