@@ -59,7 +59,7 @@ vehicle::RoadSpec readRoad(const TomlTable& table) {
       break;
     case 1: {
       road.kind = Kind::kIso8608;
-      table.rejectUnknownKeys(with(common, {"class", "seed", "n_min", "n_max"}));
+      table.rejectUnknownKeys(with(common, {"class", "seed", "n_min", "n_max", "geometric_scale"}));
       if (const auto road_class = table.optionalString("class")) {
         if (road_class->size() != 1 || (*road_class)[0] < 'A' || (*road_class)[0] > 'H') {
           table.fail("class", "must be one of the ISO 8608 classes A, B, C, D, E, F, G, H, got '" + *road_class + "'");
@@ -69,6 +69,10 @@ vehicle::RoadSpec readRoad(const TomlTable& table) {
       road.seed = table.unsignedInteger("seed", road.seed);
       road.iso_n_min = table.number("n_min", road.iso_n_min, NumberRule::kPositive);
       road.iso_n_max = table.number("n_max", road.iso_n_max, NumberRule::kPositive);
+      road.iso_geometric_scale = table.number("geometric_scale", road.iso_geometric_scale, NumberRule::kPositive);
+      if (road.iso_geometric_scale > 1.0) {
+        table.fail("geometric_scale", "must lie in (0, 1] (0.2 for a 1/5-scale car), got " + formatNumber(road.iso_geometric_scale));
+      }
       if (road.iso_n_max <= road.iso_n_min) {
         table.fail("n_max", "must be greater than n_min (" + formatNumber(road.iso_n_min) + " cycles/m), got " +
                                 formatNumber(road.iso_n_max));

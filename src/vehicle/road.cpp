@@ -80,11 +80,15 @@ double Iso8608Road::referencePsd(char iso_class, double n) {
 }
 
 double Iso8608Road::referenceVariance() const {
-  return referencePsd(options_.iso_class) * kIsoN0 * kIsoN0 * (1.0 / options_.n_min - 1.0 / options_.n_max);
+  return options_.geometric_scale * referencePsd(options_.iso_class) * kIsoN0 * kIsoN0 *
+         (1.0 / options_.n_min - 1.0 / options_.n_max);
 }
 
 Iso8608Road::Iso8608Road(const Options& options) : options_(options) {
-  const double g0 = referencePsd(options.iso_class);  // validates the class
+  const double g0 = options.geometric_scale * referencePsd(options.iso_class);  // validates the class
+  if (!(options.geometric_scale > 0.0 && options.geometric_scale <= 1.0)) {
+    throw InputError("ISO 8608 road geometric scale " + numberText(options.geometric_scale) + " must lie in (0, 1].");
+  }
   if (!(options.speed > 0.0) || !std::isfinite(options.speed)) {
     throw InputError("ISO 8608 road speed " + numberText(options.speed) + " m/s must be a finite number > 0.");
   }
@@ -205,6 +209,7 @@ std::unique_ptr<RoadProfile> makeRoad(const RoadSpec& spec, double time_span) {
       options.seed = spec.seed;
       options.n_min = spec.iso_n_min;
       options.n_max = spec.iso_n_max;
+      options.geometric_scale = spec.iso_geometric_scale;
       options.min_length = spec.speed > 0.0 ? spec.speed * time_span : 0.0;
       return std::make_unique<Iso8608Road>(options);
     }

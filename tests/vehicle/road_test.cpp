@@ -192,6 +192,23 @@ TEST(Iso8608Road, VarianceOverOnePeriodMatchesClassIntegral) {
   EXPECT_NEAR(variance / road.referenceVariance(), 1.0, 0.08);
 }
 
+// A geometrically scaled road (a 1/5 car: s = 0.2) is the class's profile with heights x sqrt(s) (PSD x s),
+// the same seed drawing the same phases; its class variance scales by s.
+TEST(Iso8608Road, GeometricScaleScalesThePsdAndNothingElse) {
+  Iso8608Road::Options options;
+  options.iso_class = 'C';
+  options.seed = 3;
+  const Iso8608Road full(options);
+  options.geometric_scale = 0.2;
+  const Iso8608Road scaled(options);
+  EXPECT_NEAR(scaled.referenceVariance() / full.referenceVariance(), 0.2, 1e-12);
+  for (const double x : {0.0, 1.7, 12.3, 55.5}) {
+    EXPECT_NEAR(scaled.heightAtDistance(x), std::sqrt(0.2) * full.heightAtDistance(x), 1e-15) << x;
+  }
+  options.geometric_scale = 0.0;
+  EXPECT_THROW(Iso8608Road{options}, InputError);
+}
+
 TEST(Iso8608Road, SameSeedSameRoadDifferentSeedDifferentRoad) {
   Iso8608Road::Options options;
   options.seed = 42;

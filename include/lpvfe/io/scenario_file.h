@@ -14,7 +14,8 @@
 //             n (>= 1; default 2), beta (> 0; default 0.5), gamma (-beta < gamma <= beta; default 0.5)
 //   [road]    kind = "sine" | "iso8608" | "bump" | "file"                                    (required)
 //             sine: amplitude, frequency, phase; iso8608: class (A..H), seed, n_min, n_max (spatial band,
-//             cycles/m: RoadSpec::iso_n_min / iso_n_max); bump: height, length, time (bump_height, ...);
+//             cycles/m: RoadSpec::iso_n_min / iso_n_max), geometric_scale (in (0, 1]: the class's road
+//             for a car built at that scale, PSD x scale); bump: height, length, time (bump_height, ...);
 //             file: file (CSV with t, z_r; relative to the scenario file). Any kind: speed (also sets the
 //             rear-wheel delay), right_track_scale, right_track_delay.
 //   [pwm]     exactly one of: constant = 0.3 | steps = [[t, d_c], ...] | file = "..." (CSV with t, d_c),

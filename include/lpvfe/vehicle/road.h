@@ -94,8 +94,13 @@ class Iso8608Road final : public RoadProfile {
     double n_max = 2.83;          // cycles/m
     double min_length = 0.0;      // m of road needed (e.g. speed * (duration + largest delay))
     double points_per_wavelength = 8.0;  // grid points per shortest wavelength 1/n_max (>= 4)
+    // The class's road for a vehicle built at this geometric scale s (0.2 for a 1/5 car): the profile
+    // z'(x) = s z(x / s), whose PSD is s times the class's at every spatial frequency (G_d ~ n^-2), so
+    // heights scale by sqrt(s). 1: the class as ISO 8608 states it.
+    double geometric_scale = 1.0;
   };
-  // Throws lpvfe::InputError for a bad class, speed <= 0, or a band that is not 0 < n_min < n_max.
+  // Throws lpvfe::InputError for a bad class, speed <= 0, a band that is not 0 < n_min < n_max, or a
+  // geometric scale outside (0, 1].
   explicit Iso8608Road(const Options& options);
 
   double height(double t) const override;

@@ -26,6 +26,9 @@ struct RoadSpec {
   // a wheel-hop mode above that (the same n^-2 law is used; it is the usual extrapolation).
   double iso_n_min = 0.011;
   double iso_n_max = 2.83;
+  // iso8608: the class's road for a vehicle built at this geometric scale (0.2: a 1/5 car), PSD x scale
+  // (vehicle/road.h, Iso8608Road::Options::geometric_scale); 1: the class as stated.
+  double iso_geometric_scale = 1.0;
   // bump: a single (1 - cos) bump of `bump_height` (m) and `bump_length` (m) met at `bump_time` (s)
   double bump_height = 0.01;
   double bump_length = 0.5;
