@@ -68,6 +68,12 @@ lpvfe_module(ident DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io Ceres::ceres)
 lpvfe_module(sim DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io)
 lpvfe_module(codegen DEPS lpvfe_io lpvfe_estimation lpvfe_vehicle)
 lpvfe_module(report DEPS lpvfe_io)
+# The identification's automatic differentiation (Ceres Jets carried through a recursion over every sample)
+# runs about 100x slower unoptimised: the sanitizer build optimises that one module, so its tests (and the
+# calibration inside the stress tests) stay within their time budget; the sanitizers still instrument it.
+if(LPVFE_SANITIZE AND TARGET lpvfe_ident)
+  target_compile_options(lpvfe_ident PRIVATE -O2)
+endif()
 # The stress campaign: calibrate, design (GPL side, through lpv), estimate.
 lpvfe_module(stress DEPS lpvfe_lpv lpvfe_sim lpvfe_ident lpvfe_estimation lpvfe_io)
 

@@ -3,11 +3,12 @@
 // "calibrate on a healthy drive of that plant, design, estimate" (stress/stress_case.h), writes
 // DIR/stress.csv (one row per case and estimator) and checks the targets (stress/stress_targets.h).
 // --check: exit 1 when a target is missed.
+#include <algorithm>
 #include <chrono>
-#include <optional>
+#include <cmath>
 #include <filesystem>
-#include <iomanip>
 #include <iostream>
+#include <optional>
 
 #include "commands.h"
 #include "estimator_setup.h"

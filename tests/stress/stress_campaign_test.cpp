@@ -80,10 +80,15 @@ TEST_P(QuickStressCase, MeetsTheTargetsAfterCalibration) {
   for (const TargetMiss& miss : report.misses) ADD_FAILURE() << miss.target << ": " << miss.detail;
 }
 
+// Runs at test discovery: a campaign file that does not load must fail a test, not the discovery.
 std::vector<std::string> quickCases() {
   std::vector<std::string> names;
-  for (const io::StressCaseSpec& spec : campaign().cases) {
-    if (spec.quick) names.push_back(spec.name);
+  try {
+    for (const io::StressCaseSpec& spec : campaign().cases) {
+      if (spec.quick) names.push_back(spec.name);
+    }
+  } catch (const std::exception&) {
+    names = {"campaign-does-not-load"};  // the test then finds no such case; HoldsEveryFactor shows why
   }
   return names;
 }
