@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,12 +16,7 @@ namespace {
 using lmi::AffineMatrix;
 using lmi::ZeroBlock;
 
-// Diagonal coordinate scaling x~ = S x, y~ = W y, dw~ = dw / dw_scale (see the header, "Conditioning").
-struct Scaling {
-  Eigen::VectorXd s;  // state scale factors
-  Eigen::VectorXd w;  // output scale factors
-  double dw_scale = 1.0;
-};
+using Scaling = SynthesisScaling;
 
 Scaling chooseScaling(const AugmentedModel& m, double force_reference) {
   const double z_ref = force_reference / m.corner.k_s;                 // m: deflection the full force makes
@@ -61,12 +59,17 @@ void validate(const SynthesisSettings& s) {
   if (!(s.rho_max > 0.0)) message << "rho_max must be > 0 N, got " << s.rho_max;
   else if (s.scheduling == Scheduling::kBanded && !(s.rho_eps > 0.0 && s.rho_eps < s.rho_max))
     message << "rho_eps must lie in (0, rho_max = " << s.rho_max << ") N, got " << s.rho_eps;
+  else if (s.scheduling == Scheduling::kBanded && s.rho_eps < 1e-6 * s.rho_max)
+    message << "rho_eps (" << s.rho_eps << " N) is below 1e-6 rho_max: the design interval [rho_eps, rho_max] would reach rho = 0, where alpha is unobservable";
   else if (!(s.decay_rate >= 0.0)) message << "decay_rate must be >= 0 1/s, got " << s.decay_rate;
   else if (!(s.max_pole_magnitude >= 0.0)) message << "max_pole_magnitude must be >= 0 rad/s, got " << s.max_pole_magnitude;
   else if (s.max_pole_magnitude > 0.0 && s.max_pole_magnitude <= s.decay_rate)
     message << "max_pole_magnitude (" << s.max_pole_magnitude << " rad/s) must exceed decay_rate (" << s.decay_rate << ")";
-  else if (s.objective == Objective::kFixedHinf && !(s.gamma_inf > 0.0))
-    message << "gamma_inf must be > 0 1/m, got " << s.gamma_inf;
+  else if (s.objective == Objective::kFixedHinf && !(s.gamma_inf >= 0.0))
+    message << "gamma_inf must be >= 0 1/m (0: automatic), got " << s.gamma_inf;
+  else if (s.objective == Objective::kFixedHinf && s.gamma_inf == 0.0 && !(s.gamma_inf_factor > 1.0))
+    message << "gamma_inf_factor must be > 1, got " << s.gamma_inf_factor;
+  else if (!(s.solver.margin > 0.0)) message << "margin must be > 0 (the decay LMI's strictness), got " << s.solver.margin;
   else if (s.objective == Objective::kWeightedSum && !(s.theta > 0.0 && s.theta < 1.0))
     message << "theta must lie in (0, 1), got " << s.theta;
   if (!message.str().empty()) throw std::invalid_argument("observer synthesis: " + message.str());
@@ -79,6 +82,11 @@ std::string toString(Scheduling scheduling) {
 }
 std::string toString(Objective objective) {
   return objective == Objective::kFixedHinf ? "fixed-hinf" : "weighted-sum";
+}
+
+SynthesisScaling synthesisScaling(const AugmentedModel& model, double force_reference) {
+  if (!(force_reference > 0.0)) throw std::invalid_argument("synthesis scaling: force_reference must be > 0 N");
+  return chooseScaling(model, force_reference);
 }
 
 bool ObserverDesign::alphaFrozen(double rho) const {
@@ -120,44 +128,33 @@ std::string ObserverDesign::guarantee() const {
 }
 
 namespace {
-ObserverDesign solveDesign(const AugmentedModel& model, double force_max, const SynthesisSettings& settings);
-}  // namespace
 
-ObserverDesign synthesizeObserver(const AugmentedModel& model, double force_max, const SynthesisSettings& requested) {
-  if (!(force_max > 0.0)) throw std::invalid_argument("observer synthesis: force_max must be > 0 N, got " + std::to_string(force_max));
-  SynthesisSettings settings = requested;
-  if (settings.rho_max == 0.0) settings.rho_max = force_max;
-  if (settings.rho_eps == 0.0) settings.rho_eps = 0.1 * settings.rho_max;
-  double reachable = 0.0;
-  if (settings.objective == Objective::kFixedHinf && settings.gamma_inf == 0.0) {
-    if (!(settings.gamma_inf_factor > 1.0))
-      throw std::invalid_argument("observer synthesis: gamma_inf_factor must be > 1, got " + std::to_string(settings.gamma_inf_factor));
-    SynthesisSettings first = settings;
-    first.objective = Objective::kWeightedSum;
-    first.theta = 1e-4;
-    const ObserverDesign lowest = solveDesign(model, force_max, first);
-    if (!lowest.ok()) return lowest;  // its summary says why
-    reachable = lowest.gamma_inf;
-    settings.gamma_inf = settings.gamma_inf_factor * reachable;
-  }
-  ObserverDesign design = solveDesign(model, force_max, settings);
-  design.gamma_inf_minimum = reachable;
-  return design;
-}
+enum class SolveKind {
+  kH2Only,      // no H-inf LMI: minimise trace(N) (the smallest reachable trace(N))
+  kFixedLevel,  // g fixed, minimise trace(N)
+  kWeightedSum,  // g a variable, minimise theta trace(N) + (1 - theta) g
+  // Feasibility of the decay and pole LMIs alone. They are homogeneous in (P, Q), so P >= I normalises
+  // them without a margin, and CSDP can prove infeasibility (the right-hand side is not 0).
+  kConstraintsOnly
+};
 
-namespace {
-ObserverDesign solveDesign(const AugmentedModel& model, double force_max, const SynthesisSettings& settings) {
-  validate(settings);
+// One synthesis SDP and its variables, in the scaled coordinates.
+struct SynthesisLmis {
+  lmi::Problem problem;
+  AffineMatrix P, N, g;
+  std::vector<AffineMatrix> Q_at_vertex;
+  std::vector<double> vertices;
+};
+
+SynthesisLmis buildLmis(const AugmentedModel& model, const ScaledModel& m, const Scaling& scaling,
+                        const SynthesisSettings& settings, SolveKind kind) {
   const int n = model.states();
   const int outputs = static_cast<int>(model.C0.rows());
   const int noise_inputs = static_cast<int>(model.B_nu.cols());
-  const Scaling scaling = chooseScaling(model, settings.force_reference > 0.0 ? settings.force_reference : force_max);
-  const ScaledModel m = scale(model, scaling);
-
-  lmi::Problem problem;
+  SynthesisLmis lmis;
+  lmi::Problem& problem = lmis.problem;
   // P: full symmetric for the paper's design; for the banded design block-diagonal in (non-alpha, alpha)
   // so that T P T = P.
-  AffineMatrix P;
   if (settings.scheduling == Scheduling::kBanded) {
     Eigen::MatrixXd select_rest = Eigen::MatrixXd::Zero(n - 1, n);
     for (int i = 0, row = 0; i < n; ++i) {
@@ -167,82 +164,237 @@ ObserverDesign solveDesign(const AugmentedModel& model, double force_max, const 
     select_alpha(0, model.alpha_index) = 1.0;
     const auto P_rest = problem.symmetric(n - 1, "P_rest");
     const auto p_alpha = problem.symmetric(1, "p_alpha");
-    P = AffineMatrix(select_rest.transpose()) * P_rest * AffineMatrix(select_rest) +
-        AffineMatrix(select_alpha.transpose()) * p_alpha * AffineMatrix(select_alpha);
+    lmis.P = AffineMatrix(select_rest.transpose()) * P_rest * AffineMatrix(select_rest) +
+             AffineMatrix(select_alpha.transpose()) * p_alpha * AffineMatrix(select_alpha);
   } else {
-    P = problem.symmetric(n, "P");
+    lmis.P = problem.symmetric(n, "P");
   }
-  const auto N = problem.symmetric(noise_inputs, "N");
-
-  std::vector<double> vertices;
-  std::vector<AffineMatrix> Q_at_vertex;
+  lmis.N = problem.symmetric(noise_inputs, "N");
   if (settings.scheduling == Scheduling::kBanded) {
-    vertices = {settings.rho_eps, settings.rho_max};
+    lmis.vertices = {settings.rho_eps, settings.rho_max};
     const auto Q = problem.full(n, outputs, "Q");
-    Q_at_vertex = {Q, Q};
+    lmis.Q_at_vertex = {Q, Q};
   } else {
-    vertices = {-settings.rho_max, settings.rho_max};
-    Q_at_vertex = {problem.full(n, outputs, "Q_min"), problem.full(n, outputs, "Q_max")};
+    lmis.vertices = {-settings.rho_max, settings.rho_max};
+    lmis.Q_at_vertex = {problem.full(n, outputs, "Q_min"), problem.full(n, outputs, "Q_max")};
   }
-
-  AffineMatrix g;
-  if (settings.objective == Objective::kFixedHinf) {
-    g = AffineMatrix(Eigen::MatrixXd::Constant(1, 1, settings.gamma_inf * scaling.dw_scale));
-  } else {
-    g = problem.scalar("gamma_inf");
+  if (kind == SolveKind::kFixedLevel) {
+    lmis.g = AffineMatrix(Eigen::MatrixXd::Constant(1, 1, settings.gamma_inf * scaling.dw_scale));
+  } else if (kind == SolveKind::kWeightedSum) {
+    lmis.g = problem.scalar("gamma_inf");
   }
   const Eigen::MatrixXd I_out = Eigen::MatrixXd::Identity(1, 1);
   const AffineMatrix E(m.E);
+  const AffineMatrix& P = lmis.P;
+  const AffineMatrix& N = lmis.N;
 
-  problem.addPositiveDefinite(P, "P > 0");
-  for (std::size_t k = 0; k < vertices.size(); ++k) {
-    const double rho = vertices[k];
+  if (kind == SolveKind::kConstraintsOnly) {
+    problem.addPositiveDefinite(P - AffineMatrix(Eigen::MatrixXd::Identity(n, n)), "P >= I", 0.0);
+    for (std::size_t k = 0; k < lmis.vertices.size(); ++k) {
+      const double rho = lmis.vertices[k];
+      const std::string at = " at rho = " + std::to_string(rho);
+      const AffineMatrix PA_QC = P * AffineMatrix(m.A0 + rho * m.A1) - lmis.Q_at_vertex[k] * AffineMatrix(m.C0 + rho * m.C1);
+      problem.addNegativeDefinite(lmi::He(PA_QC) + (2.0 * settings.decay_rate) * P, "decay rate" + at, 0.0);
+      if (settings.max_pole_magnitude > 0.0) {
+        const double r = settings.max_pole_magnitude;
+        problem.addNegativeDefinite(lmi::block({{-r * P, PA_QC}, {transpose(PA_QC), -r * P}}), "pole magnitude" + at, 0.0);
+      }
+    }
+    return lmis;
+  }
+  // Strictness (header): the decay LMI carries the margin, every other LMI is non-strict (margin 0).
+  problem.addPositiveDefinite(P, "P >= 0", 0.0);
+  for (std::size_t k = 0; k < lmis.vertices.size(); ++k) {
+    const double rho = lmis.vertices[k];
     const std::string at = " at rho = " + std::to_string(rho);
     const Eigen::MatrixXd A = m.A0 + rho * m.A1, C = m.C0 + rho * m.C1;
-    const AffineMatrix& Q = Q_at_vertex[k];
+    const AffineMatrix& Q = lmis.Q_at_vertex[k];
     const AffineMatrix PA_QC = P * AffineMatrix(A) - Q * AffineMatrix(C);
     const AffineMatrix H = lmi::He(PA_QC);
-    problem.addNegativeDefinite(lmi::block({{H, transpose(E)}, {E, AffineMatrix(-I_out)}}), "H2 output" + at);
+    problem.addNegativeDefinite(lmi::block({{H, transpose(E)}, {E, AffineMatrix(-I_out)}}), "H2 output" + at, 0.0);
     const AffineMatrix noise_gain = P * AffineMatrix(m.B_nu) - Q * AffineMatrix(m.D_nu);
-    problem.addPositiveDefinite(lmi::block({{N, transpose(noise_gain)}, {noise_gain, P}}), "H2 input" + at);
-    const AffineMatrix disturbance_gain = P * AffineMatrix(m.B_w) - Q * AffineMatrix(m.D_w);
-    problem.addNegativeDefinite(
-        lmi::block({{H, disturbance_gain, transpose(E)},
-                    {transpose(disturbance_gain), -1.0 * g, ZeroBlock{}},
-                    {E, ZeroBlock{}, -1.0 * g}}),
-        "H-inf" + at);
-    if (settings.decay_rate > 0.0) problem.addNegativeDefinite(H + (2.0 * settings.decay_rate) * P, "decay rate" + at);
+    problem.addPositiveDefinite(lmi::block({{N, transpose(noise_gain)}, {noise_gain, P}}), "H2 input" + at, 0.0);
+    if (kind != SolveKind::kH2Only) {
+      const AffineMatrix disturbance_gain = P * AffineMatrix(m.B_w) - Q * AffineMatrix(m.D_w);
+      problem.addNegativeDefinite(
+          lmi::block({{H, disturbance_gain, transpose(E)},
+                      {transpose(disturbance_gain), -1.0 * lmis.g, ZeroBlock{}},
+                      {E, ZeroBlock{}, -1.0 * lmis.g}}),
+          "H-inf" + at, 0.0);
+    }
+    // The one strict LMI (beta = 0 included: then it is the Lyapunov inequality H_k < 0).
+    problem.addNegativeDefinite(H + (2.0 * settings.decay_rate) * P, "decay rate" + at);
     if (settings.max_pole_magnitude > 0.0) {
       const double r = settings.max_pole_magnitude;
-      problem.addNegativeDefinite(lmi::block({{-r * P, PA_QC}, {transpose(PA_QC), -r * P}}), "pole magnitude" + at);
+      problem.addNegativeDefinite(lmi::block({{-r * P, PA_QC}, {transpose(PA_QC), -r * P}}), "pole magnitude" + at, 0.0);
     }
   }
-  if (settings.objective == Objective::kFixedHinf) {
-    problem.minimize(lmi::trace(N));
-  } else {
+  if (kind == SolveKind::kWeightedSum) {
     // g is in scaled units; its physical value is g / dw_scale, which is what the weight applies to.
-    problem.minimize(settings.theta * lmi::trace(N) + ((1.0 - settings.theta) / scaling.dw_scale) * g);
+    problem.minimize(settings.theta * lmi::trace(N) + ((1.0 - settings.theta) / scaling.dw_scale) * lmis.g);
+  } else {
+    problem.minimize(lmi::trace(N));
   }
+  return lmis;
+}
+
+// Counts the solves and hands each problem to the hook before solving it.
+struct SolveRun {
+  const SolveHook& hook;
+  int solves = 0;
+};
+
+ObserverDesign solveOnce(const AugmentedModel& model, const SynthesisSettings& settings, SolveKind kind,
+                         const std::string& what, SolveRun& run) {
+  validate(settings);
+  const Scaling scaling = chooseScaling(model, settings.force_reference);
+  const ScaledModel m = scale(model, scaling);
+  const SynthesisLmis lmis = buildLmis(model, m, scaling, settings, kind);
+  ++run.solves;
+  if (run.hook) run.hook(std::to_string(run.solves) + "-" + what, lmis.problem, settings.solver);
 
   ObserverDesign design;
   design.model = model;
   design.settings = settings;
-  design.vertex_rho = vertices;
-  design.summary = problem.solve(settings.solver);
+  design.vertex_rho = lmis.vertices;
+  design.summary = lmis.problem.solve(settings.solver);
+  design.solves = run.solves;
   if (design.summary.x.size() == 0) return design;
 
-  const Eigen::MatrixXd P_scaled = problem.value(P, design.summary);
+  const Eigen::MatrixXd P_scaled = lmis.problem.value(lmis.P, design.summary);
   const Eigen::MatrixXd S = scaling.s.asDiagonal(), W = scaling.w.asDiagonal();
   design.P = S * P_scaled * S;  // x~' P~ x~ = x' (S P~ S) x
-  for (const AffineMatrix& Q : Q_at_vertex) {
-    const Eigen::MatrixXd L_scaled = P_scaled.ldlt().solve(problem.value(Q, design.summary));
+  for (const AffineMatrix& Q : lmis.Q_at_vertex) {
+    const Eigen::MatrixXd L_scaled = P_scaled.ldlt().solve(lmis.problem.value(Q, design.summary));
     design.vertex_gain.push_back(scaling.s.cwiseInverse().asDiagonal() * L_scaled * W);  // L = S^-1 L~ W
   }
-  design.trace_n = problem.value(lmi::trace(N), design.summary)(0, 0);
-  design.gamma_inf = problem.value(g, design.summary)(0, 0) / scaling.dw_scale;
+  if (kind == SolveKind::kConstraintsOnly) return design;
+  design.trace_n = lmis.problem.value(lmi::trace(lmis.N), design.summary)(0, 0);
+  design.gamma_inf = kind == SolveKind::kH2Only
+                         ? std::numeric_limits<double>::infinity()
+                         : lmis.problem.value(lmis.g, design.summary)(0, 0) / scaling.dw_scale;
   return design;
 }
+
+std::string text(double value) {
+  std::ostringstream out;
+  out << std::setprecision(4) << value;
+  return out.str();
+}
+
+// What failed, in one sentence, for a design whose solve failed: the constraints alone (H2-only) or the level.
+std::string diagnose(const AugmentedModel& model, const SynthesisSettings& settings, const ObserverDesign& failed,
+                     SolveRun& run) {
+  const std::string solver = " (CSDP: " + lmi::toString(failed.summary.status) + ")";
+  const std::string where = settings.scheduling == Scheduling::kBanded
+                                ? "on [" + text(settings.rho_eps) + ", " + text(settings.rho_max) + "] N"
+                                : "at rho = +-" + text(settings.rho_max) + " N";
+  const std::string constraints = "decay_rate " + text(settings.decay_rate) + " 1/s with max_pole_magnitude " +
+                                  (settings.max_pole_magnitude > 0.0 ? text(settings.max_pole_magnitude) + " rad/s" : "off");
+  const ObserverDesign alone = solveOnce(model, settings, SolveKind::kConstraintsOnly, "diagnosis-decay-pole", run);
+  if (alone.summary.status == lmi::SolveStatus::kInfeasible) {
+    return constraints + " cannot be met " + where + " for this vehicle (CSDP proved the decay and pole LMIs " +
+           "infeasible): lower decay_rate or raise max_pole_magnitude";
+  }
+  const ObserverDesign h2 = solveOnce(model, settings, SolveKind::kH2Only, "diagnosis-h2-only", run);
+  if (!h2.ok()) {
+    return "no design found: the H2-only solve failed" + std::string(" (CSDP: ") + lmi::toString(h2.summary.status) +
+           "; the decay and pole LMIs alone: " + lmi::toString(alone.summary.status) + ") for " + constraints + " " + where;
+  }
+  if (settings.objective == Objective::kFixedHinf) {
+    return "gamma_inf " + text(settings.gamma_inf) + " 1/m could not be certified" + solver + " although " + constraints +
+           " is feasible (trace(N) >= " + text(h2.trace_n) + "): every level > 0 is reachable in exact arithmetic, but " +
+           "a small level makes the certificate ill-conditioned (trace(N) grows like 1/gamma_inf); raise gamma_inf";
+  }
+  return "the weighted-sum solve failed" + solver + " although " + constraints + " is feasible (trace(N) >= " +
+         text(h2.trace_n) + "): move theta away from 0 or 1";
+}
+
 }  // namespace
+
+ObserverDesign synthesizeObserver(const AugmentedModel& model, double force_max, const SynthesisSettings& requested,
+                                  const SolveHook& hook) {
+  if (!(force_max > 0.0)) throw std::invalid_argument("observer synthesis: force_max must be > 0 N, got " + std::to_string(force_max));
+  SynthesisSettings settings = requested;
+  if (settings.rho_max == 0.0) settings.rho_max = force_max;
+  if (settings.rho_eps == 0.0) settings.rho_eps = 0.1 * settings.rho_max;
+  if (settings.force_reference == 0.0) settings.force_reference = force_max;
+  validate(settings);
+  SolveRun run{hook};
+  const auto finish = [&](ObserverDesign design) {
+    design.solves = run.solves;
+    if (!design.ok() && design.failure.empty()) design.failure = diagnose(model, design.settings, design, run);
+    design.solves = run.solves;
+    return design;
+  };
+  if (settings.objective != Objective::kFixedHinf || settings.gamma_inf > 0.0) {
+    return finish(solveOnce(model, settings, settings.objective == Objective::kFixedHinf ? SolveKind::kFixedLevel : SolveKind::kWeightedSum,
+                            "design", run));
+  }
+
+  // Automatic level: the knee of trace(N)(g) ~ trace(N)_min + c / g (header).
+  const ObserverDesign h2 = solveOnce(model, settings, SolveKind::kH2Only, "h2-only", run);
+  if (!h2.ok()) return finish(h2);
+  const double minimum = h2.trace_n;
+  if (!(minimum > 0.0)) {
+    ObserverDesign failed = h2;
+    failed.summary.status = lmi::SolveStatus::kNumericalFailure;
+    failed.failure = "trace(N) is 0 (all noise weights are 0), so the automatic gamma_inf is undefined: set synthesis.gamma_inf";
+    return finish(failed);
+  }
+  const double target = settings.gamma_inf_factor * minimum;
+  const Scaling scaling = chooseScaling(model, settings.force_reference);
+  // trace(N)(g) is nonincreasing in g: bracket the level where it crosses the target (decades from 1 in the
+  // scaled units), then regula falsi (Illinois) on log trace(N) against log g until the upper end has
+  // trace(N) within 0.3 % below the target (about 0.6 % in g: the front's slope is about -1/2 there) or
+  // the bracket is 0.5 % wide.
+  std::optional<ObserverDesign> best;  // the smallest level found with trace(N) <= target
+  ObserverDesign last;
+  const auto traceAt = [&](double level) -> double {  // +inf where the level cannot be certified
+    SynthesisSettings at = settings;
+    at.gamma_inf = level;
+    last = solveOnce(model, at, SolveKind::kFixedLevel, "level", run);
+    if (!last.ok()) return std::numeric_limits<double>::infinity();
+    if (last.trace_n <= target && (!best || level < best->gamma_inf)) best = last;
+    return last.trace_n;
+  };
+  double lo = 1.0 / scaling.dw_scale, hi = lo;
+  double f_lo = traceAt(lo), f_hi = f_lo;
+  for (int step = 0; step < 8 && f_hi > target; ++step) {  // upwards until trace(N) <= target
+    lo = hi, f_lo = f_hi;
+    hi *= 10.0;
+    f_hi = traceAt(hi);
+  }
+  for (int step = 0; step < 8 && f_lo <= target; ++step) {  // downwards until trace(N) > target
+    hi = lo, f_hi = f_lo;
+    lo /= 10.0;
+    f_lo = traceAt(lo);
+  }
+  if (f_hi <= target && f_lo > target && std::isfinite(f_lo)) {
+    const auto residual = [&](double f) { return std::log(f / target); };
+    double r_lo = residual(f_lo), r_hi = residual(f_hi);
+    int side = 0;
+    for (int step = 0; step < 20 && hi / lo > 1.005 && r_hi < -std::log(1.003); ++step) {
+      const double u = (std::log(lo) * r_hi - std::log(hi) * r_lo) / (r_hi - r_lo);
+      const double level = std::clamp(std::exp(u), lo * 1.0005, hi / 1.0005);
+      const double f = traceAt(level);
+      if (!std::isfinite(f)) break;
+      if (f > target) {
+        lo = level, r_lo = residual(f);
+        if (side == -1) r_hi /= 2.0;  // Illinois: halve the stale end's weight
+        side = -1;
+      } else {
+        hi = level, r_hi = residual(f);
+        if (side == 1) r_lo /= 2.0;
+        side = 1;
+      }
+    }
+  }
+  if (!best) return finish(last);
+  ObserverDesign design = *best;
+  design.trace_n_minimum = minimum;
+  return finish(design);
+}
 
 std::vector<ParetoPoint> paretoSweep(const AugmentedModel& model, double force_max, SynthesisSettings settings,
                                      int points) {

@@ -22,11 +22,39 @@ Eigen::MatrixXd withoutRowAndColumn(const Eigen::MatrixXd& M, int index) {
   return M(keep, keep);
 }
 
-double spectralAbscissa(const Eigen::MatrixXd& A) {
-  return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().real().maxCoeff();
+}  // namespace
+
+Eigen::MatrixXd balanced(const Eigen::MatrixXd& A) {
+  // Parlett-Reinsch: scale row i by 1/f and column i by f (a similarity, powers of two: exact) until each
+  // row and column have comparable off-diagonal 1-norms.
+  Eigen::MatrixXd B = A;
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < B.rows(); ++i) {
+      const double column = B.col(i).cwiseAbs().sum() - std::abs(B(i, i));
+      const double row = B.row(i).cwiseAbs().sum() - std::abs(B(i, i));
+      if (column == 0.0 || row == 0.0) continue;
+      const double f = std::ldexp(1.0, static_cast<int>(std::lround(0.5 * std::log2(row / column))));
+      if (f == 1.0) continue;
+      B.col(i) *= f;
+      B.row(i) /= f;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  return B;
 }
 
-}  // namespace
+double spectralAbscissa(const Eigen::MatrixXd& A) {
+  return Eigen::EigenSolver<Eigen::MatrixXd>(balanced(A), false).eigenvalues().real().maxCoeff();
+}
+
+double eigenvalueTolerance(const Eigen::MatrixXd& A) {
+  // Backward-stable eigenvalues of the balanced matrix B are exact for B + dB, ||dB|| ~ n eps ||B||; 1000 eps
+  // leaves room for the eigenvalues' condition. The Frobenius norm of the unbalanced A (SI units: 4e5 for
+  // the observer, whose eigenvalues are below 1500 rad/s) overstated this 100-fold and more.
+  return 1e3 * std::numeric_limits<double>::epsilon() * std::max(1.0, balanced(A).norm());
+}
 
 FrozenErrorSystem frozenErrorSystem(const ObserverDesign& design, double rho) {
   const AugmentedModel& m = design.model;
@@ -69,8 +97,8 @@ VerificationReport verifyDesign(const ObserverDesign& design, int points) {
     check.in_scope = inGuaranteeScope(design, rho);
     check.alpha_frozen = design.alphaFrozen(rho);
     const FrozenErrorSystem s = frozenErrorSystem(design, rho);
-    // Tolerance for "abscissa <= -beta": eigenvalue accuracy of a matrix of this size and norm.
-    const double tolerance = 1e-9 * std::max(1.0, s.A.norm());
+    // Tolerance for "abscissa <= -beta": the eigenvalues' accuracy, on the scale of the eigenvalues.
+    const double tolerance = eigenvalueTolerance(check.alpha_frozen ? withoutRowAndColumn(s.A, alpha) : s.A);
     if (check.alpha_frozen) {
       // alpha row of A_a - L C_a is zero: eigenvalues are {0 (held)} and those of the remaining block.
       check.spectral_abscissa = spectralAbscissa(withoutRowAndColumn(s.A, alpha));

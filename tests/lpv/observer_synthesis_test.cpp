@@ -21,8 +21,10 @@ TEST(ObserverSynthesis, BandedDesignHoldsItsGuaranteeOnADenseGrid) {
   ASSERT_TRUE(design.ok()) << design.summary.BriefReport();
   EXPECT_DOUBLE_EQ(design.settings.rho_max, 21.0);
   EXPECT_DOUBLE_EQ(design.settings.rho_eps, 2.1);
-  EXPECT_GT(design.gamma_inf_minimum, 0.0);
-  EXPECT_NEAR(design.gamma_inf, 2.0 * design.gamma_inf_minimum, 1e-9 * design.gamma_inf);
+  // The automatic level keeps the H2 bound within gamma_inf_factor (2) of its minimum.
+  EXPECT_GT(design.trace_n_minimum, 0.0);
+  EXPECT_LE(design.trace_n, 2.0 * design.trace_n_minimum);
+  EXPECT_GE(design.trace_n, 1.99 * design.trace_n_minimum);
   const VerificationReport report = verifyDesign(design, 1001);
   EXPECT_GE(report.points.size(), 1001u);
   EXPECT_EQ(report.failures_in_scope, 0);
@@ -125,12 +127,104 @@ TEST(ObserverSynthesis, InfeasibleDecayRateIsReportedAsSuch) {
   settings.objective = Objective::kWeightedSum;
   const ObserverDesign design = synthesizeObserver(sobenModel(), kSobenForceMax, settings);
   EXPECT_FALSE(design.ok());
-  EXPECT_EQ(design.summary.status, lmi::SolveStatus::kInfeasible) << design.summary.BriefReport();
+  // The failure names the constraints that cannot be met, and CSDP's proof of it.
+  EXPECT_NE(design.failure.find("decay_rate 1400 1/s with max_pole_magnitude 1500 rad/s cannot be met"), std::string::npos)
+      << design.failure;
+  EXPECT_NE(design.failure.find("proved"), std::string::npos) << design.failure;
+}
+
+// Build 1 of issue 15: the strictness margin does not set the answer. Three margins a decade apart give
+// the same bounds within 1 % (they gave 2.567 / 0.2567 / 0.02567 1/m when every LMI carried the margin).
+TEST(ObserverSynthesis, MarginDoesNotSetTheBounds) {
+  for (Scheduling scheduling : {Scheduling::kBanded, Scheduling::kPaperVertex}) {
+    std::vector<ObserverDesign> designs;
+    for (double margin : {1e-5, 1e-6, 1e-7}) {
+      SynthesisSettings settings;
+      settings.scheduling = scheduling;
+      settings.solver.margin = margin;
+      designs.push_back(synthesizeObserver(sobenModel(), kSobenForceMax, settings));
+      ASSERT_TRUE(designs.back().ok()) << designs.back().failure;
+    }
+    for (const ObserverDesign& d : designs) {
+      EXPECT_NEAR(d.trace_n, designs[1].trace_n, 0.01 * designs[1].trace_n) << toString(scheduling);
+      EXPECT_NEAR(d.gamma_inf, designs[1].gamma_inf, 0.01 * designs[1].gamma_inf) << toString(scheduling);
+      EXPECT_NEAR(d.trace_n_minimum, designs[1].trace_n_minimum, 0.01 * designs[1].trace_n_minimum) << toString(scheduling);
+    }
+  }
+}
+
+// Build 2: the automatic level is the smallest g (to 1 %) whose design keeps trace(N) within
+// gamma_inf_factor x the H2-only minimum. Checked with independent fixed-level solves on either side.
+TEST(ObserverSynthesis, AutomaticLevelIsTheSmallestWithinTheH2Budget) {
+  const ObserverDesign automatic = synthesizeObserver(sobenModel(), kSobenForceMax, SynthesisSettings{});
+  ASSERT_TRUE(automatic.ok()) << automatic.failure;
+  const double target = 2.0 * automatic.trace_n_minimum;
+  SynthesisSettings above, below;
+  above.gamma_inf = 1.01 * automatic.gamma_inf;
+  below.gamma_inf = 0.99 * automatic.gamma_inf;
+  const ObserverDesign a = synthesizeObserver(sobenModel(), kSobenForceMax, above);
+  const ObserverDesign b = synthesizeObserver(sobenModel(), kSobenForceMax, below);
+  ASSERT_TRUE(a.ok() && b.ok()) << a.failure << b.failure;
+  EXPECT_LE(a.trace_n, target);  // feasible within the budget at 1.01 x
+  EXPECT_GT(b.trace_n, target);  // over the budget at 0.99 x
+}
+
+// The H2-only minimum is the H2 norm itself: for this model one common P costs nothing in H2. Checked
+// against SLICOT's frozen H2 norms (verification), not against the solver.
+TEST(ObserverSynthesis, H2OnlyMinimumIsTheWorstFrozenH2Norm) {
+  const ObserverDesign design = synthesizeObserver(sobenModel(), kSobenForceMax, SynthesisSettings{});
+  ASSERT_TRUE(design.ok()) << design.failure;
+  SynthesisSettings h2_only;
+  h2_only.gamma_inf = 1e6;  // a level far above the knee: the H-inf LMI does not bind
+  const ObserverDesign loose = synthesizeObserver(sobenModel(), kSobenForceMax, h2_only);
+  ASSERT_TRUE(loose.ok()) << loose.failure;
+  const VerificationReport report = verifyDesign(loose, 201);
+  const double worst = report.worst_h2_in_scope * report.worst_h2_in_scope;
+  EXPECT_NEAR(loose.trace_n, design.trace_n_minimum, 1e-3 * design.trace_n_minimum);
+  EXPECT_LE(worst, loose.trace_n * (1.0 + 1e-6));
+  EXPECT_GE(worst, 0.999 * loose.trace_n);
+}
+
+// The smallest reachable H-inf level is 0 (not attained): e_alpha can be decoupled from dw exactly. A level
+// a hundred times below the automatic one is feasible and its design passes the verification; the price
+// is the H2 bound, which grows about like 1 / gamma_inf.
+TEST(ObserverSynthesis, EveryHinfLevelIsReachable) {
+  const ObserverDesign automatic = synthesizeObserver(sobenModel(), kSobenForceMax, SynthesisSettings{});
+  ASSERT_TRUE(automatic.ok());
+  EXPECT_EQ(automatic.gamma_inf_minimum, 0.0);
+  SynthesisSettings small;
+  small.gamma_inf = automatic.gamma_inf / 100.0;
+  const ObserverDesign design = synthesizeObserver(sobenModel(), kSobenForceMax, small);
+  ASSERT_TRUE(design.ok()) << design.failure;
+  const VerificationReport report = verifyDesign(design, 201);
+  EXPECT_EQ(report.failures_in_scope, 0);
+  EXPECT_LE(report.worst_hinf_in_scope, small.gamma_inf);
+  EXPECT_GT(design.trace_n, 20.0 * automatic.trace_n);
+}
+
+// The paper's own level (Table 3) is now certified instead of failing with "lack of progress".
+TEST(ObserverSynthesis, PaperLevelIsFeasible) {
+  SynthesisSettings settings;
+  settings.scheduling = Scheduling::kPaperVertex;
+  settings.gamma_inf = 0.2532;
+  const ObserverDesign design = synthesizeObserver(sobenModel(), kSobenForceMax, settings);
+  ASSERT_TRUE(design.ok()) << design.failure;
+  EXPECT_EQ(verifyDesign(design, 101).failures_in_scope, 0);
+}
+
+TEST(ObserverSynthesis, LevelTooSmallToCertifySaysSo) {
+  SynthesisSettings settings;
+  settings.gamma_inf = 1e-5;
+  const ObserverDesign design = synthesizeObserver(sobenModel(), kSobenForceMax, settings);
+  EXPECT_FALSE(design.ok());
+  EXPECT_NE(design.failure.find("gamma_inf 1e-05 1/m could not be certified"), std::string::npos) << design.failure;
 }
 
 TEST(ObserverSynthesis, RejectsInconsistentSettings) {
   SynthesisSettings settings;
   settings.rho_eps = 30.0;
+  EXPECT_THROW(synthesizeObserver(sobenModel(), kSobenForceMax, settings), std::invalid_argument);
+  settings.rho_eps = 1e-9;  // a degenerate band: the interval would reach rho = 0
   EXPECT_THROW(synthesizeObserver(sobenModel(), kSobenForceMax, settings), std::invalid_argument);
   EXPECT_THROW(synthesizeObserver(sobenModel(), -1.0, SynthesisSettings{}), std::invalid_argument);
 }

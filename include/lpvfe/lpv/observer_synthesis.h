@@ -14,6 +14,24 @@
 // Objectives: kFixedHinf fixes g = gamma_inf and minimises trace(N) (the paper, Remark 5.1);
 // kWeightedSum minimises theta trace(N) + (1 - theta) g (Remark 5.1's convex sum).
 //
+// Strictness (docs/synthesis.md, "Strictness"): only the decay-rate LMI carries the strictness margin
+// (H_k + 2 beta P <= -margin I, added for beta = 0 too: then it is the Lyapunov inequality); every other
+// LMI is solved non-strictly (P >= 0, the H2 and H-inf LMIs <= 0, |lambda| <= r). That is enough: the strict
+// decay LMI makes P nonsingular (P v = 0 would give v^T (H_k + 2 beta P) v = 0), hence P > 0 and
+// A_a - L C_a Hurwitz, and with a Hurwitz matrix the non-strict H2 and bounded-real LMIs still bound the
+// norms (<= instead of <). An absolute margin on the other LMIs set the answer: the optimal P is nearly
+// singular in the directions e_alpha does not see (down to 1e-9 of its largest eigenvalue in the scaled
+// coordinates), so a floor margin I on P moved trace(N) 14-fold between margins 1e-6 and 1e-5.
+//
+// The H-inf level. For this model the H-inf constraint never binds by itself: m_s z_s'' + k_s z_def =
+// -alpha rho involves neither the road nor the other states, so an alpha row of L proportional to
+// (k_s, m_s) decouples e_alpha from dw exactly with a finite gain, and every level g > 0 is reachable under
+// the decay and pole constraints (the infimum 0 is not attained: the certificate's P degenerates). What a
+// small level costs is the H2 bound of the same common P: trace(N)(g) ~ trace(N)_min + c / g. So the
+// automatic level (gamma_inf = 0) is the knee of that front: the smallest g whose design keeps trace(N)
+// within gamma_inf_factor x trace(N)_min, the minimum of the H2-only design (no H-inf LMI). The bounds of the
+// delivered gains are then certified again, each with its own Lyapunov matrix (certified_bounds.h).
+//
 // Two scheduling designs, with what each guarantees (verification.h checks it independently):
 //  - kBanded (default, docs/paper-notes.md 4.1): one constant Q on [rho_eps, rho_max]; then Q C_a is affine in rho and
 //    the vertex LMIs cover the whole interval. P is constrained to commute with T = diag(I4, -1, I)
@@ -31,6 +49,7 @@
 // corner both give O(1) data; the gains are mapped back to SI. Units of the results: gamma_inf in 1/m
 // (alpha error per metre of road error), trace(N) dimensionless (nu is unit white noise through B_nu, D_nu).
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,11 +73,10 @@ struct SynthesisSettings {
   double decay_rate = 2.0;             // beta, 1/s
   double max_pole_magnitude = 1500.0;  // r, rad/s (0: no constraint)
   Objective objective = Objective::kFixedHinf;
-  // 1/m, the fixed H-inf level (kFixedHinf). 0: automatic, gamma_inf_factor times the smallest level
-  // reachable under the decay and pole constraints (found by a first solve that minimises g with a tiny
-  // weight on trace N: pure g minimisation is ill-posed, docs/paper-notes.md 4.3).
+  // 1/m, the fixed H-inf level (kFixedHinf). 0: automatic, the smallest level (to 1 %) whose design has
+  // trace(N) <= gamma_inf_factor x trace(N)_min (the knee of the front, see above).
   double gamma_inf = 0.0;
-  double gamma_inf_factor = 2.0;
+  double gamma_inf_factor = 2.0;       // > 1: the H2 bound the automatic level may cost, as a factor
   double theta = 0.5;                  // weight of trace(N) (kWeightedSum)
   double force_reference = 0.0;        // N for the scaling z_ref = force_reference / k_s (0: rho_max)
   lmi::SolverOptions solver;
@@ -71,9 +89,16 @@ struct ObserverDesign {
   std::vector<double> vertex_rho;          // design points, N
   std::vector<Eigen::MatrixXd> vertex_gain;  // L at the design points (kBanded: the same L at both)
   double trace_n = 0.0;                    // bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)
-  double gamma_inf = 0.0;                  // bound on ||T_{e_alpha dw}||_inf, 1/m
-  double gamma_inf_minimum = 0.0;          // 1/m: the reachable level found for gamma_inf = 0 (else 0)
+  double gamma_inf = 0.0;                  // bound on ||T_{e_alpha dw}||_inf, 1/m: the level used
+  // 1/m: the smallest level reachable under the decay and pole constraints. 0 for this model: an infimum,
+  // not attained (e_alpha can be decoupled from dw exactly, see above).
+  double gamma_inf_minimum = 0.0;
+  // The smallest trace(N) reachable under the decay and pole constraints (the H2-only design), computed
+  // for the automatic level (else 0). Attained and independent of the margin.
+  double trace_n_minimum = 0.0;
+  int solves = 0;                          // SDP solves this design took
   lmi::SolveSummary summary;
+  std::string failure;  // empty if ok(); else what failed, e.g. "decay_rate 1400 1/s is infeasible ..."
 
   bool ok() const { return summary.ok(); }
   // The H2 bound as a norm: sqrt(trace N).
@@ -87,9 +112,25 @@ struct ObserverDesign {
   std::string guarantee() const;
 };
 
+// Called before each SDP solve with a name for it ("1-h2-only", "2-level", ..., in solve order), the
+// problem and the options it is solved with: `lpvfe design --export-sdp` writes them out.
+using SolveHook = std::function<void(const std::string& name, const lmi::Problem& problem, const lmi::SolverOptions& options)>;
+
 // `force_max` (N) is the damper's force range: the default rho_max and the scaling's force reference.
-// design.settings holds the settings with every automatic value resolved.
-ObserverDesign synthesizeObserver(const AugmentedModel& model, double force_max, const SynthesisSettings& settings);
+// design.settings holds the settings with every automatic value resolved. Throws std::invalid_argument
+// for inconsistent settings (the message names the setting); a failed solve is reported in the summary,
+// and design.failure says in one sentence what failed.
+ObserverDesign synthesizeObserver(const AugmentedModel& model, double force_max, const SynthesisSettings& settings,
+                                  const SolveHook& hook = {});
+
+// The diagonal scaling of the LMIs (see "Conditioning" above): x~ = s .* x, y~ = w .* y, dw~ = dw / dw_scale.
+// `force_reference` (N) sets z_ref = force_reference / k_s.
+struct SynthesisScaling {
+  Eigen::VectorXd s;  // per state
+  Eigen::VectorXd w;  // per output
+  double dw_scale = 1.0;
+};
+SynthesisScaling synthesisScaling(const AugmentedModel& model, double force_reference);
 
 // Remark 5's Pareto front: the weighted-sum design for `points` values of theta spread over (0, 1).
 struct ParetoPoint {

@@ -48,6 +48,13 @@ std::vector<double> verificationGrid(const ObserverDesign& design, int points);
 
 VerificationReport verifyDesign(const ObserverDesign& design, int points = 1001);
 
+// The spectral abscissa max Re(lambda) of A (1/s), computed on A balanced by a diagonal similarity, and
+// the accuracy to which it is known: 1000 eps ||balanced A||_F, on the scale of the eigenvalues and not of
+// A's entries (which mix units). "Stable" and "decays at rate beta" are decided with this tolerance.
+Eigen::MatrixXd balanced(const Eigen::MatrixXd& A);
+double spectralAbscissa(const Eigen::MatrixXd& A);
+double eigenvalueTolerance(const Eigen::MatrixXd& A);
+
 // The frozen error system at rho: (A_a - L C_a, [B_nu - L D_nu | B_w - L D_w], E, 0) with the inputs split.
 struct FrozenErrorSystem {
   Eigen::MatrixXd A, B_nu, B_w;
