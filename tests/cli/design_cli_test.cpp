@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <utility>
+#include <vector>
+
 #include "cli_test_support.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/time_series.h"
@@ -74,6 +77,52 @@ TEST(DesignCli, BadInputIsExitCodeTwoWithTheKeyNamed) {
   const CommandResult analyze = runCli("analyze '" + not_gains.string() + "'", scratch);
   EXPECT_EQ(analyze.exit_code, 2);
   EXPECT_NE(analyze.err.find("x.toml"), std::string::npos) << analyze.err;
+}
+
+TEST(DesignCli, ExportSdpWritesEverySolveInBothForms) {
+  TemporaryDirectory scratch;
+  const auto config = scratch.write("quick.toml", "[verification]\npoints = 51\n");
+  const auto stem = scratch.path() / "sdp.dat-s";
+  const CommandResult design = runCli("design --config '" + config.string() + "' -o '" + (scratch.path() / "g.toml").string() +
+                                          "' --json --export-sdp '" + stem.string() + "'", scratch);
+  ASSERT_EQ(design.exit_code, 0) << design.err;
+  const auto summary = nlohmann::json::parse(design.out);
+  ASSERT_EQ(summary["sdp_files"].size(), 2u * summary["solves"].get<std::size_t>());
+  EXPECT_TRUE(summary["gamma_inf_automatic"].get<bool>());
+  EXPECT_LE(summary["trace_n"].get<double>(), 2.0 * summary["trace_n_minimum"].get<double>());
+  for (const auto& file : summary["sdp_files"]) {
+    const std::string text = readWhole(file.get<std::string>());
+    EXPECT_EQ(text.rfind("\"lpvfe lmi problem in SDPA sparse format", 0), 0u) << file;
+  }
+  EXPECT_TRUE(std::filesystem::exists(scratch.path() / "sdp-1-h2-only.dat-s"));
+  EXPECT_TRUE(std::filesystem::exists(scratch.path() / "sdp-1-h2-only.original.dat-s"));
+}
+
+TEST(DesignCli, ContradictorySettingsAreExitCodeTwoWithFileAndKey) {
+  TemporaryDirectory scratch;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"[synthesis]\ndecay_rate = 20.0\nmax_pole_magnitude = 10.0\n", "synthesis.decay_rate"},
+      {"[synthesis]\nrho_max = 10.0\nrho_eps = 12.0\n", "synthesis.rho_eps"},
+      {"[synthesis]\nrho_eps = 1e-9\n", "synthesis.rho_eps"},
+      {"[synthesis]\nobjective = \"weighted-sum\"\ngamma_inf = 3.0\n", "synthesis.gamma_inf"},
+  };
+  int index = 0;
+  for (const auto& [text, key] : cases) {
+    const auto config = scratch.write("bad" + std::to_string(index++) + ".toml", text);
+    const CommandResult r = runCli("design --config '" + config.string() + "' -o '" + (scratch.path() / "g.toml").string() + "'", scratch);
+    EXPECT_EQ(r.exit_code, 2) << text << r.err;
+    EXPECT_NE(r.err.find(config.filename().string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(key), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(scratch.path() / "g.toml"));
+}
+
+TEST(DesignCli, InfeasibleConstraintsSayWhatFailed) {
+  TemporaryDirectory scratch;
+  const auto config = scratch.write("fast.toml", "[synthesis]\ndecay_rate = 1400.0\n");
+  const CommandResult r = runCli("design --config '" + config.string() + "' -o '" + (scratch.path() / "g.toml").string() + "'", scratch);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("decay_rate 1400 1/s with max_pole_magnitude 1500 rad/s cannot be met"), std::string::npos) << r.err;
 }
 
 }  // namespace
