@@ -4,12 +4,18 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <limits>
+#include <ostream>
 #include <stdexcept>
+#include <streambuf>
 #include <system_error>
 
 #include "lpvfe/error.h"
@@ -29,6 +35,82 @@ fs::path directoryOf(const std::string& path) {
   fs::path directory = fs::path(path).parent_path();
   return directory.empty() ? fs::path(".") : directory;
 }
+
+// The test seam (atomic_file.h): the byte count after which the "disk" is full, or the largest count.
+std::size_t simulatedDiskLimit() {
+  const char* text = std::getenv(kFailWritesAfterVariable);
+  std::size_t limit = std::numeric_limits<std::size_t>::max();
+  if (text == nullptr || *text == '\0') return limit;
+  const char* end = text + std::strlen(text);
+  const auto result = std::from_chars(text, end, limit);
+  if (result.ec != std::errc() || result.ptr != end) {
+    throw std::invalid_argument(std::string(kFailWritesAfterVariable) + " must be a byte count, got '" + text + "'");
+  }
+  return limit;
+}
+
+// A std::streambuf over a file descriptor that checks every write(2) and keeps the first failure's errno,
+// so the caller can report the OS's reason (std::ofstream loses it: errno after a failed flush is
+// whatever the last library call left).
+class DescriptorBuffer : public std::streambuf {
+ public:
+  DescriptorBuffer(int fd, std::size_t limit) : fd_(fd), limit_(limit) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  DescriptorBuffer(const DescriptorBuffer&) = delete;
+  DescriptorBuffer& operator=(const DescriptorBuffer&) = delete;
+  int error() const { return error_; }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return drain() ? 0 : -1; }
+  std::streamsize xsputn(const char* data, std::streamsize count) override {
+    // Large blocks bypass the buffer; small ones are copied into it.
+    if (count >= static_cast<std::streamsize>(buffer_.size())) {
+      if (!drain() || !writeAll(data, static_cast<std::size_t>(count))) return 0;
+      return count;
+    }
+    return std::streambuf::xsputn(data, count);
+  }
+
+ private:
+  bool drain() {
+    const auto pending = static_cast<std::size_t>(pptr() - pbase());
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return error_ == 0 && writeAll(buffer_.data(), pending);
+  }
+  bool writeAll(const char* data, std::size_t size) {
+    while (size > 0) {
+      std::size_t chunk = size;
+      if (written_ + chunk > limit_) chunk = limit_ - written_;  // the seam: the disk fills up here
+      if (chunk == 0) {
+        error_ = ENOSPC;
+        return false;
+      }
+      const ssize_t done = ::write(fd_, data, chunk);
+      if (done < 0) {
+        if (errno == EINTR) continue;
+        error_ = errno;
+        return false;
+      }
+      written_ += static_cast<std::size_t>(done);
+      data += done;
+      size -= static_cast<std::size_t>(done);
+    }
+    return true;
+  }
+
+  int fd_;
+  std::size_t limit_;
+  std::size_t written_ = 0;
+  int error_ = 0;
+  std::array<char, 1 << 16> buffer_{};
+};
 
 // The checks a user can act on (a wrong --out path) come first and are InputErrors; what is left to fail
 // afterwards is the machine (disk full, I/O error): std::runtime_error.
@@ -134,28 +216,47 @@ class TemporaryFile {
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
   checkTarget(path);
+  const std::size_t limit = simulatedDiskLimit();
   TemporaryFile temporary(path);
   {
-    std::ofstream out(temporary.path(), std::ios::binary | std::ios::trunc);
-    if (!out) {
+    const int fd = ::open(temporary.path().c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+    if (fd < 0) {
       throw std::runtime_error("cannot write '" + path + "': opening the temporary file '" + temporary.path() +
                                "' failed: " + osMessage(errno));
     }
-    errno = 0;
+    // Closes the descriptor on every path; the checked close below is the one that counts.
+    struct Closer {
+      int fd;
+      bool open = true;
+      ~Closer() {
+        if (open) ::close(fd);
+      }
+    } closer{fd};
+    DescriptorBuffer buffer(fd, limit);
+    std::ostream out(&buffer);
     writer(out);
     out.flush();
-    if (!out) throw std::runtime_error("cannot write '" + path + "': " + osMessage(errno));
-    out.close();
-    if (out.fail()) throw std::runtime_error("cannot write '" + path + "': closing failed: " + osMessage(errno));
+    if (buffer.error() != 0 || !out) {
+      throw std::runtime_error("cannot write '" + path + "': writing failed: " + osMessage(buffer.error()));
+    }
+    if (::fsync(fd) != 0) throw std::runtime_error("cannot write '" + path + "': fsync failed: " + osMessage(errno));
+    closer.open = false;
+    // close(2) can report a deferred write error (NFS, some FUSE file systems): it must be checked.
+    if (::close(fd) != 0) throw std::runtime_error("cannot write '" + path + "': closing failed: " + osMessage(errno));
   }
   temporary.commit();
 }
 
-void replaceFileAtomically(const std::string& path,
-                           const std::function<void(const std::string& temporary_path)>& writer) {
+void replaceFileAtomically(const std::string& path, const std::function<void(const std::string& temporary_path)>& writer,
+                           const std::function<void(const std::string& temporary_path)>& verify) {
   checkTarget(path);
+  const std::size_t limit = simulatedDiskLimit();
   TemporaryFile temporary(path);
   writer(temporary.path());
+  std::error_code error;
+  const auto size = std::filesystem::file_size(temporary.path(), error);
+  if (!error && size > limit) std::filesystem::resize_file(temporary.path(), limit);  // the seam
+  if (verify) verify(temporary.path());
   temporary.commit();
 }
 

@@ -4,6 +4,8 @@
 #include <matio.h>
 
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -15,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <system_error>
 
 #include "lpvfe/error.h"
 #include "lpvfe/io/atomic_file.h"
@@ -108,6 +111,29 @@ bool isMatlabIdentifier(const std::string& name) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
   }
   return true;
+}
+
+// Why `path` does not hold exactly `series` as written by writeTimeSeriesMat ("" if it does).
+std::string matFileDiffers(const TimeSeries& series, const std::string& path) {
+  installMatioLog();
+  mat_t* file = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  if (file == nullptr) return "matio cannot open it" + matioDetail();
+  const auto close_file = [](mat_t* handle) { Mat_Close(handle); };
+  const std::unique_ptr<mat_t, decltype(close_file)> file_guard(file, close_file);
+  const auto free_variable = [](matvar_t* variable) { Mat_VarFree(variable); };
+  for (std::size_t c = 0; c < series.columns.size(); ++c) {
+    const std::unique_ptr<matvar_t, decltype(free_variable)> variable(Mat_VarReadNext(file), free_variable);
+    const std::string label = "variable '" + series.names[c] + "'";
+    if (!variable) return label + " is missing";
+    if (variable->name == nullptr || series.names[c] != variable->name) return label + " has another name";
+    const std::size_t length = variable->rank == 2 ? variable->dims[0] * variable->dims[1] : 0;
+    if (variable->class_type != MAT_C_DOUBLE || length != series.rows()) return label + " has another type or length";
+    if (length > 0 && (variable->data == nullptr ||
+                       std::memcmp(variable->data, series.columns[c].data(), length * sizeof(double)) != 0)) {
+      return label + " holds other values";
+    }
+  }
+  return "";
 }
 
 }  // namespace
@@ -305,23 +331,46 @@ void writeTimeSeriesMat(const TimeSeries& series, const std::string& path) {
                        " is not a valid MATLAB variable name (a letter, then letters, digits or '_', at most 63)");
     }
   }
-  replaceFileAtomically(path, [&](const std::string& temporary_path) {
+  const auto write = [&](const std::string& temporary_path) {
     installMatioLog();
     mat_t* file = Mat_CreateVer(temporary_path.c_str(), nullptr, MAT_FT_MAT5);
     if (file == nullptr) throw std::runtime_error("cannot write '" + path + "': creating the MAT file failed" + matioDetail());
-    bool ok = true;
-    for (std::size_t c = 0; c < series.columns.size() && ok; ++c) {
+    std::string failure;
+    for (std::size_t c = 0; c < series.columns.size() && failure.empty(); ++c) {
       std::size_t dims[2] = {series.rows(), 1};
       // MAT_F_DONT_COPY_DATA: matio only reads the buffer during Mat_VarWrite and Mat_VarFree leaves it alone,
       // so handing it our (const) data is safe.
       matvar_t* variable = Mat_VarCreate(series.names[c].c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
                                          const_cast<double*>(series.columns[c].data()), MAT_F_DONT_COPY_DATA);
-      ok = variable != nullptr && Mat_VarWrite(file, variable, MAT_COMPRESSION_NONE) == 0;
-      if (variable != nullptr) Mat_VarFree(variable);
+      if (variable == nullptr) {
+        failure = "creating variable '" + series.names[c] + "' failed";
+        continue;
+      }
+      if (Mat_VarWrite(file, variable, MAT_COMPRESSION_NONE) != 0) failure = "writing variable '" + series.names[c] + "' failed";
+      Mat_VarFree(variable);
     }
+    errno = 0;
     const bool closed = Mat_Close(file) == 0;
-    if (!ok || !closed) throw std::runtime_error("cannot write '" + path + "': writing the MAT file failed" + matioDetail());
-  });
+    const int close_errno = errno;
+    if (!failure.empty()) throw std::runtime_error("cannot write '" + path + "': " + failure + matioDetail());
+    if (!closed) {
+      throw std::runtime_error("cannot write '" + path + "': closing the MAT file failed" +
+                               (close_errno != 0 ? ": " + std::error_code(close_errno, std::generic_category()).message() : "") +
+                               matioDetail());
+    }
+  };
+  // matio 1.5 does not check its fwrite calls: on a full disk Mat_VarWrite and Mat_Close succeed over a
+  // truncated file. So the file is read back and compared, variable by variable and bit for bit, before it
+  // may replace the target; the page cache makes that a memory copy.
+  const auto verify = [&](const std::string& temporary_path) {
+    const std::string reason = matFileDiffers(series, temporary_path);
+    if (!reason.empty()) {
+      throw std::runtime_error("cannot write '" + path + "': the MAT file read back is not what was written (" + reason +
+                               "): " + std::error_code(ENOSPC, std::generic_category()).message() +
+                               " or another write error that matio did not report");
+    }
+  };
+  replaceFileAtomically(path, write, verify);
 }
 
 }  // namespace lpvfe::io

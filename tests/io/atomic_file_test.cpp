@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
 
 #include "io/io_test_support.h"
 
@@ -116,6 +118,78 @@ TEST(AtomicFile, ReplaceByNameRenamesTheTemporary) {
                                      [](const std::string&) { throw std::runtime_error("library failed"); }),
                std::runtime_error);
   EXPECT_EQ(directory.entryCount(), 1u);
+}
+
+// Sets the write-failure seam (atomic_file.h) for one scope.
+class DiskFullAfter {
+ public:
+  explicit DiskFullAfter(std::size_t bytes) { ::setenv(kFailWritesAfterVariable, std::to_string(bytes).c_str(), 1); }
+  DiskFullAfter(const DiskFullAfter&) = delete;
+  DiskFullAfter& operator=(const DiskFullAfter&) = delete;
+  ~DiskFullAfter() { ::unsetenv(kFailWritesAfterVariable); }
+};
+
+std::string failureMessage(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    ADD_FAILURE() << "a full disk is not bad input: " << error.what();
+  } catch (const std::runtime_error& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "nothing was thrown";
+  return "";
+}
+
+TEST(AtomicFile, AWriteThatFailsHalfWayLeavesTheOldFileAndNamesTheOsReason) {
+  TemporaryDirectory directory;
+  const std::string path = writeText(directory.file("out.csv"), "old\n");
+  const std::string big(200000, 'x');  // more than the stream's buffer: both write paths are exercised
+  for (const std::size_t limit : {std::size_t{0}, std::size_t{1000}, std::size_t{150000}}) {
+    DiskFullAfter full(limit);
+    const std::string message = failureMessage([&] { writeFileAtomically(path, [&](std::ostream& out) { out << big; }); });
+    EXPECT_THAT(message, HasSubstr("cannot write '" + path + "'")) << limit;
+    EXPECT_THAT(message, HasSubstr("No space left on device")) << limit;
+    EXPECT_EQ(readText(path), "old\n");
+    EXPECT_EQ(directory.entryCount(), 1u);  // no temporary left
+  }
+  {
+    DiskFullAfter roomy(big.size());  // exactly enough
+    writeFileAtomically(path, [&](std::ostream& out) { out << big; });
+  }
+  EXPECT_EQ(readText(path), big);
+}
+
+TEST(AtomicFile, ASeamedLibraryWriteIsCutAndTheVerificationSeesIt) {
+  TemporaryDirectory directory;
+  const std::string path = directory.file("data.bin");
+  const auto write = [](const std::string& temporary) {
+    std::FILE* file = std::fopen(temporary.c_str(), "wb");
+    ASSERT_NE(file, nullptr);
+    std::fputs("0123456789", file);
+    std::fclose(file);
+  };
+  std::string seen;
+  const auto verify = [&](const std::string& temporary) {
+    seen = readText(temporary);
+    if (seen.size() != 10) throw std::runtime_error("short file");
+  };
+  {
+    DiskFullAfter full(4);
+    EXPECT_EQ(failureMessage([&] { replaceFileAtomically(path, write, verify); }), "short file");
+  }
+  EXPECT_EQ(seen, "0123");
+  EXPECT_EQ(directory.entryCount(), 0u);
+  replaceFileAtomically(path, write, verify);
+  EXPECT_EQ(readText(path), "0123456789");
+}
+
+TEST(AtomicFile, ABadSeamValueIsRefused) {
+  TemporaryDirectory directory;
+  ::setenv(kFailWritesAfterVariable, "ten", 1);
+  EXPECT_THROW(writeFileAtomically(directory.file("x"), [](std::ostream& out) { out << "x"; }), std::invalid_argument);
+  ::unsetenv(kFailWritesAfterVariable);
+  EXPECT_EQ(directory.entryCount(), 0u);
 }
 
 }  // namespace

@@ -8,10 +8,12 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <random>
 
 #include "io/io_test_support.h"
+#include "lpvfe/io/atomic_file.h"
 
 namespace lpvfe::io {
 namespace {
@@ -289,6 +291,49 @@ TEST(TimeSeries, MatReaderRejectsWhatIsNotADoubleVector) {
   const std::string garbage_path = writeText(directory.file("garbage.mat"), "t,z_def\n0,1\n");
   EXPECT_THAT(inputErrorMessage([&] { readTimeSeries(garbage_path); }),
               ::testing::StartsWith(garbage_path + ": not a MAT file that matio can read"));
+}
+
+}  // namespace
+}  // namespace lpvfe::io
+
+namespace lpvfe::io {
+namespace {
+
+// A full disk in the middle of a CSV or MAT write (the seam of atomic_file.h): an error naming the path
+// and the OS's reason, the old file intact, no temporary left. matio does not report its short writes, so
+// this is what proves the MAT file is read back before it is trusted.
+TEST(TimeSeries, AFullDiskDuringAWriteLeavesNothingNewForCsvAndMat) {
+  TimeSeries series;
+  std::vector<double> t(5000), x(5000);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    t[k] = 0.001 * static_cast<double>(k);
+    x[k] = std::sin(t[k]) * 1e-3;
+  }
+  series.add("t", t);
+  series.add("z_def", x);
+  for (const char* name : {"run.csv", "run.mat"}) {
+    testing::TemporaryDirectory directory;
+    const std::string path = directory.file(name);
+    writeText(path, "old");
+    for (const char* limit : {"0", "200", "40000"}) {
+      ::setenv(kFailWritesAfterVariable, limit, 1);
+      std::string message;
+      try {
+        writeTimeSeries(series, path);
+      } catch (const InputError& error) {
+        ADD_FAILURE() << "not bad input: " << error.what();
+      } catch (const std::runtime_error& error) {
+        message = error.what();
+      }
+      ::unsetenv(kFailWritesAfterVariable);
+      EXPECT_THAT(message, ::testing::HasSubstr("cannot write '" + path + "'")) << name << " " << limit;
+      EXPECT_THAT(message, ::testing::HasSubstr("No space left on device")) << name << " " << limit;
+      EXPECT_EQ(testing::readText(path), "old") << name;
+      EXPECT_EQ(directory.entryCount(), 1u) << name;
+    }
+    writeTimeSeries(series, path);
+    EXPECT_EQ(readTimeSeries(path).column("z_def"), x) << name;
+  }
 }
 
 }  // namespace
