@@ -10,6 +10,8 @@
 #include "io/toml_document.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/atomic_file.h"
+#include "lpvfe/io/gains_checks.h"
+#include "lpvfe/io/gains_digest.h"
 
 namespace lpvfe::io {
 namespace {
@@ -122,7 +124,10 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
     out << "# lpvfe observer gains file: written by `lpvfe design`, read by analyze, estimate, simulate, codegen.\n"
         << "# SI units. x_a = [z_s, z_s', z_us, z_us', alpha, w_m...], y = [z_def, z_s''], rho = F_ER (N).\n"
         << "format = \"lpvfe-gains\"\nformat_version = " << kGainsFormatVersion << "\n"
-        << "software_version = " << quoted(g.software_version) << "\ncreated = " << quoted(g.created) << "\n\n";
+        << "software_version = " << quoted(g.software_version) << "\ncreated = " << quoted(g.created) << "\n"
+        << "# CRC-64 of the canonical content (io/gains_digest.h): readers refuse an edited file unless\n"
+        << "# --allow-edited-gains. Do not edit; redesign with `lpvfe design`.\n"
+        << "digest = " << quoted(gainsDigest(g)) << "\n\n";
     const vehicle::VehicleParameters& v = g.vehicle;
     out << "[vehicle]\nfile = " << quoted(g.vehicle_file) << "\nname = " << quoted(v.name) << "\nm_s = " << number(v.corner.m_s)
         << "\nm_us = " << number(v.corner.m_us) << "\nk_s = " << number(v.corner.k_s) << "\nk_t = " << number(v.corner.k_t)
@@ -166,7 +171,7 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
   });
 }
 
-GainsFile readGainsFile(const std::string& path) {
+GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options) {
   const TomlTable root = TomlTable::parseFile(path);
   if (root.optionalString("format").value_or("") != "lpvfe-gains") {
     root.failFile("not an lpvfe gains file (key 'format' must be \"lpvfe-gains\"; `lpvfe design` writes them)");
@@ -180,6 +185,7 @@ GainsFile readGainsFile(const std::string& path) {
   g.source = path;
   g.software_version = root.string("software_version");
   g.created = root.string("created");
+  g.digest = root.optionalString("digest").value_or("");
   const TomlTable vehicle_table = root.table("vehicle");
   g.vehicle_file = vehicle_table.string("file");
   g.vehicle.name = vehicle_table.string("name");
@@ -260,6 +266,20 @@ GainsFile readGainsFile(const std::string& path) {
   g.phi = readMatrixList(discrete, "phi", g.rho_grid.size(), n, n);
   g.gamma = readMatrixList(discrete, "gamma", g.rho_grid.size(), n, 3);
   g.gamma_ramp = readMatrixList(discrete, "gamma_ramp", g.rho_grid.size(), n, 3);
+  checkGainsPlausible(g);
+  // Last, so that a file edited into nonsense is refused for the nonsense, naming the key.
+  const std::string computed = gainsDigest(g);
+  if (g.digest.empty()) {
+    g.load_warnings.push_back(path + ": no 'digest' key (a gains file from before lpvfe had them): its content is checked, " +
+                              "but an edit cannot be detected; redesign with `lpvfe design` to get one");
+  } else if (g.digest != computed) {
+    const std::string what = "key 'digest' is " + g.digest + ", but the content's digest is " + computed +
+                             ": the file was edited after `lpvfe design` wrote it";
+    if (!options.allow_edited) {
+      root.failFile(what + "; redesign with `lpvfe design`, or pass --allow-edited-gains to use it as it is");
+    }
+    g.load_warnings.push_back(path + ": " + what + "; used as it is (--allow-edited-gains)");
+  }
   return g;
 }
 

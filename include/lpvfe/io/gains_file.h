@@ -29,6 +29,8 @@ inline constexpr int kGainsFormatVersion = 1;
 
 struct GainsFile {
   std::string source;  // path it was read from, for messages
+  std::string digest;  // as read ("" for an old file without one); the writer computes its own
+  std::vector<std::string> load_warnings;  // what the reader accepted but the user should know (an edited file, ...)
   // Provenance
   std::string software_version;
   std::string created;           // UTC time stamp
@@ -71,10 +73,23 @@ struct GainsFile {
   int states() const { return static_cast<int>(A0.rows()); }
 };
 
-// Writes atomically. Throws InputError if the directory cannot be written.
+struct GainsReadOptions {
+  // An edited file (its content no longer matches its digest) is loaded, with a warning, instead of refused.
+  bool allow_edited = false;
+};
+
+// Writes atomically, with the content digest of io/gains_digest.h (key `digest`). Throws InputError if the
+// directory cannot be written.
 void writeGainsFile(const GainsFile& gains, const std::string& path);
-// Reads and validates (format, version, every field present, consistent dimensions). InputError naming the
-// file and the key otherwise, e.g. a gains file made for another model (a different state count).
-GainsFile readGainsFile(const std::string& path);
+// Reads and validates, in this order, each failure an InputError naming the file and the key:
+//   1. structure: format, version, every field present, consistent dimensions (e.g. a gains file made for
+//      another model: a different state count);
+//   2. content (io/gains_checks.h): finite entries, sane physical ranges, an ordered grid, a stable discrete
+//      observer, matrices consistent with the vehicle section;
+//   3. the digest: a file whose content does not match its `digest` was edited after `lpvfe design` wrote it
+//      and is refused, unless options.allow_edited (then a load warning). A file without a digest (written
+//      before gains files had one) loads with a load warning.
+// The warnings are in the result's load_warnings; the commands print them and list them in their JSON.
+GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options = {});
 
 }  // namespace lpvfe::io
