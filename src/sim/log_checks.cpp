@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "lpvfe/error.h"
+#include "lpvfe/number_text.h"
 
 namespace lpvfe::sim {
 namespace {
@@ -20,7 +21,7 @@ std::size_t line(std::size_t k) { return k + 2; }
 
 }  // namespace
 
-LogReport checkLog(io::TimeSeries& log, double expected_sample_time, const std::string& suffix) {
+LogReport checkLog(io::TimeSeries& log, double expected_sample_time, const std::string& suffix, const LogLimits& limits) {
   const std::vector<std::string> required = {"t", "z_def" + suffix, "zs_ddot" + suffix, "d_c" + suffix};
   for (const auto& name : required) (void)log.column(name);  // InputError naming the missing column
   LogReport report;
@@ -47,28 +48,66 @@ LogReport checkLog(io::TimeSeries& log, double expected_sample_time, const std::
     }
   }
 
-  std::vector<std::string> sensors = {"z_def" + suffix, "zs_ddot" + suffix, "d_c" + suffix};
-  if (log.has("z_def_dot" + suffix)) sensors.push_back("z_def_dot" + suffix);
-  for (const auto& name : sensors) {
-    auto& column = log.columns[static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), name) - log.names.begin())];
-    LogReport::Filled filled{name, 0, 0};
-    for (std::size_t k = 0; k < column.size(); ++k) {
-      if (!std::isfinite(column[k])) {
-        if (k == 0) fail(log, name, k, "the first sample is not a number; there is no earlier value to hold");
-        if (filled.count++ == 0) filled.first_row = line(k);
-        column[k] = column[k - 1];
-        continue;
-      }
-      if (name == "z_def" + suffix && std::abs(column[k]) > 0.5) {
+  const auto column = [&](const std::string& name) -> std::vector<double>& {
+    return log.columns[static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), name) - log.names.begin())];
+  };
+  const std::vector<double>& d_c = column("d_c" + suffix);
+  for (std::size_t k = 0; k < d_c.size(); ++k) {
+    if (d_c[k] >= 0.0 && d_c[k] <= 1.0) continue;
+    std::ostringstream what;
+    what << "duty cycle " << d_c[k] << " is outside [0, 1]: it is a fraction, not a percentage";
+    fail(log, "d_c" + suffix, k, what.str());
+  }
+  if (log.has("alpha" + suffix)) {
+    const std::vector<double>& alpha = column("alpha" + suffix);
+    for (std::size_t k = 0; k < alpha.size(); ++k) {
+      if (alpha[k] >= 0.0 && alpha[k] <= 1.0) continue;
+      std::ostringstream what;
+      what << "the truth alpha is " << alpha[k] << "; a loss-of-effectiveness factor lies in [0, 1]";
+      fail(log, "alpha" + suffix, k, what.str());
+    }
+  }
+
+  struct Sensor {
+    std::string name;
+    double limit;
+    const char* unit;
+    const char* wrong_unit;  // what a column beyond its limit throughout usually is
+  };
+  std::vector<Sensor> sensors = {{"z_def" + suffix, limits.z_def, "m", "the log must be in metres (millimetres?)"},
+                                 {"zs_ddot" + suffix, limits.zs_ddot, "m/s^2", "the log must be in m/s^2 (mm/s^2, or a wrong scale?)"}};
+  if (log.has("z_def_dot" + suffix)) {
+    sensors.push_back({"z_def_dot" + suffix, limits.z_def_dot, "m/s", "the log must be in m/s (mm/s?)"});
+  }
+  for (const Sensor& sensor : sensors) {
+    std::vector<double>& values = column(sensor.name);
+    LogReport::Filled filled;
+    filled.column = sensor.name;
+    filled.limit = sensor.limit;
+    std::size_t first_outside = 0;
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const bool finite = std::isfinite(values[k]);
+      if (finite && std::abs(values[k]) <= sensor.limit) continue;
+      if (k == 0) {
         std::ostringstream what;
-        what << "deflection " << column[k] << " is over 0.5 m: the log must be in metres (millimetres?)";
-        fail(log, name, k, what.str());
+        what << "the first sample (" << values[k] << ") is " << (finite ? "beyond the plausibility limit " : "not a number")
+             << (finite ? numberText(sensor.limit, 3) + " " + sensor.unit : "") << "; there is no earlier value to hold";
+        fail(log, sensor.name, k, what.str());
       }
-      if (name == "d_c" + suffix && !(column[k] >= 0.0 && column[k] <= 1.0)) {
-        std::ostringstream what;
-        what << "duty cycle " << column[k] << " is outside [0, 1]: it is a fraction, not a percentage";
-        fail(log, name, k, what.str());
+      if (filled.count++ == 0) filled.first_row = line(k);
+      if (finite) {
+        if (filled.outside++ == 0) first_outside = k;
+      } else {
+        ++filled.non_finite;
       }
+      values[k] = values[k - 1];
+    }
+    if (filled.outside > kMaxOutsideSamples && static_cast<double>(filled.outside) > kMaxOutsideFraction * static_cast<double>(values.size())) {
+      std::ostringstream what;
+      what << filled.outside << " of " << values.size() << " samples are beyond the plausibility limit +-"
+           << numberText(sensor.limit, 3) << " " << sensor.unit << " of the vehicle (sim/log_limits.h), the first here: "
+           << sensor.wrong_unit;
+      fail(log, sensor.name, first_outside, what.str());
     }
     if (filled.count > 0) report.filled.push_back(filled);
   }

@@ -1,32 +1,44 @@
 #pragma once
 // Checks a user's log before the estimators see it (docs/interfaces.md: t, z_def, zs_ddot, d_c, optional
-// z_def_dot), so that nothing is answered silently from bad data:
+// z_def_dot and alpha), so that nothing is answered silently from bad data:
 //   - required columns present (after the caller's renaming); InputError naming the missing one;
 //   - t finite and strictly increasing, and regularly sampled at the expected sample time (within 1 %):
 //     an estimator runs at a fixed rate, so a gap or a different rate is refused, naming the row;
-//   - values in the wrong unit: |z_def| > 0.5 m (millimetres?), d_c outside [0, 1] (percent?), refused
-//     with the row and value;
-//   - NaN or infinite sensor values: the last finite value is held (a dropped sample) and the count and
-//     first row per column are reported. A column that starts with NaN is refused.
+//   - d_c outside [0, 1] (percent?) refused with the row and value; a truth column alpha that is not a
+//     number in [0, 1] refused naming the column and row (metrics against a wrong truth are wrong numbers);
+//   - sensor samples (z_def, zs_ddot, z_def_dot) that are NaN or infinite, or beyond the plausibility limits
+//     of sim/log_limits.h: the last good value is held (a dropped sample) and the counts (non-finite,
+//     outside the limit) and the first row per column are reported. A column whose first sample is bad is
+//     refused (nothing to hold), and so is one with more than kMaxOutsideFraction of its samples (and more
+//     than kMaxOutsideSamples) outside the limit: that is a unit (millimetres, mm/s^2), not a spike.
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "lpvfe/io/time_series.h"
+#include "lpvfe/sim/log_limits.h"
 
 namespace lpvfe::sim {
+
+inline constexpr double kMaxOutsideFraction = 0.01;
+inline constexpr std::size_t kMaxOutsideSamples = 10;
 
 struct LogReport {
   std::size_t rows = 0;
   double sample_time = 0.0;  // s, measured
   struct Filled {
     std::string column;
-    std::size_t count = 0;
-    std::size_t first_row = 0;  // 1-based data row (the header is row 1 of a CSV: this is the CSV line)
+    std::size_t count = 0;       // samples held: non_finite + outside
+    std::size_t first_row = 0;   // 1-based data row (the header is row 1 of a CSV: this is the CSV line)
+    std::size_t non_finite = 0;  // NaN, +-Inf
+    std::size_t outside = 0;     // finite but beyond `limit`
+    double limit = std::numeric_limits<double>::infinity();  // the column's plausibility bound (SI)
   };
-  std::vector<Filled> filled;  // columns where non-finite values were held
+  std::vector<Filled> filled;  // columns where values were held
 };
 
 // `suffix` selects a corner's columns ("" or "_fl", ...). Modifies `log` in place (held values).
-LogReport checkLog(io::TimeSeries& log, double expected_sample_time, const std::string& suffix = "");
+LogReport checkLog(io::TimeSeries& log, double expected_sample_time, const std::string& suffix = "",
+                   const LogLimits& limits = LogLimits{});
 
 }  // namespace lpvfe::sim
