@@ -114,14 +114,14 @@ std::string ObserverDesign::guarantee() const {
   if (settings.scheduling == Scheduling::kBanded) {
     text << "Banded design: for every rho with " << settings.rho_eps << " N <= |rho| <= " << settings.rho_max
          << " N, frozen or varying arbitrarily fast (sign changes included: P commutes with T), the estimation error"
-         << " decays at least at rate beta = " << settings.decay_rate << " 1/s, ||T_{e_alpha nu}||_2^2 < "
-         << trace_n << " and ||T_{e_alpha dw}||_inf < " << gamma_inf << " 1/m. For |rho| < " << settings.rho_eps
+         << " decays at least at rate beta = " << settings.decay_rate << " 1/s, ||T_{e_alpha nu}||_2^2 <= "
+         << trace_n << " and ||T_{e_alpha dw}||_inf <= " << gamma_inf << " 1/m. For |rho| < " << settings.rho_eps
          << " N the alpha estimate is frozen (held); the other error states keep decaying at rate beta.";
   } else {
     text << "Paper vertex design: the LMIs hold at rho = " << vertex_rho[0] << " N and " << vertex_rho[1]
          << " N only. Between the vertices nothing is guaranteed (the conditions are quadratic in rho), and at"
          << " rho = 0 the alpha mode is unobservable: A_a - L C_a has an eigenvalue at 0 whatever L is. Bounds at"
-         << " the vertices: ||T_{e_alpha nu}||_2^2 < " << trace_n << ", ||T_{e_alpha dw}||_inf < " << gamma_inf
+         << " the vertices: ||T_{e_alpha nu}||_2^2 <= " << trace_n << ", ||T_{e_alpha dw}||_inf <= " << gamma_inf
          << " 1/m, decay rate " << settings.decay_rate << " 1/s.";
   }
   return text.str();
