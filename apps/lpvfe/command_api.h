@@ -29,6 +29,9 @@ struct SimulateOptions {
   std::string gains;
   std::string output;
   bool json = false;
+  // After json: `lpvfe reproduce` fills the fields above positionally.
+  bool allow_edited_gains = false;
+  bool overwrite_input = false;
 };
 int runSimulate(const SimulateOptions& options);
 

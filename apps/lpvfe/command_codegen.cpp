@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "estimator_setup.h"
+#include "gains_loading.h"
 #include "lpvfe/codegen/observer_codegen.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/gains_file.h"
@@ -21,11 +22,12 @@ struct CodegenCommandOptions {
   std::string gains;
   std::string output;
   bool single = false;
+  bool allow_edited_gains = false;
   bool json = false;
 };
 
 int runCodegen(const CodegenCommandOptions& options) {
-  const io::GainsFile gains = io::readGainsFile(options.gains);
+  const io::GainsFile gains = loadGains(options.gains, options.allow_edited_gains, "codegen");
   codegen::CodegenOptions settings;
   settings.precision = options.single ? codegen::Precision::kFloat : codegen::Precision::kDouble;
   settings.alarm = defaultAlarm();
@@ -60,8 +62,9 @@ void registerCodegen(CLI::App& app) {
   sub->add_option("--gains", options.gains, "gains file written by lpvfe design")->required();
   sub->add_option("-o,--output", options.output, "directory for lpvfe_observer.h and lpvfe_observer.c")->required();
   sub->add_flag("--float", options.single, "single precision: every real a float (FPUs like the Cortex-M4's)");
+  addAllowEditedGainsFlag(sub, options.allow_edited_gains);
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("codegen", [] { return runCodegen(options); }); });
+  addCommand(sub, [] { return guarded("codegen", &options.json, [] { return runCodegen(options); }); });
 }
 
 }  // namespace lpvfe::cli

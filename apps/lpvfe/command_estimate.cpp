@@ -17,14 +17,17 @@
 
 #include "commands.h"
 #include "estimator_setup.h"
+#include "gains_loading.h"
 #include "log_columns.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/json.h"
+#include "lpvfe/io/output_guard.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/sim/estimation_run.h"
 #include "lpvfe/sim/log_checks.h"
+#include "lpvfe/sim/log_limits.h"
 #include "lpvfe/sim/log_sanity.h"
 #include "lpvfe/sim/verdict_summary.h"
 #include "lpvfe/number_text.h"
@@ -45,11 +48,17 @@ struct EstimateOptions {
   std::string full_vehicle;
   double alarm_threshold = estimation::AlarmOptions{}.threshold;
   double alarm_persistence = estimation::AlarmOptions{}.persistence;
+  bool allow_edited_gains = false;
+  bool overwrite_input = false;
   bool json = false;
 };
 
 int runEstimate(const EstimateOptions& options) {
-  const io::GainsFile gains = io::readGainsFile(options.gains);
+  std::vector<std::string> warnings;
+  const io::GainsFile gains = loadGains(options.gains, options.allow_edited_gains, "estimate", &warnings);
+  // Before any work: `-o LOG` would replace the user's log with the run.
+  io::refuseOverwritingInputs(options.output, "-o", {{"--data", options.data}, {"--gains", options.gains}},
+                              options.overwrite_input);
   io::TimeSeries log = io::readTimeSeries(options.data);
   applyMaps(log, options.maps);
   applyScales(log, options.scales);
@@ -68,18 +77,22 @@ int runEstimate(const EstimateOptions& options) {
       full ? std::vector<std::string>(sim::kCornerSuffixes.begin(), sim::kCornerSuffixes.end())
            : std::vector<std::string>{options.corner.empty() ? "" : "_" + options.corner};
   sim::LogReport report;
+  const sim::LogLimits limits = sim::plausibilityLimits(gains.vehicle);
   for (const std::string& suffix : suffixes) {
-    const sim::LogReport corner = sim::checkLog(log, gains.sample_time, suffix);
+    const sim::LogReport corner = sim::checkLog(log, gains.sample_time, suffix, limits);
     report.rows = corner.rows;
     report.sample_time = corner.sample_time;
     report.filled.insert(report.filled.end(), corner.filled.begin(), corner.filled.end());
   }
   for (const auto& filled : report.filled) {
-    std::cerr << "estimate: " << options.data << ": column '" << filled.column << "': " << filled.count
-              << " non-finite samples held at their previous value (first at row " << filled.first_row << ")\n";
+    std::string what = options.data + ": column '" + filled.column + "': " + std::to_string(filled.count) +
+                       " samples held at their previous value (first at row " + std::to_string(filled.first_row) + "): " +
+                       std::to_string(filled.non_finite) + " not a number (NaN or +-Inf), " + std::to_string(filled.outside) +
+                       " beyond the plausibility limit +-" + numberText(filled.limit, 3) + " of the vehicle in " + gains.source;
+    std::cerr << "estimate: " << what << "\n";
+    warnings.push_back(what);
   }
   // Units by the sensors' consistency with the vehicle (InputError if wrong), noise against the design's.
-  std::vector<std::string> warnings;
   io::Json noise = io::Json::object();
   for (const std::string& suffix : suffixes) {
     if (!sim::checkUnits(log, gains, suffix).decided) {
@@ -130,8 +143,12 @@ int runEstimate(const EstimateOptions& options) {
   summary["output"] = output;
   summary["samples"] = report.rows;
   io::Json held = io::Json::object();
-  for (const auto& filled : report.filled) held[filled.column] = {{"count", filled.count}, {"first_row", filled.first_row}};
+  for (const auto& filled : report.filled) {
+    held[filled.column] = {{"count", filled.count}, {"first_row", filled.first_row}, {"non_finite", filled.non_finite},
+                           {"outside_limit", filled.outside}};
+  }
   summary["held_samples"] = held;
+  summary["plausibility_limits"] = {{"z_def", limits.z_def}, {"zs_ddot", limits.zs_ddot}, {"z_def_dot", limits.z_def_dot}};
   io::Json metrics = io::Json::object();
   const auto& t = log.column("t");
   for (const std::string& suffix : suffixes) {
@@ -183,8 +200,11 @@ void registerEstimate(CLI::App& app) {
                   "vehicle file (or built-in name) with a [full_vehicle] table: run all four corners of a\n"
                   "full-vehicle log, the LPV observers corrected for the body's pitch/roll coupling")
       ->excludes("--corner");
+  addAllowEditedGainsFlag(sub, options.allow_edited_gains);
+  sub->add_flag("--overwrite-input", options.overwrite_input,
+                "allow -o to name the log (or the gains file) itself: it is replaced by the run");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("estimate", [] { return runEstimate(options); }); });
+  addCommand(sub, [] { return guarded("estimate", &options.json, [] { return runEstimate(options); }); });
 }
 
 }  // namespace lpvfe::cli

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "gains_loading.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/io/gains_file.h"
@@ -28,6 +29,7 @@ struct ReportOptions {
   std::string run;
   std::string out;
   std::string gains;
+  bool allow_edited_gains = false;
   bool json = false;
 };
 
@@ -37,7 +39,7 @@ int runReport(const ReportOptions& options) {
   double rho_eps = std::nan("");
   std::string band_source = "read off the run (smallest |rho_lpv| at which alpha was updated)";
   if (!options.gains.empty()) {
-    rho_eps = io::readGainsFile(options.gains).rho_eps;
+    rho_eps = loadGains(options.gains, options.allow_edited_gains, "report").rho_eps;
     band_source = "rho_eps of " + options.gains;
   }
   const report::RunFigureSet set = report::standardRunFigures(run, rho_eps);  // NaN: read off the run per corner
@@ -91,8 +93,9 @@ void registerReport(CLI::App& app) {
   sub->add_option("RUN", options.run, "time series written by lpvfe simulate or lpvfe estimate (.csv or .mat)")->required();
   sub->add_option("--out", options.out, "output directory (default out/<run>-report)");
   sub->add_option("--gains", options.gains, "gains file: draw its frozen band rho_eps (default: read off the run)");
+  addAllowEditedGainsFlag(sub, options.allow_edited_gains);
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("report", [] { return runReport(options); }); });
+  addCommand(sub, [] { return guarded("report", &options.json, [] { return runReport(options); }); });
 }
 
 }  // namespace lpvfe::cli

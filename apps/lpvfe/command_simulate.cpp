@@ -14,6 +14,8 @@
 #include "command_api.h"
 #include "commands.h"
 #include "estimator_setup.h"
+#include "gains_loading.h"
+#include "lpvfe/io/output_guard.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/sim/estimation_run.h"
@@ -37,6 +39,9 @@ std::string defaultOutput(const std::string& scenario) {
 int runSimulate(const SimulateOptions& options) {
   const sim::Scenario scenario = io::loadScenario(options.scenario);
   const std::string output = options.output.empty() ? defaultOutput(options.scenario) : options.output;
+  io::refuseOverwritingInputs(output, options.output.empty() ? "the default output" : "-o",
+                              {{"the scenario", options.scenario}, {"--gains", options.gains}}, options.overwrite_input);
+  std::vector<std::string> warnings;
   // The default out/ directory is created; a directory the user names must exist (a typo is bad input).
   if (options.output.empty()) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
   const auto start = std::chrono::steady_clock::now();
@@ -55,7 +60,7 @@ int runSimulate(const SimulateOptions& options) {
   if (!scenario.estimators.empty()) {
     io::GainsFile gains;
     if (!options.gains.empty()) {
-      gains = io::readGainsFile(options.gains);
+      gains = loadGains(options.gains, options.allow_edited_gains, "simulate", &warnings);
     } else {
       const std::string corner_vehicle = scenario.vehicle;  // a full-vehicle file also reads as one corner
       const bool sine = scenario.road.kind == vehicle::RoadSpec::Kind::kSine;
@@ -114,6 +119,7 @@ int runSimulate(const SimulateOptions& options) {
     summary["dt"] = scenario.dt;
     summary["wall_time"] = elapsed;
     summary["estimators"] = metrics;
+    summary["warnings"] = warnings;
     std::cout << summary.dump() << "\n";
   }
   return 0;
@@ -125,8 +131,10 @@ void registerSimulate(CLI::App& app) {
   sub->add_option("SCENARIO", options.scenario, "scenario file (TOML), e.g. scenarios/paper-sim.toml")->required();
   sub->add_option("--gains", options.gains, "gains file for the LPV observer (default: designed with the defaults)");
   sub->add_option("-o,--output", options.output, "output time series, .csv or .mat (default out/<scenario>.csv)");
+  addAllowEditedGainsFlag(sub, options.allow_edited_gains);
+  sub->add_flag("--overwrite-input", options.overwrite_input, "allow -o to name the scenario or the gains file itself");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("simulate", [] { return runSimulate(options); }); });
+  addCommand(sub, [] { return guarded("simulate", &options.json, [] { return runSimulate(options); }); });
 }
 
 }  // namespace lpvfe::cli

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <utility>
 
+#include "error_json.h"
 #include "lpvfe/error.h"
 
 namespace lpvfe::cli {
@@ -26,14 +27,21 @@ int runSelected(CLI::App& app) {
   return 2;
 }
 
-int guarded(const std::string& command, const std::function<int()>& body) {
+int guarded(const std::string& command, const std::function<int()>& body) { return guarded(command, nullptr, body); }
+
+int guarded(const std::string& command, const bool* json, const std::function<int()>& body) {
+  const auto report = [&](const std::string& message) {
+    if (json != nullptr && *json) std::cout << io::toJsonLine(errorJson(message)) << "\n";
+  };
   try {
     return body();
   } catch (const InputError& error) {
     std::cerr << "lpvfe " << command << ": " << error.what() << "\n";
+    report(error.what());
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "lpvfe " << command << ": error: " << error.what() << "\n";
+    report(error.what());
     return 1;
   }
 }

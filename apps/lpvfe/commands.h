@@ -18,6 +18,8 @@ int runSelected(CLI::App& app);
 // Wraps a command body: maps lpvfe::InputError to exit 2 and other exceptions to exit 1, with the
 // message on stderr prefixed by "lpvfe <command>: ".
 int guarded(const std::string& command, const std::function<int()>& body);
+// The same; when *json is true on failure, also prints the error object of error_json.h on stdout.
+int guarded(const std::string& command, const bool* json, const std::function<int()>& body);
 
 // The items of a comma-separated option value ("lpv,smo"), empty items dropped.
 std::vector<std::string> commaSeparated(const std::string& text);

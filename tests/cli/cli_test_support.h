@@ -46,17 +46,23 @@ class TemporaryDirectory {
   std::filesystem::path path_;
 };
 
-// `arguments` are appended to the executable path as they are (quote them yourself if needed).
-inline CommandResult runCli(const std::string& arguments, const TemporaryDirectory& scratch) {
+// Runs `command` through the shell, capturing stdout and stderr into `scratch`.
+inline CommandResult runShellCommand(const std::string& command, const TemporaryDirectory& scratch) {
   const auto out = scratch.path() / "stdout.txt";
   const auto err = scratch.path() / "stderr.txt";
-  const std::string command = std::string(LPVFE_CLI) + " " + arguments + " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(command.c_str());
+  const std::string full = command + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(full.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = readWhole(out);
   result.err = readWhole(err);
   return result;
+}
+
+// `arguments` are appended to the executable path as they are (quote them yourself if needed);
+// `environment` ("NAME=VALUE ...") is set for this run only.
+inline CommandResult runCli(const std::string& arguments, const TemporaryDirectory& scratch, const std::string& environment = "") {
+  return runShellCommand((environment.empty() ? "" : "env " + environment + " ") + std::string(LPVFE_CLI) + " " + arguments, scratch);
 }
 
 }  // namespace lpvfe::testing

@@ -1,0 +1,293 @@
+// Issue 17's cases as a table: input, expected exit code, expected message fragment, expected files. No
+// case may exit 0 with a wrong or truncated output: edited or implausible gains files, wild log samples,
+// an output that is an input, a full disk (the write seam of io/atomic_file.h, and a real 64 KiB tmpfs
+// where the machine lets a user namespace mount one).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "cli_test_support.h"
+#include "lpvfe/io/time_series.h"
+
+namespace lpvfe::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kScenario = R"(duration = 3.0
+dt = 0.001
+vehicle = "soben-car"
+[plant]
+model = "quarter-car-nonlinear"
+[road]
+kind = "sine"
+amplitude = 0.005
+frequency = 6.0
+[pwm]
+constant = 0.25
+[fault]
+kind = "step"
+t_start = 1.5
+alpha_end = 0.8
+[estimators]
+run = ["lpv"]
+[metrics]
+window = [0.5, 3.0]
+)";
+
+struct Fixture {
+  TemporaryDirectory scratch;
+  fs::path gains, scenario, run;
+  std::string gains_text;
+};
+
+const Fixture& fixture() {
+  static Fixture f = [] {
+    Fixture x;
+    x.gains = x.scratch.path() / "gains.toml";
+    x.run = x.scratch.path() / "run.csv";
+    x.scenario = x.scratch.write("s.toml", kScenario);
+    const CommandResult design = runCli("design -o '" + x.gains.string() + "'", x.scratch);
+    EXPECT_EQ(design.exit_code, 0) << design.err;
+    const CommandResult sim = runCli("simulate '" + x.scenario.string() + "' --gains '" + x.gains.string() + "' -o '" + x.run.string() + "'", x.scratch);
+    EXPECT_EQ(sim.exit_code, 0) << sim.err;
+    x.gains_text = readWhole(x.gains);
+    return x;
+  }();
+  return f;
+}
+
+// The gains file's text with the first match of `pattern` replaced.
+std::string editedGains(const std::string& pattern, const std::string& replacement) {
+  const std::string& text = fixture().gains_text;
+  const std::string edited = std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
+  EXPECT_NE(edited, text) << "pattern not found: " << pattern;
+  return edited;
+}
+
+// The gains file's text with every entry of every discrete.phi matrix multiplied by `factor`.
+std::string scaledPhi(double factor) {
+  std::string text = fixture().gains_text;
+  const auto start = text.find("\nphi = [");
+  const auto end = text.find("\n]", start);
+  std::string block = text.substr(start, end - start);
+  std::string scaled;
+  std::regex number("(-?[0-9][0-9.e+-]*)");
+  std::sregex_iterator it(block.begin(), block.end(), number), last;
+  std::size_t at = 0;
+  for (; it != last; ++it) {
+    scaled += block.substr(at, static_cast<std::size_t>(it->position()) - at);
+    scaled += std::to_string(std::stod(it->str()) * factor);
+    at = static_cast<std::size_t>(it->position() + it->length());
+  }
+  scaled += block.substr(at);
+  return text.replace(start, end - start, scaled);
+}
+
+struct Case {
+  std::string name;
+  std::string gains_text;   // written as the case's gains file ("" : the fixture's)
+  std::string arguments;    // after "estimate --gains G --data LOG -o OUT"; {dir} is the case's directory
+  std::function<void(io::TimeSeries&)> edit_log;  // applied to a copy of the run ({} : the run as it is)
+  int exit_code;
+  std::string fragment;     // in stderr
+  bool output_written;      // OUT exists afterwards
+  std::string environment = "";
+};
+
+void setColumn(io::TimeSeries& log, const std::string& name, std::size_t row, double value) {
+  for (std::size_t i = 0; i < log.names.size(); ++i) {
+    if (log.names[i] == name) log.columns[i][row] = value;
+  }
+}
+
+std::vector<Case> cases() {
+  return {
+      {"clean run", "", "", {}, 0, "wrote", true},
+      {"edited gains", editedGains("decay_rate = [0-9.e+-]+", "decay_rate = 11"), "", {}, 2, "key 'digest'", false},
+      {"edited gains allowed", editedGains("decay_rate = [0-9.e+-]+", "decay_rate = 11"), "--allow-edited-gains", {}, 0,
+       "warning: ", true},
+      {"old gains without a digest", editedGains("\ndigest = \"[^\"]*\"", ""), "", {}, 0, "no 'digest' key", true},
+      {"an entry of 1e308", editedGains("(\ngamma = \\[\n  \\[)[^,]*", "$011e308"), "--allow-edited-gains", {}, 2,
+       "key 'discrete.gamma' entry 1, row 1, column 1 is 1e+308", false},
+      {"transition matrix x 100", scaledPhi(100.0), "--allow-edited-gains", {}, 2, "is not a stable observer", false},
+      {"vertex_rho = [0, 0]", editedGains("vertex_rho = \\[[^\\]]*\\]", "vertex_rho = [0, 0]"), "--allow-edited-gains", {}, 2,
+       "key 'gains.vertex_rho'", false},
+      {"tau = 1e-300", editedGains("tau = [0-9.e+-]+", "tau = 1e-300"), "--allow-edited-gains", {}, 2, "key 'damper.tau'", false},
+      {"vehicle edited without the matrices", editedGains("m_s = [0-9.e+-]+", "m_s = 300"), "--allow-edited-gains", {}, 2,
+       "the model rebuilt from", false},
+      {"repeated grid value", editedGains("rho_grid = \\[-21, [-0-9.e+]+,", "rho_grid = [-21, -21,"), "--allow-edited-gains", {},
+       2, "key 'discrete.rho_grid' entry 2 (-21 N) must be above entry 1", false},
+      {"zs_ddot = 1e308 in one row", "", "", [](io::TimeSeries& l) { setColumn(l, "zs_ddot", 1500, 1e308); }, 0,
+       "beyond the plausibility limit", true},
+      {"zs_ddot = inf in one row", "", "", [](io::TimeSeries& l) { setColumn(l, "zs_ddot", 1500, INFINITY); }, 0,
+       "1 not a number", true},
+      {"truth alpha = 7", "", "", [](io::TimeSeries& l) { setColumn(l, "alpha", 100, 7.0); }, 2, "column 'alpha', row 102", false},
+      {"output is the log", "", "-o {log}", {}, 2, "(--data), which the run would replace", false},
+      {"disk full writing CSV", "", "", {}, 1, "No space left on device", false, "LPVFE_FAIL_WRITES_AFTER_BYTES=5000"},
+      {"disk full writing MAT", "", "-o {dir}/out.mat", {}, 1, "No space left on device", false, "LPVFE_FAIL_WRITES_AFTER_BYTES=5000"},
+  };
+}
+
+TEST(BadInputTable, EveryCaseExitsAsExpectedAndLeavesOnlyTheExpectedFiles) {
+  const Fixture& f = fixture();
+  const io::TimeSeries run = io::readTimeSeries(f.run.string());
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    TemporaryDirectory dir;
+    const fs::path gains = c.gains_text.empty() ? f.gains : dir.write("gains.toml", c.gains_text);
+    fs::path log = f.run;
+    if (c.edit_log) {
+      io::TimeSeries copy = run;
+      c.edit_log(copy);
+      log = dir.path() / "log.csv";
+      io::writeTimeSeriesCsv(copy, log.string());
+    } else if (c.arguments.find("{log}") != std::string::npos) {
+      log = dir.path() / "log.csv";
+      fs::copy_file(f.run, log);
+    }
+    std::string arguments = c.arguments;
+    arguments = std::regex_replace(arguments, std::regex("\\{dir\\}"), dir.path().string());
+    arguments = std::regex_replace(arguments, std::regex("\\{log\\}"), log.string());
+    const fs::path out = arguments.find("-o ") != std::string::npos ? fs::path(arguments.substr(arguments.find("-o ") + 3))
+                                                                  : dir.path() / "out.csv";
+    const std::string output_option = arguments.find("-o ") != std::string::npos ? "" : " -o '" + out.string() + "'";
+    const auto before = fs::exists(log) ? fs::last_write_time(log) : fs::file_time_type{};
+    const CommandResult r = runCli("estimate --gains '" + gains.string() + "' --data '" + log.string() + "'" + output_option + " --json " +
+                                       arguments,
+                                   dir, c.environment);
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
+    if (c.exit_code == 2) {
+      EXPECT_TRUE(r.err.find(gains.string()) != std::string::npos || r.err.find(log.string()) != std::string::npos)
+          << "the message names neither the gains file nor the log: " << r.err;
+    }
+    // With --json, stdout holds exactly one object: the summary, or the error with its file and key.
+    const nlohmann::json reply = nlohmann::json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(reply.is_discarded()) << "stdout is not one JSON object: " << r.out;
+    if (c.exit_code == 0) {
+      EXPECT_TRUE(reply.contains("estimators")) << r.out;
+    } else {
+      ASSERT_TRUE(reply.contains("error")) << r.out;
+      EXPECT_NE(reply["error"]["message"].get<std::string>().find(c.fragment), std::string::npos) << r.out;
+      EXPECT_TRUE(reply["error"].contains("file") && reply["error"].contains("key")) << r.out;
+      if (c.gains_text.size() > 0) {
+        EXPECT_EQ(reply["error"]["file"], gains.string()) << r.out;
+        EXPECT_TRUE(reply["error"]["key"].is_string()) << r.out;
+      }
+    }
+    if (out != log) {
+      EXPECT_EQ(fs::exists(out), c.output_written) << out;
+    }
+    if (fs::exists(log)) {
+      EXPECT_EQ(fs::last_write_time(log), before);  // the input is never replaced
+    }
+    // Nothing else: no temporary left behind.
+    for (const auto& entry : fs::directory_iterator(dir.path())) {
+      const std::string leaf = entry.path().filename().string();
+      EXPECT_TRUE(leaf == "stdout.txt" || leaf == "stderr.txt" || leaf == "gains.toml" || leaf == "log.csv" ||
+                  entry.path() == out)
+          << "unexpected file " << leaf;
+    }
+  }
+}
+
+// One wild sample no longer ruins the run: alpha_hat stays within 0.02 of the clean run's, all the way.
+TEST(BadInputTable, OneWildAccelerationOrRateSampleDoesNotRuinAlphaHat) {
+  const Fixture& f = fixture();
+  TemporaryDirectory dir;
+  io::TimeSeries run = io::readTimeSeries(f.run.string());
+  // A measured rate column (the simulated run has none): the central difference of z_def.
+  const auto& z = run.column("z_def");
+  std::vector<double> rate(z.size(), 0.0);
+  for (std::size_t k = 1; k + 1 < z.size(); ++k) rate[k] = (z[k + 1] - z[k - 1]) / 0.002;
+  rate[0] = rate[1];
+  rate.back() = rate[rate.size() - 2];
+  run.add("z_def_dot", rate);
+  const auto estimate = [&](const std::string& column, double value) {
+    io::TimeSeries copy = run;
+    if (!column.empty()) setColumn(copy, column, 1200, value);
+    const fs::path log = dir.path() / "log.csv", out = dir.path() / "out.csv";
+    io::writeTimeSeriesCsv(copy, log.string());
+    const CommandResult r = runCli("estimate --gains '" + f.gains.string() + "' --data '" + log.string() + "' -o '" +
+                                       out.string() + "' --json", dir);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return std::make_pair(io::readTimeSeries(out.string()).column("alpha_hat_lpv"), nlohmann::json::parse(r.out));
+  };
+  const auto [clean, clean_summary] = estimate("", 0.0);
+  for (const char* column : {"zs_ddot", "z_def_dot"}) {
+    SCOPED_TRACE(column);
+    const auto [wild, summary] = estimate(column, 1e308);
+    ASSERT_EQ(wild.size(), clean.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < wild.size(); ++k) worst = std::max(worst, std::abs(wild[k] - clean[k]));
+    std::printf("[wild sample] %s = 1e308 at row 1202: max |alpha_hat - clean| = %.3g\n", column, worst);
+    EXPECT_LT(worst, 0.02);
+    EXPECT_EQ(summary["held_samples"][column]["outside_limit"], 1);
+    EXPECT_EQ(summary["held_samples"][column]["first_row"], 1202);
+    EXPECT_GT(summary["plausibility_limits"][column].get<double>(), 1.0);
+    // Not frozen: the fault (alpha 1 -> 0.8 at 1.5 s) is still tracked after the wild sample.
+    EXPECT_LT(wild.back(), 0.9);
+    EXPECT_NE(summary["warnings"].dump().find(column), std::string::npos);
+  }
+}
+
+// The write checks of simulate, CSV and MAT, under the seam and on a real small tmpfs.
+TEST(BadInputTable, SimulateOnAFullDiskExitsNonZeroAndLeavesNothing) {
+  const Fixture& f = fixture();
+  for (const char* name : {"run.csv", "run.mat"}) {
+    TemporaryDirectory dir;
+    const fs::path out = dir.path() / name;
+    const CommandResult r = runCli("simulate '" + f.scenario.string() + "' --gains '" + f.gains.string() + "' -o '" + out.string() + "'",
+                                   dir, "LPVFE_FAIL_WRITES_AFTER_BYTES=100000");
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("cannot write '" + out.string() + "'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // A real full disk: a 64 KiB tmpfs in a private mount namespace (skipped where none can be made).
+  TemporaryDirectory dir;
+  if (std::system("unshare -rm true > /dev/null 2>&1") != 0) GTEST_SKIP() << "no user namespaces here";
+  for (const char* name : {"run.csv", "run.mat"}) {
+    const fs::path mount = dir.path() / "small";
+    fs::create_directories(mount);
+    const std::string inner = "mount -t tmpfs -o size=64k tmpfs '" + mount.string() + "' && " + LPVFE_CLI + " simulate '" +
+                              f.scenario.string() + "' --gains '" + f.gains.string() + "' -o '" + (mount / name).string() +
+                              "'; echo exit=\\$?; ls -A '" + mount.string() + "'";
+    const CommandResult r = runShellCommand("unshare -rm sh -c \"" + inner + "\"", dir);
+    EXPECT_NE(r.out.find("exit=1"), std::string::npos) << name << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << name << ": " << r.err;
+    EXPECT_EQ(r.out.find(name), std::string::npos) << name << " was left on the full disk: " << r.out;
+  }
+}
+
+// The content checks refuse no real design: the paper's vertex design (alpha unobservable at rho = 0, a
+// unit eigenvalue there by construction) and a first-order road model load and run.
+TEST(BadInputTable, RealDesignsOfEveryKindPassTheContentChecks) {
+  const Fixture& f = fixture();
+  TemporaryDirectory dir;
+  const fs::path first_order = dir.write("first-order.toml", "[road_model]\nkind = \"first-order\"\ncorner = 2.0\n");
+  for (const std::string& config : {std::string(LPVFE_SOURCE_DIR) + "/designs/paper-vertex.toml", first_order.string()}) {
+    const fs::path gains = dir.path() / "g.toml";
+    const CommandResult design = runCli("design --config '" + config + "' -o '" + gains.string() + "'", dir);
+    ASSERT_EQ(design.exit_code, 0) << design.err;
+    const CommandResult run = runCli("estimate --gains '" + gains.string() + "' --data '" + f.run.string() + "' -o '" +
+                                         (dir.path() / "o.csv").string() + "'", dir);
+    EXPECT_EQ(run.exit_code, 0) << config << ": " << run.err;
+    EXPECT_EQ(run.err.find("warning: " + gains.string()), std::string::npos) << run.err;  // no load warning
+  }
+}
+
+TEST(BadInputTable, SimulateRefusesToOverwriteItsScenario) {
+  const Fixture& f = fixture();
+  TemporaryDirectory dir;
+  const fs::path scenario = dir.write("s.csv", readWhole(f.scenario));
+  const CommandResult r = runCli("simulate '" + scenario.string() + "' -o '" + scenario.string() + "'", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the scenario"), std::string::npos) << r.err;
+  EXPECT_EQ(readWhole(scenario), readWhole(f.scenario));
+}
+
+}  // namespace
+}  // namespace lpvfe::testing
