@@ -782,7 +782,7 @@ int runReproduce(const ReproduceOptions& options) {
        << "<p class=\"diff\"><b>Differs from the paper:</b> the digits are not expected to match (docs/paper-notes.md 3). The paper "
           "does not state its noise weights B_nu and D_nu, its road model, decay rate, the unit of dw or any margin; "
           "trace(N) scales with the square of the noise weights, gamma_inf with the unit of dw, and the fixed gamma_inf "
-          "level is a free choice (lpvfe fixes it at a multiple of the smallest reachable level). The paper-vertex column "
+          "level is a free choice (every level > 0 is reachable; lpvfe picks the smallest whose trace(N) is at most twice its minimum, docs/synthesis.md). The paper-vertex column "
           "is the paper's formulation; the banded column is the design lpvfe uses.</p>\n";
 
   for (const auto& [job, entry] : plots) {
