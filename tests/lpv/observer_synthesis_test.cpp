@@ -202,6 +202,34 @@ TEST(ObserverSynthesis, EveryHinfLevelIsReachable) {
   EXPECT_GT(design.trace_n, 20.0 * automatic.trace_n);
 }
 
+// Why every level is reachable, shown without the solver: replace the alpha row of a designed L by one
+// proportional to (k_s, m_s), the output combination m_s z_s'' + k_s z_def = -alpha rho that involves neither
+// the road nor the other states. Then e_alpha' = -l rho e_alpha is autonomous: the frozen H-inf norm
+// dw -> e_alpha is 0 (SLICOT), while every error mode still decays at least at beta and stays below r.
+TEST(ObserverSynthesis, AnExactlyDecouplingGainMeetsDecayAndPoleBounds) {
+  const ObserverDesign design = synthesizeObserver(sobenModel(), kSobenForceMax, SynthesisSettings{});
+  ASSERT_TRUE(design.ok());
+  const AugmentedModel& m = design.model;
+  const int alpha = m.alpha_index;
+  const Eigen::RowVector2d c(kSoben.k_s, kSoben.m_s);  // on y = [z_def, z_s'']
+  ASSERT_LT((c * m.C0).norm(), 1e-9 * kSoben.k_s) << "the combination must not see the other states";
+  ASSERT_LT((c * m.D_w).norm(), 1e-12);
+  const double l = 2.0 * design.settings.decay_rate / design.settings.rho_eps;  // alpha mode at -l rho
+  ASSERT_LT(l * design.settings.rho_max, design.settings.max_pole_magnitude);
+  Eigen::MatrixXd L = design.vertex_gain[0];
+  L.row(alpha) = l * c / (c * m.C1.col(alpha))(0);
+  for (double rho : {design.settings.rho_eps, 7.0, design.settings.rho_max}) {
+    const Eigen::MatrixXd A = m.A(rho) - L * m.C(rho);
+    const Eigen::VectorXcd eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues();
+    EXPECT_LE(eigenvalues.real().maxCoeff(), -design.settings.decay_rate + 1e-9) << rho;
+    EXPECT_LE(eigenvalues.cwiseAbs().maxCoeff(), design.settings.max_pole_magnitude) << rho;
+    EXPECT_NEAR(A(alpha, alpha), -l * rho, 1e-9 * l * rho);
+    EXPECT_LT(A.row(alpha).cwiseAbs().sum() - std::abs(A(alpha, alpha)), 1e-9 * l * rho) << "alpha row decoupled";
+    const double hinf = lti::hinfNorm(lti::StateSpace::strictlyProper(A, m.B_w - L * m.D_w, m.E)).norm;
+    EXPECT_LT(hinf, 1e-9) << rho;  // 1/m: no road error reaches e_alpha
+  }
+}
+
 // The paper's own level (Table 3) is now certified instead of failing with "lack of progress".
 TEST(ObserverSynthesis, PaperLevelIsFeasible) {
   SynthesisSettings settings;
