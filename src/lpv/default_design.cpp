@@ -13,7 +13,7 @@ io::GainsFile defaultGains(const vehicle::VehicleParameters& vehicle, const std:
                            const RoadModel& road, double sample_time, const SynthesisSettings& settings) {
   const AugmentedModel model = buildAugmentedModel(vehicle.corner, road);
   const ObserverDesign design = synthesizeObserver(model, vehicle::forceRange(vehicle.damper), settings);
-  if (!design.ok()) throw std::runtime_error("the default observer design failed: " + design.summary.message);
+  if (!design.ok()) throw std::runtime_error("the default observer design failed: " + design.failure);
   const VerificationReport report = verifyDesign(design, kDefaultVerificationPoints);
   if (!report.guaranteeHolds()) {
     throw std::runtime_error("the default observer design fails its verification at " +
