@@ -4,6 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
+#include "lpvfe/lpv/observer_synthesis.h"
+
 namespace lpvfe::lpv {
 namespace {
 
@@ -38,6 +43,38 @@ TEST(Verification, UnstableByOneMicroIsUnstable) {
   A += 2e-6 * Eigen::MatrixXd::Identity(4, 4);  // shifts every eigenvalue by +2e-6
   EXPECT_NEAR(spectralAbscissa(A), 1e-6, 1e-9);
   EXPECT_GT(spectralAbscissa(A), eigenvalueTolerance(A));
+}
+
+// A design point stable by 1e-6 1/s is verified as stable. The alpha row of a designed L is replaced by an
+// exactly decoupling one (k_s, m_s on [z_def, z_s'']) whose alpha mode sits at -l rho = -1e-6 1/s at
+// rho_eps; the other modes are the design's. With beta = 0 and bounds that cannot bind, the only question
+// is whether the verification sees a stable point (the old tolerance, 1e-9 ||A_cl||_F ~ 4e-4, did not:
+// it left the norms infinite and failed the point).
+TEST(Verification, DesignPointStableByOneMicroPassesTheVerification) {
+  const vehicle::CornerParameters corner{};
+  ObserverDesign design = synthesizeObserver(buildAugmentedModel(corner, sineRoadModel(2 * M_PI * 6.9)), 21.0, SynthesisSettings{});
+  ASSERT_TRUE(design.ok()) << design.failure;
+  const AugmentedModel& m = design.model;
+  const Eigen::RowVector2d c(corner.k_s, corner.m_s);
+  const double rho = design.settings.rho_eps;
+  const double l = 1e-6 / rho;
+  design.vertex_gain[0].row(m.alpha_index) = l * c / (c * m.C1.col(m.alpha_index))(0);
+  design.settings.decay_rate = 0.0;
+  design.trace_n = design.gamma_inf = std::numeric_limits<double>::max();
+  const FrozenErrorSystem s = frozenErrorSystem(design, rho);
+  ASSERT_NEAR(spectralAbscissa(s.A), -1e-6, 1e-9);
+  ASSERT_GT(1e-9 * s.A.norm(), 1e-6) << "the old tolerance would not decide this point";
+  const VerificationReport report = verifyDesign(design, 11);
+  bool seen = false;
+  for (const FrozenRhoCheck& p : report.points) {
+    if (std::abs(p.rho - rho) > 1e-12) continue;
+    seen = true;
+    EXPECT_NEAR(p.spectral_abscissa, -1e-6, 1e-9);
+    EXPECT_TRUE(p.decay_ok);
+    EXPECT_TRUE(std::isfinite(p.h2)) << "stable: its norms are computed";
+    EXPECT_TRUE(p.ok());
+  }
+  EXPECT_TRUE(seen);
 }
 
 }  // namespace
