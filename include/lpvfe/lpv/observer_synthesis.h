@@ -4,7 +4,9 @@
 //   x_a_hat' = A_a(rho) x_a_hat + L(rho) (y - C_a(rho) x_a_hat),    alpha_hat = E x_a_hat,
 //   e' = (A_a - L C_a) e + B_w dw + (B_nu - L D_nu) nu,              e_alpha = E e.
 //
-// With a common P > 0 and Q = P L, at every design point rho_k, H_k = He(P A_a(rho_k) - Q_k C_a(rho_k)):
+// With a common P > 0 and Q = P L, at every design point rho_k, H_k = He(P A_a(rho_k) - Q_k C_a(rho_k))
+// (written strict as in the paper; solved non-strictly but for the decay LMI, see "Strictness" below, so
+// the bounds hold as <=):
 //   H2 (nu -> e_alpha):   [[H_k, E^T], [E, -I]] < 0,  [[N, (P B_nu - Q_k D_nu)^T], [*, P]] > 0
 //                         => ||T_{e_alpha nu}||_2^2 < trace(N)  (the paper's gamma_H2 is this squared norm)
 //   H-inf (dw -> e_alpha): [[H_k, P B_w - Q_k D_w, E^T], [*, -g I, 0], [*, *, -g I]] < 0  => ||T||_inf < g
