@@ -32,11 +32,27 @@ int runCodegen(const CodegenCommandOptions& options) {
   settings.precision = options.single ? codegen::Precision::kFloat : codegen::Precision::kDouble;
   settings.alarm = defaultAlarm();
   const codegen::GeneratedObserver generated = codegen::generateObserver(gains, settings);
+  // A directory this run creates is removed again if the files cannot be written: no empty directory left.
+  std::filesystem::path created;
   if (!std::filesystem::is_directory(options.output)) {
     if (std::filesystem::exists(options.output)) throw InputError("-o " + options.output + " exists and is not a directory");
-    std::filesystem::create_directories(options.output);
+    std::error_code error;
+    std::filesystem::path existing = std::filesystem::absolute(options.output);
+    while (!existing.empty() && !std::filesystem::exists(existing)) {
+      created = existing;
+      existing = existing.parent_path();
+    }
+    if (!std::filesystem::create_directories(options.output, error) && error) {
+      throw InputError("-o " + options.output + ": cannot create the directory: " + error.message());
+    }
   }
-  codegen::writeObserver(generated, options.output);
+  try {
+    codegen::writeObserver(generated, options.output);
+  } catch (...) {
+    std::error_code ignored;
+    if (!created.empty()) std::filesystem::remove_all(created, ignored);
+    throw;
+  }
   std::cerr << "codegen: wrote " << (std::filesystem::path(options.output) / codegen::kHeaderName).string() << " and "
             << codegen::kSourceName << " (" << (options.single ? "float" : "double") << ", " << generated.flops.total()
             << " flops per step, " << generated.table_bytes << " bytes of tables)\n";

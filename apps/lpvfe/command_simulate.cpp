@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "estimator_setup.h"
 #include "gains_loading.h"
+#include "run_size.h"
 #include "lpvfe/io/output_guard.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/vehicle_file.h"
@@ -42,6 +43,7 @@ int runSimulate(const SimulateOptions& options) {
   io::refuseOverwritingInputs(output, options.output.empty() ? "the default output" : "-o",
                               {{"the scenario", options.scenario}, {"--gains", options.gains}}, options.overwrite_input);
   std::vector<std::string> warnings;
+  refuseRunsThatDoNotFit(scenario, options.scenario, output);
   // The default out/ directory is created; a directory the user names must exist (a typo is bad input).
   if (options.output.empty()) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
   const auto start = std::chrono::steady_clock::now();

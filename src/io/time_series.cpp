@@ -180,6 +180,9 @@ void writeTimeSeries(const TimeSeries& series, const std::string& path) {
 }
 
 TimeSeries readTimeSeriesCsv(const std::string& path) {
+  // An ifstream opens a directory and reads it as empty: the message would be "the file is empty".
+  std::error_code error;
+  if (fs::is_directory(path, error)) throw InputError(path + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file for reading");
   std::ostringstream buffer;

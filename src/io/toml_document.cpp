@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -91,6 +92,9 @@ TomlTable::TomlTable(std::shared_ptr<const Document> document, const void* table
     : document_(std::move(document)), table_(table), file_(std::move(file)), path_(std::move(path)) {}
 
 TomlTable TomlTable::parseFile(const std::string& path) {
+  // An ifstream opens a directory and reads it as empty: the message would be a missing key.
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file for reading");
   std::ostringstream text;

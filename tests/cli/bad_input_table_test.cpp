@@ -247,18 +247,43 @@ TEST(BadInputTable, SimulateOnAFullDiskExitsNonZeroAndLeavesNothing) {
     EXPECT_FALSE(fs::exists(out));
   }
   // A real full disk: a 64 KiB tmpfs in a private mount namespace (skipped where none can be made).
+  // estimate writes there (simulate refuses such a run before it starts, as it should: see below).
   TemporaryDirectory dir;
   if (std::system("unshare -rm true > /dev/null 2>&1") != 0) GTEST_SKIP() << "no user namespaces here";
-  for (const char* name : {"run.csv", "run.mat"}) {
+  const auto onSmallDisk = [&](const std::string& command_after_mount, const std::string& listed) {
     const fs::path mount = dir.path() / "small";
     fs::create_directories(mount);
-    const std::string inner = "mount -t tmpfs -o size=64k tmpfs '" + mount.string() + "' && " + LPVFE_CLI + " simulate '" +
-                              f.scenario.string() + "' --gains '" + f.gains.string() + "' -o '" + (mount / name).string() +
-                              "'; echo exit=\\$?; ls -A '" + mount.string() + "'";
+    const std::string inner = "mount -t tmpfs -o size=64k tmpfs '" + mount.string() + "' && " + LPVFE_CLI + " " +
+                              command_after_mount + "; echo exit=\\$?; ls -A '" + mount.string() + "'";
     const CommandResult r = runShellCommand("unshare -rm sh -c \"" + inner + "\"", dir);
+    EXPECT_EQ(r.out.find(listed), std::string::npos) << listed << " was left on the full disk: " << r.out;
+    return r;
+  };
+  const std::string small = (dir.path() / "small").string();
+  for (const char* name : {"out.csv", "out.mat"}) {
+    const CommandResult r = onSmallDisk("estimate --gains '" + f.gains.string() + "' --data '" + f.run.string() + "' -o '" +
+                                            small + "/" + name + "'", name);
     EXPECT_NE(r.out.find("exit=1"), std::string::npos) << name << ": " << r.out << r.err;
     EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << name << ": " << r.err;
-    EXPECT_EQ(r.out.find(name), std::string::npos) << name << " was left on the full disk: " << r.out;
+  }
+  const CommandResult refused = onSmallDisk("simulate '" + f.scenario.string() + "' --gains '" + f.gains.string() + "' -o '" +
+                                                small + "/run.mat'", "run.mat");
+  EXPECT_NE(refused.out.find("exit=2"), std::string::npos) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("free"), std::string::npos) << refused.err;
+}
+
+// A run that cannot fit in memory is refused before it starts, with the figure (1e6 s grew without bound,
+// 1e308 s failed with "vector::reserve").
+TEST(BadInputTable, SimulateRefusesARunThatDoesNotFitInMemory) {
+  for (const char* duration : {"1e6", "1e308"}) {
+    TemporaryDirectory dir;
+    const fs::path scenario = dir.write("long.toml", std::regex_replace(kScenario, std::regex("duration = 3.0"),
+                                                                        std::string("duration = ") + duration));
+    const CommandResult r = runCli("simulate '" + scenario.string() + "' -o '" + (dir.path() / "run.csv").string() + "'", dir);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("GiB in memory"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(scenario.string()), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.path() / "run.csv"));
   }
 }
 
@@ -277,6 +302,23 @@ TEST(BadInputTable, RealDesignsOfEveryKindPassTheContentChecks) {
     EXPECT_EQ(run.exit_code, 0) << config << ": " << run.err;
     EXPECT_EQ(run.err.find("warning: " + gains.string()), std::string::npos) << run.err;  // no load warning
   }
+}
+
+// codegen leaves no empty directory behind when its files cannot be written, and a directory under a
+// regular file is bad input (it was "filesystem error", exit 1).
+TEST(BadInputTable, CodegenLeavesNoDirectoryOnFailure) {
+  const Fixture& f = fixture();
+  TemporaryDirectory dir;
+  const fs::path out = dir.path() / "new" / "deeper";
+  const CommandResult full = runCli("codegen --gains '" + f.gains.string() + "' -o '" + out.string() + "'", dir,
+                                    "LPVFE_FAIL_WRITES_AFTER_BYTES=100");
+  EXPECT_EQ(full.exit_code, 1) << full.err;
+  EXPECT_NE(full.err.find("No space left on device"), std::string::npos) << full.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "new"));
+  const fs::path file = dir.write("plain", "x");
+  const CommandResult under_file = runCli("codegen --gains '" + f.gains.string() + "' -o '" + (file / "sub").string() + "'", dir);
+  EXPECT_EQ(under_file.exit_code, 2) << under_file.err;
+  EXPECT_NE(under_file.err.find("cannot create the directory"), std::string::npos) << under_file.err;
 }
 
 TEST(BadInputTable, SimulateRefusesToOverwriteItsScenario) {

@@ -14,6 +14,7 @@
 
 #include "io/io_test_support.h"
 #include "lpvfe/io/atomic_file.h"
+#include "lpvfe/io/scenario_file.h"
 
 namespace lpvfe::io {
 namespace {
@@ -334,6 +335,23 @@ TEST(TimeSeries, AFullDiskDuringAWriteLeavesNothingNewForCsvAndMat) {
     writeTimeSeries(series, path);
     EXPECT_EQ(readTimeSeries(path).column("z_def"), x) << name;
   }
+}
+
+}  // namespace
+}  // namespace lpvfe::io
+
+namespace lpvfe::io {
+namespace {
+
+// A directory given as a log or a scenario is named as one, not reported as an empty file or a missing key.
+TEST(TimeSeries, ADirectoryGivenAsAnInputIsNamedAsOne) {
+  testing::TemporaryDirectory directory;
+  std::filesystem::create_directory(directory.file("run.csv"));
+  std::filesystem::create_directory(directory.file("s.toml"));
+  EXPECT_EQ(testing::inputErrorMessage([&] { readTimeSeries(directory.file("run.csv")); }),
+            directory.file("run.csv") + ": is a directory, not a file");
+  EXPECT_EQ(testing::inputErrorMessage([&] { loadScenario(directory.file("s.toml")); }),
+            directory.file("s.toml") + ": is a directory, not a file");
 }
 
 }  // namespace
