@@ -9,6 +9,7 @@
 
 #include "command_api.h"
 #include "commands.h"
+#include "lpvfe/io/output_guard.h"
 #include "damper_report.h"
 #include "lpvfe/error.h"
 #include "lpvfe/ident/damper_identification.h"
@@ -89,13 +90,23 @@ int runIdentify(const IdentifyOptions& options) {
 
   const std::string output = options.output.empty() ? defaultOutput(options.data) : options.output;
   if (options.output.empty()) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
+  io::refuseOverwritingInputs(output, "-o", {{"--data", options.data}, {"--prior", prior_path}}, false);
+  io::refuseOverwritingInputs(options.fit_csv, "--fit-csv", {{"--data", options.data}, {"--prior", prior_path}, {"-o", output}}, false);
   const std::string text = vehicleText(result, prior, prior_path, options.data);
-  io::writeFileAtomically(output, [&](std::ostream& out) { out << text; });
-  std::cerr << "identify: wrote " << output << "\n";
-  if (!options.fit_csv.empty()) {
-    writeFitSeries(result, options.fit_csv, "F_measured");
-    std::cerr << "identify: wrote the model-versus-measurement series to " << options.fit_csv << "\n";
+  // The fit series first: a bad --fit-csv path is then refused before the damper file exists, and a new
+  // fit series is removed again if the damper file cannot be written (both outputs or neither; an old fit
+  // file replaced by then stays replaced: full staging is still to do, issue 17).
+  const bool fit_existed = !options.fit_csv.empty() && std::filesystem::exists(options.fit_csv);
+  if (!options.fit_csv.empty()) writeFitSeries(result, options.fit_csv, "F_measured");
+  try {
+    io::writeFileAtomically(output, [&](std::ostream& out) { out << text; });
+  } catch (...) {
+    std::error_code ignored;
+    if (!options.fit_csv.empty() && !fit_existed) std::filesystem::remove(options.fit_csv, ignored);
+    throw;
   }
+  std::cerr << "identify: wrote " << output << "\n";
+  if (!options.fit_csv.empty()) std::cerr << "identify: wrote the model-versus-measurement series to " << options.fit_csv << "\n";
   if (options.json) std::cout << io::toJsonLine(jsonSummary(result, options, output, prior_path)) << "\n";
   return 0;
 }

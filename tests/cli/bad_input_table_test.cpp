@@ -321,6 +321,26 @@ TEST(BadInputTable, CodegenLeavesNoDirectoryOnFailure) {
   EXPECT_NE(under_file.err.find("cannot create the directory"), std::string::npos) << under_file.err;
 }
 
+// identify with a fit series that cannot be written writes no damper file (it wrote d.toml, then exited 2).
+TEST(BadInputTable, IdentifyWritesBothOutputsOrNeither) {
+  const fs::path source(LPVFE_SOURCE_DIR);
+  TemporaryDirectory dir;
+  std::string scenario = readWhole(source / "scenarios/bench-identification.toml");
+  scenario = std::regex_replace(scenario, std::regex("\nduration = [^\n]*"), "\nduration = 6.0");
+  scenario = std::regex_replace(scenario, std::regex("\nvehicle = [^\n]*"), "\nvehicle = \"" + (source / "vehicles/soben-car.toml").string() + "\"");
+  const fs::path bench = dir.write("bench.toml", scenario), log = dir.path() / "bench.csv";
+  ASSERT_EQ(runCli("simulate '" + bench.string() + "' -o '" + log.string() + "'", dir).exit_code, 0);
+  const fs::path plain = dir.write("afile", "x"), damper = dir.path() / "d.toml";
+  const CommandResult bad_fit = runCli("identify --data '" + log.string() + "' -o '" + damper.string() + "' --fit-csv '" +
+                                           (plain / "fit.csv").string() + "'", dir);
+  EXPECT_EQ(bad_fit.exit_code, 2) << bad_fit.err;
+  EXPECT_NE(bad_fit.err.find("afile"), std::string::npos) << bad_fit.err;
+  EXPECT_FALSE(fs::exists(damper));
+  const CommandResult onto_log = runCli("identify --data '" + log.string() + "' -o '" + log.string() + "'", dir);
+  EXPECT_EQ(onto_log.exit_code, 2) << onto_log.err;
+  EXPECT_NE(onto_log.err.find("(--data)"), std::string::npos) << onto_log.err;
+}
+
 TEST(BadInputTable, SimulateRefusesToOverwriteItsScenario) {
   const Fixture& f = fixture();
   TemporaryDirectory dir;
