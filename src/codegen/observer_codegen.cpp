@@ -21,7 +21,8 @@
 //   generateOnlineDamperModel  estimation::OnlineDamperModel       (online_damper_model.cpp)
 //   generateSpring             vehicle::springForce                (corner_forces.cpp)
 //   generateLpvObserver        estimation::LpvObserver             (lpv_observer.cpp: tables, interpolate, step)
-//   generateFaultAlarm         estimation::FaultAlarm              (fault_alarm.cpp)
+//   generateFaultAlarm         estimation::FaultAlarm              (fault_alarm.cpp), twice: the alarm and the
+//                              verdict's mismatch test (fault_verdict.cpp)
 //   generateApi                sim::runEstimators' per-sample loop (the observer, then the alarm on its output)
 // Each returns the state struct it adds to the header, its code for the .c file and its flop count. The
 // constants derived from the gains file (filter coefficients, e^{-T/tau}, ...) are computed here with the
@@ -570,12 +571,18 @@ Part generateFaultAlarm(const Design& d, const Target& t) {
     << "#define LPVFE_ALARM_PERSISTENCE " << persistence << "u /* samples */\n"
     << "#define LPVFE_ALARM_MIN_EXCITED " << min_excited << "u /* samples of the window */\n"
     << "static const lpvfe_real lpvfe_alarm_threshold = " << t.lit(a.threshold) << ";\n"
-    << "static const lpvfe_real lpvfe_alarm_clear = " << t.lit(a.threshold - a.hysteresis) << "; /* threshold - hysteresis */\n\n"
+    << "static const lpvfe_real lpvfe_alarm_clear = " << t.lit(a.threshold - a.hysteresis) << "; /* threshold - hysteresis */\n"
+    << "/* The verdict's model-mismatch test (estimation/fault_verdict.h): the same alarm on 2 - alpha_hat, raised\n"
+    << " * when alpha_hat - 1 > " << d.options.mismatch_threshold << " persistently while excited. */\n"
+    << "static const lpvfe_real lpvfe_mismatch_threshold = " << t.lit(d.options.mismatch_threshold) << ";\n"
+    << "static const lpvfe_real lpvfe_mismatch_clear = " << t.lit(d.options.mismatch_threshold - a.hysteresis)
+    << "; /* threshold - hysteresis */\n\n"
     << "static void lpvfe_fault_alarm_reset(lpvfe_fault_alarm *a)\n{\n  unsigned j;\n"
     << "  for (j = 0; j < sizeof a->excited; ++j) a->excited[j] = 0;\n"
     << "  a->next = a->filled = a->excited_count = 0;\n  a->above = a->below = 0;\n"
     << "  a->loss_sum = " << t.lit(0.0) << ";\n  a->active = a->verdict_available = 0;\n  a->severity = " << t.lit(0.0) << ";\n}\n\n"
-    << R"(static void lpvfe_fault_alarm_step(lpvfe_fault_alarm *a, lpvfe_real alpha_hat, int alpha_updating)
+    << R"(static void lpvfe_fault_alarm_step(lpvfe_fault_alarm *a, lpvfe_real alpha_hat, int alpha_updating,
+                                   lpvfe_real threshold, lpvfe_real clear)
 {
   const unsigned byte = (unsigned)(a->next / 8u);
   const unsigned char bit = (unsigned char)(1u << (a->next % 8u));
@@ -596,13 +603,13 @@ Part generateFaultAlarm(const Design& d, const Target& t) {
   if (!a->verdict_available) return; /* counters hold: a held alpha_hat is no new evidence */
 
   loss = )" << t.lit(1.0) << R"( - alpha_hat;
-  if (loss > lpvfe_alarm_threshold) {
+  if (loss > threshold) {
     a->loss_sum = a->above == 0u ? loss : a->loss_sum + loss;
     ++a->above;
   } else {
     a->above = 0;
   }
-  a->below = loss < lpvfe_alarm_clear ? a->below + 1u : 0u;
+  a->below = loss < clear ? a->below + 1u : 0u;
   if (!a->active && a->above >= LPVFE_ALARM_PERSISTENCE) {
     a->active = 1;
     a->severity = a->loss_sum / (lpvfe_real)a->above;
@@ -616,7 +623,8 @@ Part generateFaultAlarm(const Design& d, const Target& t) {
 
 )";
   p.code = c.str();
-  p.flops = {"fault alarm", 3, 0};
+  // The alarm: 1 - alpha_hat, the loss sum, the severity (3); the mismatch test the same on 2 - alpha_hat (4).
+  p.flops = {"fault alarm and the verdict's mismatch test", 7, 0};
   // The state struct needs the window size: the macro goes to the header with it.
   p.state = "#define LPVFE_ALARM_WINDOW " + std::to_string(window) + "u /* samples: the excitation window */\n" + p.state;
   return p;
@@ -684,11 +692,19 @@ typedef struct {
   lpvfe_real z_def_dot; /* m/s: read only when has_z_def_dot is 1 */
 } lpvfe_observer_input;
 
+/* The verdict codes (lpvfe_observer_output.verdict), as the library's estimation::Verdict and the
+ * verdict_<estimator> columns of lpvfe simulate / estimate. */
+#define LPVFE_VERDICT_NOT_EXCITED 0    /* alpha updated too rarely to tell: never reported as healthy */
+#define LPVFE_VERDICT_HEALTHY 1
+#define LPVFE_VERDICT_DEGRADED 2       /* the fault alarm is raised */
+#define LPVFE_VERDICT_MODEL_MISMATCH 3 /* alpha_hat persistently above 1: the model is not this damper's */
+
 /* The estimate after the sample. */
 typedef struct {
   lpvfe_real alpha_hat;  /* loss-of-effectiveness factor: 1 healthy, 0.5 half the force (output low-pass applied) */
   int alarm_active;      /* 1 while the fault alarm is raised */
   int verdict_available; /* 1 while the excitation gate is open (the alarm can change) */
+  int verdict;           /* LPVFE_VERDICT_*: what the estimate says of the damper now (estimation/fault_verdict.h) */
   lpvfe_real severity;   /* mean loss 1 - alpha_hat over the persistence run while active, else 0 */
   lpvfe_real rho;        /* N: the force a healthy damper would deliver (the scheduling variable) */
   lpvfe_real z_def_dot;  /* m/s: the rate the damper model used */
@@ -704,6 +720,7 @@ typedef struct {
 typedef struct {
   lpvfe_lpv_observer lpv;
   lpvfe_fault_alarm alarm;
+  lpvfe_fault_alarm excess; /* the model-mismatch test: the alarm on 2 - alpha_hat */
 } lpvfe_observer;
 
 /* Sets the state to its initial value (at rest, alpha_hat = 1). Nothing to allocate: same as reset. */
@@ -738,15 +755,29 @@ void lpvfe_observer_reset(lpvfe_observer *observer)
 {
   lpvfe_lpv_observer_reset(&observer->lpv);
   lpvfe_fault_alarm_reset(&observer->alarm);
+  lpvfe_fault_alarm_reset(&observer->excess);
 }
 
 void lpvfe_observer_step(lpvfe_observer *observer, const lpvfe_observer_input *input, lpvfe_observer_output *output)
 {
   lpvfe_lpv_observer_step(&observer->lpv, input, output);
-  lpvfe_fault_alarm_step(&observer->alarm, output->alpha_hat, output->alpha_updating);
+  lpvfe_fault_alarm_step(&observer->alarm, output->alpha_hat, output->alpha_updating, lpvfe_alarm_threshold,
+                         lpvfe_alarm_clear);
+  lpvfe_fault_alarm_step(&observer->excess, )" + t.lit(2.0) + R"( - output->alpha_hat, output->alpha_updating,
+                         lpvfe_mismatch_threshold, lpvfe_mismatch_clear);
   output->alarm_active = observer->alarm.active;
   output->verdict_available = observer->alarm.verdict_available;
   output->severity = observer->alarm.severity;
+  /* Precedence: degraded > model_mismatch > not_excited > healthy. */
+  if (observer->alarm.active) {
+    output->verdict = LPVFE_VERDICT_DEGRADED;
+  } else if (observer->excess.active) {
+    output->verdict = LPVFE_VERDICT_MODEL_MISMATCH;
+  } else if (!observer->alarm.verdict_available) {
+    output->verdict = LPVFE_VERDICT_NOT_EXCITED;
+  } else {
+    output->verdict = LPVFE_VERDICT_HEALTHY;
+  }
 }
 )";
   *source = c.str();
@@ -761,9 +792,10 @@ Design makeDesign(const io::GainsFile& gains, const CodegenOptions& options) {
   // The library's own checks first: they are the definition of a usable gains file and options.
   try {
     const estimation::LpvObserver observer(gains, d.options.observer);
-    const estimation::FaultAlarm alarm(d.options.alarm, gains.sample_time);
+    const estimation::FaultVerdict verdict(estimation::VerdictOptions{d.options.alarm, d.options.mismatch_threshold},
+                                           gains.sample_time);
     (void)observer;
-    (void)alarm;
+    (void)verdict;
   } catch (const std::invalid_argument& e) {
     throw InputError(gains.source + ": cannot generate an observer: " + e.what());
   }

@@ -18,6 +18,7 @@
 #include "lpvfe/vehicle/er_damper.h"
 #include "lpvfe/codegen/observer_codegen.h"
 #include "lpvfe/estimation/fault_alarm.h"
+#include "lpvfe/estimation/fault_verdict.h"
 #include "lpvfe/estimation/lpv_observer.h"
 #include "lpvfe/io/scenario_file.h"
 #include "lpvfe/io/vehicle_file.h"
@@ -101,7 +102,7 @@ inline const Logged& logged(const std::string& name, double duration) {
 // Every output of one estimator run, per sample.
 struct Outputs {
   std::vector<double> alpha_hat, severity, rho;
-  std::vector<int> alarm, updating;
+  std::vector<int> alarm, updating, verdict;
 };
 
 // The sensors of one corner as the driver reads them: z_def zs_ddot d_c has_rate rate.
@@ -125,7 +126,7 @@ inline Outputs runLibrary(const io::GainsFile& gains, const io::TimeSeries& run,
                           bool as_float = false) {
   const auto rounded = [as_float](double v) { return as_float ? static_cast<double>(static_cast<float>(v)) : v; };
   estimation::LpvObserver observer(gains);
-  estimation::FaultAlarm alarm(estimation::AlarmOptions{}, gains.sample_time);
+  estimation::FaultVerdict verdict(estimation::VerdictOptions{}, gains.sample_time);
   const auto& z = run.column("z_def" + suffix);
   const auto& a = run.column("zs_ddot" + suffix);
   const auto& d = run.column("d_c" + suffix);
@@ -138,12 +139,14 @@ inline Outputs runLibrary(const io::GainsFile& gains, const io::TimeSeries& run,
     sample.d_c = rounded(d[k]);
     if (rate != nullptr) sample.z_def_dot = rounded((*rate)[k]);
     const estimation::EstimatorOutput o = observer.step(sample);
-    const estimation::AlarmState s = alarm.step(o.alpha_hat, o.alpha_updating);
+    const estimation::VerdictState v = verdict.step(o.alpha_hat, o.alpha_updating);
+    const estimation::AlarmState& s = v.alarm;
     out.alpha_hat.push_back(o.alpha_hat);
     out.rho.push_back(o.rho);
     out.updating.push_back(o.alpha_updating ? 1 : 0);
     out.alarm.push_back(s.active ? 1 : 0);
     out.severity.push_back(s.severity);
+    out.verdict.push_back(static_cast<int>(v.verdict));
   }
   return out;
 }
@@ -171,8 +174,8 @@ static int run(const char *in_path, FILE *out)
     input.has_z_def_dot = has_rate;
     input.z_def_dot = (lpvfe_real)rate;
     lpvfe_observer_step(&observer, &input, &output);
-    fprintf(out, "%.17g %d %.17g %.17g %d\n", (double)output.alpha_hat, output.alarm_active, (double)output.severity,
-            (double)output.rho, output.alpha_updating);
+    fprintf(out, "%.17g %d %.17g %.17g %d %d\n", (double)output.alpha_hat, output.alarm_active, (double)output.severity,
+            (double)output.rho, output.alpha_updating, output.verdict);
   }
   fclose(in);
   return 0;
@@ -219,20 +222,22 @@ inline Outputs runDriver(const Scratch& scratch, const std::string& name, const 
   Outputs o;
   std::ifstream lines(out);
   double alpha, severity, rho;
-  int alarm, updating;
-  while (lines >> alpha >> alarm >> severity >> rho >> updating) {
+  int alarm, updating, verdict;
+  while (lines >> alpha >> alarm >> severity >> rho >> updating >> verdict) {
     o.alpha_hat.push_back(alpha);
     o.alarm.push_back(alarm);
     o.severity.push_back(severity);
     o.rho.push_back(rho);
     o.updating.push_back(updating);
+    o.verdict.push_back(verdict);
   }
   return o;
 }
 
 struct Comparison {
   double alpha = 0.0, rho = 0.0, severity = 0.0;  // max |difference|
-  int alarm_mismatches = 0, updating_mismatches = 0;
+  int alarm_mismatches = 0, updating_mismatches = 0, verdict_mismatches = 0;
+  int mismatch_samples = 0;  // samples the library calls model_mismatch (the comparison reached that code)
 };
 
 inline Comparison compare(const Outputs& library, const Outputs& generated) {
@@ -246,6 +251,8 @@ inline Comparison compare(const Outputs& library, const Outputs& generated) {
     c.severity = std::max(c.severity, std::abs(library.severity[k] - generated.severity[k]));
     c.alarm_mismatches += library.alarm[k] != generated.alarm[k];
     c.updating_mismatches += library.updating[k] != generated.updating[k];
+    c.verdict_mismatches += library.verdict[k] != generated.verdict[k];
+    c.mismatch_samples += library.verdict[k] == static_cast<int>(estimation::Verdict::kModelMismatch);
   }
   return c;
 }

@@ -1,8 +1,9 @@
 // The generated C estimator: it compiles as strict C99 on the host and for a Cortex-M4 (sizes reported), it
-// reproduces the library's LpvObserver + FaultAlarm on the paper scenarios' logged sensors (double to 1e-9,
+// reproduces the library's LpvObserver + FaultVerdict on the paper scenarios' logged sensors (double to 1e-9,
 // float to 1e-3), through every branch of the damper and spring models, and unusable gains are refused.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <regex>
 
 #include "codegen_test_support.h"
@@ -41,10 +42,12 @@ void expectMatches(const std::string& scenario, Precision precision, double tole
     if (precision == Precision::kDouble) {
       EXPECT_EQ(c.alarm_mismatches, 0) << scenario << suffix;
       EXPECT_EQ(c.updating_mismatches, 0) << scenario << suffix;
+      EXPECT_EQ(c.verdict_mismatches, 0) << scenario << suffix;
       EXPECT_LT(c.severity, tolerance) << scenario << suffix;
     } else {
       EXPECT_LE(c.updating_mismatches, static_cast<int>(library.alpha_hat.size() / 200)) << scenario << suffix;
       EXPECT_LE(c.alarm_mismatches, 50) << scenario << suffix;  // at most 50 ms of alarm-edge shift
+      EXPECT_LE(c.verdict_mismatches, 50) << scenario << suffix;
     }
     // The runs must exercise the estimator: alpha moves off 1 and the hold engages somewhere.
     const double lowest = *std::min_element(library.alpha_hat.begin(), library.alpha_hat.end());
@@ -67,6 +70,36 @@ TEST(GeneratedObserver, FloatVersionMatchesTheLibraryOnPaperAppendixA) {
 }
 TEST(GeneratedObserver, FloatVersionMatchesTheLibraryOnPaperBenchEveryCorner) {
   expectMatches("paper-bench", Precision::kFloat, 1e-3);
+}
+
+// The verdict (estimation/fault_verdict.h) in the generated code, through all four codes: the Appendix-A
+// sensors with the chassis acceleration scaled by 1.4 (a damper that reads stronger than its model: alpha_hat
+// above 1.1 before the fault, model_mismatch) and as logged (healthy, then degraded after the fault), each
+// starting not_excited while the excitation window fills.
+TEST(GeneratedObserver, VerdictMatchesTheLibraryThroughEveryCode) {
+  const Logged& l = logged("paper-appendix-a", kDuration);
+  Scratch scratch;
+  ASSERT_TRUE(haveTool("gcc", scratch));
+  ASSERT_TRUE(buildDriver(generate(*l.gains, Precision::kDouble), scratch, "verdict"));
+  io::TimeSeries strong;
+  strong.add("z_def", l.run.column("z_def"));
+  std::vector<double> acceleration = l.run.column("zs_ddot");
+  for (double& a : acceleration) a *= 1.4;
+  strong.add("zs_ddot", acceleration);
+  strong.add("d_c", l.run.column("d_c"));
+  std::array<int, estimation::kVerdictCount> seen{};
+  for (const io::TimeSeries* run : std::array<const io::TimeSeries*, 2>{&l.run, &strong}) {
+    const Outputs library = runLibrary(*l.gains, *run, "", false);
+    const Outputs generated = runDriver(scratch, "verdict", sensorText(*run, "", false));
+    const Comparison c = compare(library, generated);
+    EXPECT_EQ(c.verdict_mismatches, 0);
+    EXPECT_LT(c.alpha, 1e-9);
+    for (int v : library.verdict) ++seen[static_cast<std::size_t>(v)];
+  }
+  for (int code = 0; code < estimation::kVerdictCount; ++code) {
+    EXPECT_GT(seen[static_cast<std::size_t>(code)], 0)
+        << estimation::toString(static_cast<estimation::Verdict>(code)) << " never reached: the test would not see it";
+  }
 }
 
 // The other branches: a measured rate, a cubic spring with bump stops (the known force u), a smooth sign
@@ -124,6 +157,7 @@ TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly
         out->severity.push_back(twice.severity[at]);
         out->rho.push_back(twice.rho[at]);
         out->updating.push_back(twice.updating[at]);
+        out->verdict.push_back(twice.verdict[at]);
       }
     }
     const Comparison c = compare(library, first);
@@ -133,8 +167,10 @@ TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly
     EXPECT_LT(c.rho, 1e-9) << v.name;
     EXPECT_EQ(c.updating_mismatches, 0) << v.name;
     EXPECT_EQ(c.alarm_mismatches, 0) << v.name;
+    EXPECT_EQ(c.verdict_mismatches, 0) << v.name;
     EXPECT_EQ(first.alpha_hat, second.alpha_hat) << v.name << ": reset must restart exactly";
     EXPECT_EQ(first.alarm, second.alarm) << v.name;
+    EXPECT_EQ(first.verdict, second.verdict) << v.name;
   }
 }
 

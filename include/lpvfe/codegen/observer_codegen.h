@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "lpvfe/estimation/fault_alarm.h"
+#include "lpvfe/estimation/fault_verdict.h"
 #include "lpvfe/estimation/lpv_observer.h"
 #include "lpvfe/io/gains_file.h"
 
@@ -28,6 +29,7 @@ struct CodegenOptions {
   Precision precision = Precision::kDouble;
   estimation::LpvObserverOptions observer;  // its filter.sample_time is the gains file's, as in LpvObserver
   estimation::AlarmOptions alarm;
+  double mismatch_threshold = estimation::VerdictOptions{}.mismatch_threshold;  // the verdict's (fault_verdict.h)
 };
 
 // Floating-point operations (add, subtract, multiply, divide) of one lpvfe_observer_step on its most
