@@ -556,37 +556,66 @@ Part generateFaultAlarm(const Design& d, const Target& t) {
   // smallest integer count that passes the library's double comparison.
   const auto min_excited = static_cast<unsigned long>(std::ceil(a.min_excited_fraction * static_cast<double>(window)));
   Part p;
-  p.state = "/* estimation::FaultAlarm: the excitation window (a ring of bits: was alpha updated at that sample) and\n"
-            " * the persistence counters. */\ntypedef struct {\n"
+  // The verdict's mismatch test is a second FaultAlarm in the library (fault_verdict.h) with the same gate
+  // (the same window over the same alpha_updating): here it shares the gate's ring and keeps only its
+  // counters, so the verdict costs 20-32 bytes of state instead of a second ring.
+  p.state = "/* estimation::FaultAlarm's persistence counters, for one threshold. */\ntypedef struct {\n"
+            "  uint_least32_t above, below; /* samples with the loss above / below the thresholds */\n"
+            "  lpvfe_real loss_sum;\n  int active;\n  lpvfe_real severity;\n} lpvfe_alarm_counters;\n\n"
+            "/* estimation::FaultAlarm: the excitation window (a ring of bits: was alpha updated at that sample), the\n"
+            " * fault alarm's counters and the verdict's mismatch test's (estimation/fault_verdict.h). */\ntypedef struct {\n"
             "  unsigned char excited[(LPVFE_ALARM_WINDOW + 7u) / 8u];\n"
             "  uint_least32_t next, filled, excited_count; /* samples */\n"
-            "  uint_least32_t above, below;                /* samples with the loss above / below the thresholds */\n"
-            "  lpvfe_real loss_sum;\n  int active, verdict_available;\n  lpvfe_real severity;\n} lpvfe_fault_alarm;\n";
+            "  int verdict_available;\n"
+            "  lpvfe_alarm_counters loss;   /* on 1 - alpha_hat: the fault alarm */\n"
+            "  lpvfe_alarm_counters excess; /* on 1 - (2 - alpha_hat) = alpha_hat - 1: model mismatch */\n"
+            "} lpvfe_fault_alarm;\n";
   std::ostringstream c;
-  c << "/* ---- Fault alarm (estimation/fault_alarm.h) ---------------------------------------------------------------\n"
-    << " * loss = 1 - alpha_hat > " << a.threshold << " for " << a.persistence << " s raises it, loss < " << a.threshold - a.hysteresis
+  c << "/* ---- Fault alarm and verdict (estimation/fault_alarm.h, fault_verdict.h) ---------------------------------\n"
+    << " * loss = 1 - alpha_hat > " << a.threshold << " for " << a.persistence << " s raises the alarm, loss < " << a.threshold - a.hysteresis
     << " for as long clears it; no verdict\n"
     << " * unless alpha was updated at least " << a.min_excited_fraction << " of the last " << a.excitation_window
-    << " s. Severity: the mean loss over the persistence run. */\n"
+    << " s. Severity: the mean loss over the persistence run.\n"
+    << " * The mismatch test: the same on 2 - alpha_hat with the threshold " << d.options.mismatch_threshold
+    << " (alpha_hat - 1 above it persistently while excited). */\n"
     << "#define LPVFE_ALARM_PERSISTENCE " << persistence << "u /* samples */\n"
     << "#define LPVFE_ALARM_MIN_EXCITED " << min_excited << "u /* samples of the window */\n"
     << "static const lpvfe_real lpvfe_alarm_threshold = " << t.lit(a.threshold) << ";\n"
     << "static const lpvfe_real lpvfe_alarm_clear = " << t.lit(a.threshold - a.hysteresis) << "; /* threshold - hysteresis */\n"
-    << "/* The verdict's model-mismatch test (estimation/fault_verdict.h): the same alarm on 2 - alpha_hat, raised\n"
-    << " * when alpha_hat - 1 > " << d.options.mismatch_threshold << " persistently while excited. */\n"
     << "static const lpvfe_real lpvfe_mismatch_threshold = " << t.lit(d.options.mismatch_threshold) << ";\n"
     << "static const lpvfe_real lpvfe_mismatch_clear = " << t.lit(d.options.mismatch_threshold - a.hysteresis)
     << "; /* threshold - hysteresis */\n\n"
+    << "static void lpvfe_alarm_counters_reset(lpvfe_alarm_counters *k)\n{\n"
+    << "  k->above = k->below = 0;\n  k->loss_sum = " << t.lit(0.0) << ";\n  k->active = 0;\n  k->severity = " << t.lit(0.0)
+    << ";\n}\n\n"
     << "static void lpvfe_fault_alarm_reset(lpvfe_fault_alarm *a)\n{\n  unsigned j;\n"
     << "  for (j = 0; j < sizeof a->excited; ++j) a->excited[j] = 0;\n"
-    << "  a->next = a->filled = a->excited_count = 0;\n  a->above = a->below = 0;\n"
-    << "  a->loss_sum = " << t.lit(0.0) << ";\n  a->active = a->verdict_available = 0;\n  a->severity = " << t.lit(0.0) << ";\n}\n\n"
-    << R"(static void lpvfe_fault_alarm_step(lpvfe_fault_alarm *a, lpvfe_real alpha_hat, int alpha_updating,
-                                   lpvfe_real threshold, lpvfe_real clear)
+    << "  a->next = a->filled = a->excited_count = 0;\n  a->verdict_available = 0;\n"
+    << "  lpvfe_alarm_counters_reset(&a->loss);\n  lpvfe_alarm_counters_reset(&a->excess);\n}\n\n"
+    << R"(static void lpvfe_alarm_counters_step(lpvfe_alarm_counters *k, lpvfe_real loss, lpvfe_real threshold, lpvfe_real clear)
+{
+  if (loss > threshold) {
+    k->loss_sum = k->above == 0u ? loss : k->loss_sum + loss;
+    ++k->above;
+  } else {
+    k->above = 0;
+  }
+  k->below = loss < clear ? k->below + 1u : 0u;
+  if (!k->active && k->above >= LPVFE_ALARM_PERSISTENCE) {
+    k->active = 1;
+    k->severity = k->loss_sum / (lpvfe_real)k->above;
+  } else if (k->active && k->below >= LPVFE_ALARM_PERSISTENCE) {
+    k->active = 0;
+    k->severity = )" << t.lit(0.0) << R"(;
+  } else if (k->active && k->above > 0u) {
+    k->severity = k->loss_sum / (lpvfe_real)k->above;
+  }
+}
+
+static void lpvfe_fault_alarm_step(lpvfe_fault_alarm *a, lpvfe_real alpha_hat, int alpha_updating)
 {
   const unsigned byte = (unsigned)(a->next / 8u);
   const unsigned char bit = (unsigned char)(1u << (a->next % 8u));
-  lpvfe_real loss;
   if (a->filled == LPVFE_ALARM_WINDOW) {
     if (a->excited[byte] & bit) --a->excited_count;
   } else {
@@ -601,30 +630,15 @@ Part generateFaultAlarm(const Design& d, const Target& t) {
   a->next = (a->next + 1u) % LPVFE_ALARM_WINDOW;
   a->verdict_available = a->filled == LPVFE_ALARM_WINDOW && a->excited_count >= LPVFE_ALARM_MIN_EXCITED;
   if (!a->verdict_available) return; /* counters hold: a held alpha_hat is no new evidence */
-
-  loss = )" << t.lit(1.0) << R"( - alpha_hat;
-  if (loss > threshold) {
-    a->loss_sum = a->above == 0u ? loss : a->loss_sum + loss;
-    ++a->above;
-  } else {
-    a->above = 0;
-  }
-  a->below = loss < clear ? a->below + 1u : 0u;
-  if (!a->active && a->above >= LPVFE_ALARM_PERSISTENCE) {
-    a->active = 1;
-    a->severity = a->loss_sum / (lpvfe_real)a->above;
-  } else if (a->active && a->below >= LPVFE_ALARM_PERSISTENCE) {
-    a->active = 0;
-    a->severity = )" << t.lit(0.0) << R"(;
-  } else if (a->active && a->above > 0u) {
-    a->severity = a->loss_sum / (lpvfe_real)a->above;
-  }
+  lpvfe_alarm_counters_step(&a->loss, )" << t.lit(1.0) << R"( - alpha_hat, lpvfe_alarm_threshold, lpvfe_alarm_clear);
+  lpvfe_alarm_counters_step(&a->excess, )" << t.lit(1.0) << " - (" << t.lit(2.0) << R"( - alpha_hat), lpvfe_mismatch_threshold,
+                            lpvfe_mismatch_clear);
 }
 
 )";
   p.code = c.str();
-  // The alarm: 1 - alpha_hat, the loss sum, the severity (3); the mismatch test the same on 2 - alpha_hat (4).
-  p.flops = {"fault alarm and the verdict's mismatch test", 7, 0};
+  // Per verdict: 1 - alpha_hat, the loss sum, the severity (3); the mismatch test the same on 2 - alpha_hat (4).
+  p.flops = {"fault alarm and verdict", 7, 0};
   // The state struct needs the window size: the macro goes to the header with it.
   p.state = "#define LPVFE_ALARM_WINDOW " + std::to_string(window) + "u /* samples: the excitation window */\n" + p.state;
   return p;
@@ -720,7 +734,6 @@ typedef struct {
 typedef struct {
   lpvfe_lpv_observer lpv;
   lpvfe_fault_alarm alarm;
-  lpvfe_fault_alarm excess; /* the model-mismatch test: the alarm on 2 - alpha_hat */
 } lpvfe_observer;
 
 /* Sets the state to its initial value (at rest, alpha_hat = 1). Nothing to allocate: same as reset. */
@@ -755,23 +768,19 @@ void lpvfe_observer_reset(lpvfe_observer *observer)
 {
   lpvfe_lpv_observer_reset(&observer->lpv);
   lpvfe_fault_alarm_reset(&observer->alarm);
-  lpvfe_fault_alarm_reset(&observer->excess);
 }
 
 void lpvfe_observer_step(lpvfe_observer *observer, const lpvfe_observer_input *input, lpvfe_observer_output *output)
 {
   lpvfe_lpv_observer_step(&observer->lpv, input, output);
-  lpvfe_fault_alarm_step(&observer->alarm, output->alpha_hat, output->alpha_updating, lpvfe_alarm_threshold,
-                         lpvfe_alarm_clear);
-  lpvfe_fault_alarm_step(&observer->excess, )" + t.lit(2.0) + R"( - output->alpha_hat, output->alpha_updating,
-                         lpvfe_mismatch_threshold, lpvfe_mismatch_clear);
-  output->alarm_active = observer->alarm.active;
+  lpvfe_fault_alarm_step(&observer->alarm, output->alpha_hat, output->alpha_updating);
+  output->alarm_active = observer->alarm.loss.active;
   output->verdict_available = observer->alarm.verdict_available;
-  output->severity = observer->alarm.severity;
+  output->severity = observer->alarm.loss.severity;
   /* Precedence: degraded > model_mismatch > not_excited > healthy. */
-  if (observer->alarm.active) {
+  if (observer->alarm.loss.active) {
     output->verdict = LPVFE_VERDICT_DEGRADED;
-  } else if (observer->excess.active) {
+  } else if (observer->alarm.excess.active) {
     output->verdict = LPVFE_VERDICT_MODEL_MISMATCH;
   } else if (!observer->alarm.verdict_available) {
     output->verdict = LPVFE_VERDICT_NOT_EXCITED;
