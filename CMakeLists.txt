@@ -56,7 +56,7 @@ function(lpvfe_module name)
   endif()
 endfunction()
 
-# BSD-clean modules (no GPL dependency): vehicle, estimation, sim, io, ident, report, codegen.
+# BSD-clean modules (no GPL dependency): LPVFE_BSD_MODULES below, checked by tests/licensing.
 lpvfe_module(vehicle DEPS Eigen3::Eigen Boost::headers)
 # GPL side: lti links Debian's SLICOT (GPL-2+), see docs/licensing.md.
 lpvfe_module(lti DEPS Eigen3::Eigen ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)  # SLICOT is Fortran
@@ -76,6 +76,45 @@ if(LPVFE_SANITIZE AND TARGET lpvfe_ident)
 endif()
 # The stress campaign: calibrate, design (GPL side, through lpv), estimate.
 lpvfe_module(stress DEPS lpvfe_lpv lpvfe_sim lpvfe_ident lpvfe_estimation lpvfe_io)
+
+# The licensing boundary (docs/licensing.md): every BSD module's transitive link libraries, written at
+# configure time for tests/licensing, which fails if one reaches the GPL side (SLICOT, through lpvfe_lti) or
+# CSDP, or if a BSD module's source includes one of their headers.
+set(LPVFE_BSD_MODULES vehicle estimation io ident sim codegen report)
+function(lpvfe_collect_links item out_var)
+  set(seen ${${out_var}})
+  string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" item "${item}")
+  if(item IN_LIST seen OR item MATCHES "^\\$<")
+    return()
+  endif()
+  list(APPEND seen "${item}")
+  if(TARGET ${item})
+    get_target_property(type ${item} TYPE)
+    set(links "")
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      get_target_property(direct ${item} LINK_LIBRARIES)
+      if(direct)
+        list(APPEND links ${direct})
+      endif()
+    endif()
+    get_target_property(interface ${item} INTERFACE_LINK_LIBRARIES)
+    if(interface)
+      list(APPEND links ${interface})
+    endif()
+    foreach(link IN LISTS links)
+      lpvfe_collect_links("${link}" seen)
+    endforeach()
+  endif()
+  set(${out_var} ${seen} PARENT_SCOPE)
+endfunction()
+set(licensing_text "")
+foreach(module IN LISTS LPVFE_BSD_MODULES)
+  set(links "")
+  lpvfe_collect_links(lpvfe_${module} links)
+  list(REMOVE_ITEM links lpvfe_${module})
+  string(APPEND licensing_text "${module}: ${links}\n")
+endforeach()
+file(WRITE ${CMAKE_BINARY_DIR}/generated/licensing_links.txt "${licensing_text}")
 
 add_subdirectory(apps/lpvfe)
 if(LPVFE_BUILD_TESTS)

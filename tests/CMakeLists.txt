@@ -30,3 +30,7 @@ lpvfe_module_tests(codegen lpvfe_codegen lpvfe_sim lpvfe_lpv)
 lpvfe_module_tests(report lpvfe_report PNG::PNG)
 lpvfe_module_tests(stress lpvfe_stress)
 lpvfe_module_tests(cli lpvfe_io nlohmann_json::nlohmann_json PNG::PNG)
+lpvfe_module_tests(licensing)  # reads the source tree and the configure-time link listing
+if(TARGET licensing_tests)
+  target_compile_definitions(licensing_tests PRIVATE LPVFE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+endif()
