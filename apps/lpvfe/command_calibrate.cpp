@@ -118,6 +118,7 @@ int runCalibrate(const CalibrateOptions& options) {
             << shortNumber(calibration.force_noise_rss, 3) << " N rss (at most "
             << shortNumber(calibration.force_noise_bound, 3) << " N)\n";
   printIdentification(result, "calibrate", std::cerr);
+  requireSomethingIdentified(result, options.data);
 
   const std::vector<std::string> overriding = cornersOverridingTheDamper(vehicle_path, vehicle.damper);
   for (const std::string& name : overriding) {

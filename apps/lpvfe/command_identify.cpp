@@ -86,6 +86,7 @@ int runIdentify(const IdentifyOptions& options) {
   std::cerr << "identify: fitting " << series.rows() << " samples of " << options.data << "\n";
   const ident::IdentificationResult result = ident::identifyDamper(series, log_options, prior.damper, fit);
   printIdentification(result, "identify", std::cerr);
+  requireSomethingIdentified(result, options.data);
 
   const std::string output = options.output.empty() ? defaultOutput(options.data) : options.output;
   if (options.output.empty()) std::filesystem::create_directories(std::filesystem::path(output).parent_path());

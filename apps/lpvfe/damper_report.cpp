@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "lpvfe/error.h"
 #include "lpvfe/io/time_series.h"
 
 namespace lpvfe::cli {
@@ -132,6 +133,15 @@ std::string damperTable(const ident::IdentificationResult& result, const std::st
     out << "smooth_sign_velocity = " << tomlNumber(d.smooth_sign_velocity) << "  # from the prior\n";
   }
   return out.str();
+}
+
+void requireSomethingIdentified(const ident::IdentificationResult& result, const std::string& data) {
+  std::string reasons;
+  for (const ident::ParameterEstimate& p : result.parameters) {
+    if (p.identifiable) return;
+    reasons += (reasons.empty() ? "" : "; ") + p.name + ": " + p.reason;
+  }
+  throw InputError(data + ": nothing could be identified (" + reasons + "); no file written");
 }
 
 void printIdentification(const ident::IdentificationResult& result, const std::string& command, std::ostream& err) {

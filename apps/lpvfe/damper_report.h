@@ -28,6 +28,10 @@ std::string forceLimitText(const ident::ForceLimitEstimate& limit);
 std::string damperTable(const ident::IdentificationResult& result, const std::string& how);
 
 // The per-parameter table and the force limit, on `err`, each line prefixed by "<command>: ".
+// InputError naming `data` when no damper parameter could be identified (each one's reason), so that
+// identify and calibrate stop with exit 2 before writing a file that would only repeat the prior.
+void requireSomethingIdentified(const ident::IdentificationResult& result, const std::string& data);
+
 void printIdentification(const ident::IdentificationResult& result, const std::string& command, std::ostream& err);
 
 // Adds to `summary`: samples, rate_source, derivative_choice, loss, loss_scale, estimates (with force_max: a

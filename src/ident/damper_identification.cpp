@@ -201,6 +201,15 @@ DataDiagnosis diagnose(const DamperLog& log, const vehicle::DamperParameters& pr
     for (std::size_t j = 0; j < kParameterCount; ++j) diagnosis.reasons[j] = reason;
     return diagnosis;
   }
+  // A force that never changes (a disconnected sensor, a zero-filled column) has nothing to fit.
+  const double force_std = standardDeviation(log.force);
+  const double force_level = log.force.empty() ? 0.0 : std::abs(log.force.front());
+  if (!(force_std > 1e-9 * std::max(1.0, force_level))) {
+    const std::string reason = "the force is constant (" + number(log.force.empty() ? 0.0 : log.force.front()) +
+                               " N throughout): there is no force to fit";
+    for (std::size_t j = 0; j < kParameterCount; ++j) diagnosis.reasons[j] = reason;
+    return diagnosis;
+  }
   // Samples that clearly move: |z_def_dot| above 3 times the rate noise the derivative filter makes.
   const double rate_threshold = 3.0 * log.rate_noise;
   std::size_t positive = 0, negative = 0;
@@ -780,13 +789,22 @@ IdentificationResult identifyDamper(const DamperLog& log, const vehicle::DamperP
       p.note = "held at its prior value " + number(prior_theta[j], 6) + " (" + options.prior_source + ")";
       continue;
     }
+    const double tolerance = 1e-6 * std::max(1.0, std::abs(theta[j]));
+    const bool at_lower = std::abs(theta[j] - kLower[j]) <= tolerance;
+    if (at_lower || std::abs(theta[j] - kUpper[j]) <= tolerance) {
+      // A bound, not the data, set it: the unconstrained optimum lies beyond the model's range (a model
+      // error, or nothing to identify), and an interval around a bound means nothing.
+      p.identifiable = false;
+      p.standard_error = p.ci_low = p.ci_high = kNaN;
+      p.reason = std::string("ended at its ") + (at_lower ? "lower" : "upper") + " bound " +
+                 number(at_lower ? kLower[j] : kUpper[j]) + " " + kUnits[j] + ": the data push it " +
+                 (at_lower ? "below" : "above") + " the model's range, so the bound, not the data, sets it";
+      p.note = "the bound's value is kept; check the log (units, sign of the force, excitation)";
+      continue;
+    }
     p.standard_error = fit.standard_error[j];
     p.ci_low = theta[j] - kZ95 * fit.standard_error[j];
     p.ci_high = theta[j] + kZ95 * fit.standard_error[j];
-    const double tolerance = 1e-6 * std::max(1.0, std::abs(theta[j]));
-    if (std::abs(theta[j] - kLower[j]) <= tolerance || std::abs(theta[j] - kUpper[j]) <= tolerance) {
-      p.note = "at its bound: the standard error assumes an interior optimum and is only indicative";
-    }
   }
   if (diagnosis.single_level && result.parameters[kBeta1].identifiable && !result.parameters[kBeta2].identifiable) {
     const double level = diagnosis.single_level_value;

@@ -3,11 +3,11 @@
 // the column and the row.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <initializer_list>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <cmath>
-#include <sstream>
 
 #include "cli/cli_test_support.h"
 #include "lpvfe/io/time_series.h"
@@ -163,6 +163,21 @@ TEST(IdentifyCli, BadLogsExitWith2AndNameTheColumnAndRow) {
 
   const CommandResult loss = runCli(join({"identify --loss l1 --data ", quoted(scratch.write("ok.csv", rows))}), scratch);
   EXPECT_EQ(loss.exit_code, 2);
+
+  // A force that is 0 throughout (and z_def that moves): nothing to identify, exit 2 with the reason, and
+  // no vehicle file that would only repeat the prior.
+  std::string zero = "t,z_def,d_c,F_ER\n";
+  for (int k = 0; k < 400; ++k) {
+    zero += std::to_string(k * 1e-3) + "," + std::to_string(0.004 * std::sin(2.0 * 3.141592653589793 * 6.0 * k * 1e-3)) +
+            ",0.2,0\n";
+  }
+  const auto written = scratch.path() / "zero-damper.toml";
+  const CommandResult constant =
+      runCli(join({"identify --derivative-cutoff 50 --data ", quoted(scratch.write("zero.csv", zero)), " -o ", quoted(written)}), scratch);
+  EXPECT_EQ(constant.exit_code, 2) << constant.err;
+  EXPECT_NE(constant.err.find("nothing could be identified"), std::string::npos) << constant.err;
+  EXPECT_NE(constant.err.find("the force is constant"), std::string::npos) << constant.err;
+  EXPECT_FALSE(std::filesystem::exists(written));
 }
 
 }  // namespace

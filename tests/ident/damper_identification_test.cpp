@@ -193,6 +193,50 @@ TEST(DamperIdentification, NoMotionIdentifiesNothing) {
   }
 }
 
+// A log whose force column never changes (a disconnected sensor, a zero-filled column) identifies nothing,
+// with the reason, instead of parameters at their bounds marked identified.
+TEST(DamperIdentification, AConstantForceIdentifiesNothing) {
+  SyntheticLogOptions options{testTruth()};
+  options.duration = 4.0;
+  io::TimeSeries series = syntheticLog(options);
+  for (std::size_t i = 0; i < series.names.size(); ++i) {
+    if (series.names[i] == "F_ER") std::fill(series.columns[i].begin(), series.columns[i].end(), 0.0);
+  }
+  const IdentificationResult result = identifyDamper(makeDamperLog(series), vehicle::DamperParameters{});
+  for (const ParameterEstimate& p : result.parameters) {
+    SCOPED_TRACE(p.name);
+    EXPECT_FALSE(p.identifiable);
+    EXPECT_EQ(p.value, p.prior);
+    EXPECT_NE(p.reason.find("the force is constant"), std::string::npos) << p.reason;
+  }
+}
+
+// A force of the wrong sign (a load cell mounted the other way): the fit drives c_nom to its lower bound
+// 1e-9; a parameter set by its bound is never reported as identified.
+TEST(DamperIdentification, AParameterEndingAtItsBoundIsNotIdentified) {
+  SyntheticLogOptions options{testTruth()};
+  options.duration = 4.0;
+  io::TimeSeries series = syntheticLog(options);
+  for (std::size_t i = 0; i < series.names.size(); ++i) {
+    if (series.names[i] == "F_ER") {
+      for (double& f : series.columns[i]) f = -f;
+    }
+  }
+  const IdentificationResult result = identifyDamper(makeDamperLog(series), vehicle::DamperParameters{});
+  int at_bound = 0;
+  for (const ParameterEstimate& p : result.parameters) {
+    const bool bound = p.reason.find("bound") != std::string::npos;
+    at_bound += bound ? 1 : 0;
+    if (bound) {
+      EXPECT_FALSE(p.identifiable) << p.name;
+      EXPECT_TRUE(std::isnan(p.standard_error)) << p.name;
+    }
+  }
+  EXPECT_GE(at_bound, 1);
+  EXPECT_FALSE(result.parameter(kCNom).identifiable);
+  EXPECT_NE(result.parameter(kCNom).reason.find("lower bound"), std::string::npos) << result.parameter(kCNom).reason;
+}
+
 TEST(DamperIdentification, AParameterWithNoEffectOnTheForceIsFlaggedFromTheCovariance) {
   // A one-sided motion with the duty constant would be caught by the data rules; here the spring-like term is
   // made invisible instead: z_def oscillates with a tiny amplitude, so k_nom z_def is far below the noise.
