@@ -21,7 +21,8 @@
 //   generateOnlineDamperModel  estimation::OnlineDamperModel       (online_damper_model.cpp)
 //   generateSpring             vehicle::springForce                (corner_forces.cpp)
 //   generateLpvObserver        estimation::LpvObserver             (lpv_observer.cpp: tables, interpolate, step)
-//   generateFaultAlarm         estimation::FaultAlarm              (fault_alarm.cpp)
+//   generateFaultAlarm         estimation::FaultAlarm              (fault_alarm.cpp), twice: the alarm and the
+//                              verdict's mismatch test (fault_verdict.cpp)
 //   generateApi                sim::runEstimators' per-sample loop (the observer, then the alarm on its output)
 // Each returns the state struct it adds to the header, its code for the .c file and its flop count. The
 // constants derived from the gains file (filter coefficients, e^{-T/tau}, ...) are computed here with the
@@ -555,31 +556,66 @@ Part generateFaultAlarm(const Design& d, const Target& t) {
   // smallest integer count that passes the library's double comparison.
   const auto min_excited = static_cast<unsigned long>(std::ceil(a.min_excited_fraction * static_cast<double>(window)));
   Part p;
-  p.state = "/* estimation::FaultAlarm: the excitation window (a ring of bits: was alpha updated at that sample) and\n"
-            " * the persistence counters. */\ntypedef struct {\n"
+  // The verdict's mismatch test is a second FaultAlarm in the library (fault_verdict.h) with the same gate
+  // (the same window over the same alpha_updating): here it shares the gate's ring and keeps only its
+  // counters, so the verdict costs 20-32 bytes of state instead of a second ring.
+  p.state = "/* estimation::FaultAlarm's persistence counters, for one threshold. */\ntypedef struct {\n"
+            "  uint_least32_t above, below; /* samples with the loss above / below the thresholds */\n"
+            "  lpvfe_real loss_sum;\n  int active;\n  lpvfe_real severity;\n} lpvfe_alarm_counters;\n\n"
+            "/* estimation::FaultAlarm: the excitation window (a ring of bits: was alpha updated at that sample), the\n"
+            " * fault alarm's counters and the verdict's mismatch test's (estimation/fault_verdict.h). */\ntypedef struct {\n"
             "  unsigned char excited[(LPVFE_ALARM_WINDOW + 7u) / 8u];\n"
             "  uint_least32_t next, filled, excited_count; /* samples */\n"
-            "  uint_least32_t above, below;                /* samples with the loss above / below the thresholds */\n"
-            "  lpvfe_real loss_sum;\n  int active, verdict_available;\n  lpvfe_real severity;\n} lpvfe_fault_alarm;\n";
+            "  int verdict_available;\n"
+            "  lpvfe_alarm_counters loss;   /* on 1 - alpha_hat: the fault alarm */\n"
+            "  lpvfe_alarm_counters excess; /* on 1 - (2 - alpha_hat) = alpha_hat - 1: model mismatch */\n"
+            "} lpvfe_fault_alarm;\n";
   std::ostringstream c;
-  c << "/* ---- Fault alarm (estimation/fault_alarm.h) ---------------------------------------------------------------\n"
-    << " * loss = 1 - alpha_hat > " << a.threshold << " for " << a.persistence << " s raises it, loss < " << a.threshold - a.hysteresis
+  c << "/* ---- Fault alarm and verdict (estimation/fault_alarm.h, fault_verdict.h) ---------------------------------\n"
+    << " * loss = 1 - alpha_hat > " << a.threshold << " for " << a.persistence << " s raises the alarm, loss < " << a.threshold - a.hysteresis
     << " for as long clears it; no verdict\n"
     << " * unless alpha was updated at least " << a.min_excited_fraction << " of the last " << a.excitation_window
-    << " s. Severity: the mean loss over the persistence run. */\n"
+    << " s. Severity: the mean loss over the persistence run.\n"
+    << " * The mismatch test: the same on 2 - alpha_hat with the threshold " << d.options.mismatch_threshold
+    << " (alpha_hat - 1 above it persistently while excited). */\n"
     << "#define LPVFE_ALARM_PERSISTENCE " << persistence << "u /* samples */\n"
     << "#define LPVFE_ALARM_MIN_EXCITED " << min_excited << "u /* samples of the window */\n"
     << "static const lpvfe_real lpvfe_alarm_threshold = " << t.lit(a.threshold) << ";\n"
-    << "static const lpvfe_real lpvfe_alarm_clear = " << t.lit(a.threshold - a.hysteresis) << "; /* threshold - hysteresis */\n\n"
+    << "static const lpvfe_real lpvfe_alarm_clear = " << t.lit(a.threshold - a.hysteresis) << "; /* threshold - hysteresis */\n"
+    << "static const lpvfe_real lpvfe_mismatch_threshold = " << t.lit(d.options.mismatch_threshold) << ";\n"
+    << "static const lpvfe_real lpvfe_mismatch_clear = " << t.lit(d.options.mismatch_threshold - a.hysteresis)
+    << "; /* threshold - hysteresis */\n\n"
+    << "static void lpvfe_alarm_counters_reset(lpvfe_alarm_counters *k)\n{\n"
+    << "  k->above = k->below = 0;\n  k->loss_sum = " << t.lit(0.0) << ";\n  k->active = 0;\n  k->severity = " << t.lit(0.0)
+    << ";\n}\n\n"
     << "static void lpvfe_fault_alarm_reset(lpvfe_fault_alarm *a)\n{\n  unsigned j;\n"
     << "  for (j = 0; j < sizeof a->excited; ++j) a->excited[j] = 0;\n"
-    << "  a->next = a->filled = a->excited_count = 0;\n  a->above = a->below = 0;\n"
-    << "  a->loss_sum = " << t.lit(0.0) << ";\n  a->active = a->verdict_available = 0;\n  a->severity = " << t.lit(0.0) << ";\n}\n\n"
-    << R"(static void lpvfe_fault_alarm_step(lpvfe_fault_alarm *a, lpvfe_real alpha_hat, int alpha_updating)
+    << "  a->next = a->filled = a->excited_count = 0;\n  a->verdict_available = 0;\n"
+    << "  lpvfe_alarm_counters_reset(&a->loss);\n  lpvfe_alarm_counters_reset(&a->excess);\n}\n\n"
+    << R"(static void lpvfe_alarm_counters_step(lpvfe_alarm_counters *k, lpvfe_real loss, lpvfe_real threshold, lpvfe_real clear)
+{
+  if (loss > threshold) {
+    k->loss_sum = k->above == 0u ? loss : k->loss_sum + loss;
+    ++k->above;
+  } else {
+    k->above = 0;
+  }
+  k->below = loss < clear ? k->below + 1u : 0u;
+  if (!k->active && k->above >= LPVFE_ALARM_PERSISTENCE) {
+    k->active = 1;
+    k->severity = k->loss_sum / (lpvfe_real)k->above;
+  } else if (k->active && k->below >= LPVFE_ALARM_PERSISTENCE) {
+    k->active = 0;
+    k->severity = )" << t.lit(0.0) << R"(;
+  } else if (k->active && k->above > 0u) {
+    k->severity = k->loss_sum / (lpvfe_real)k->above;
+  }
+}
+
+static void lpvfe_fault_alarm_step(lpvfe_fault_alarm *a, lpvfe_real alpha_hat, int alpha_updating)
 {
   const unsigned byte = (unsigned)(a->next / 8u);
   const unsigned char bit = (unsigned char)(1u << (a->next % 8u));
-  lpvfe_real loss;
   if (a->filled == LPVFE_ALARM_WINDOW) {
     if (a->excited[byte] & bit) --a->excited_count;
   } else {
@@ -594,29 +630,15 @@ Part generateFaultAlarm(const Design& d, const Target& t) {
   a->next = (a->next + 1u) % LPVFE_ALARM_WINDOW;
   a->verdict_available = a->filled == LPVFE_ALARM_WINDOW && a->excited_count >= LPVFE_ALARM_MIN_EXCITED;
   if (!a->verdict_available) return; /* counters hold: a held alpha_hat is no new evidence */
-
-  loss = )" << t.lit(1.0) << R"( - alpha_hat;
-  if (loss > lpvfe_alarm_threshold) {
-    a->loss_sum = a->above == 0u ? loss : a->loss_sum + loss;
-    ++a->above;
-  } else {
-    a->above = 0;
-  }
-  a->below = loss < lpvfe_alarm_clear ? a->below + 1u : 0u;
-  if (!a->active && a->above >= LPVFE_ALARM_PERSISTENCE) {
-    a->active = 1;
-    a->severity = a->loss_sum / (lpvfe_real)a->above;
-  } else if (a->active && a->below >= LPVFE_ALARM_PERSISTENCE) {
-    a->active = 0;
-    a->severity = )" << t.lit(0.0) << R"(;
-  } else if (a->active && a->above > 0u) {
-    a->severity = a->loss_sum / (lpvfe_real)a->above;
-  }
+  lpvfe_alarm_counters_step(&a->loss, )" << t.lit(1.0) << R"( - alpha_hat, lpvfe_alarm_threshold, lpvfe_alarm_clear);
+  lpvfe_alarm_counters_step(&a->excess, )" << t.lit(1.0) << " - (" << t.lit(2.0) << R"( - alpha_hat), lpvfe_mismatch_threshold,
+                            lpvfe_mismatch_clear);
 }
 
 )";
   p.code = c.str();
-  p.flops = {"fault alarm", 3, 0};
+  // Per verdict: 1 - alpha_hat, the loss sum, the severity (3); the mismatch test the same on 2 - alpha_hat (4).
+  p.flops = {"fault alarm and verdict", 7, 0};
   // The state struct needs the window size: the macro goes to the header with it.
   p.state = "#define LPVFE_ALARM_WINDOW " + std::to_string(window) + "u /* samples: the excitation window */\n" + p.state;
   return p;
@@ -684,11 +706,19 @@ typedef struct {
   lpvfe_real z_def_dot; /* m/s: read only when has_z_def_dot is 1 */
 } lpvfe_observer_input;
 
+/* The verdict codes (lpvfe_observer_output.verdict), as the library's estimation::Verdict and the
+ * verdict_<estimator> columns of lpvfe simulate / estimate. */
+#define LPVFE_VERDICT_NOT_EXCITED 0    /* alpha updated too rarely to tell: never reported as healthy */
+#define LPVFE_VERDICT_HEALTHY 1
+#define LPVFE_VERDICT_DEGRADED 2       /* the fault alarm is raised */
+#define LPVFE_VERDICT_MODEL_MISMATCH 3 /* alpha_hat persistently above 1: the model is not this damper's */
+
 /* The estimate after the sample. */
 typedef struct {
   lpvfe_real alpha_hat;  /* loss-of-effectiveness factor: 1 healthy, 0.5 half the force (output low-pass applied) */
   int alarm_active;      /* 1 while the fault alarm is raised */
   int verdict_available; /* 1 while the excitation gate is open (the alarm can change) */
+  int verdict;           /* LPVFE_VERDICT_*: what the estimate says of the damper now (estimation/fault_verdict.h) */
   lpvfe_real severity;   /* mean loss 1 - alpha_hat over the persistence run while active, else 0 */
   lpvfe_real rho;        /* N: the force a healthy damper would deliver (the scheduling variable) */
   lpvfe_real z_def_dot;  /* m/s: the rate the damper model used */
@@ -744,9 +774,19 @@ void lpvfe_observer_step(lpvfe_observer *observer, const lpvfe_observer_input *i
 {
   lpvfe_lpv_observer_step(&observer->lpv, input, output);
   lpvfe_fault_alarm_step(&observer->alarm, output->alpha_hat, output->alpha_updating);
-  output->alarm_active = observer->alarm.active;
+  output->alarm_active = observer->alarm.loss.active;
   output->verdict_available = observer->alarm.verdict_available;
-  output->severity = observer->alarm.severity;
+  output->severity = observer->alarm.loss.severity;
+  /* Precedence: degraded > model_mismatch > not_excited > healthy. */
+  if (observer->alarm.loss.active) {
+    output->verdict = LPVFE_VERDICT_DEGRADED;
+  } else if (observer->alarm.excess.active) {
+    output->verdict = LPVFE_VERDICT_MODEL_MISMATCH;
+  } else if (!observer->alarm.verdict_available) {
+    output->verdict = LPVFE_VERDICT_NOT_EXCITED;
+  } else {
+    output->verdict = LPVFE_VERDICT_HEALTHY;
+  }
 }
 )";
   *source = c.str();
@@ -761,9 +801,10 @@ Design makeDesign(const io::GainsFile& gains, const CodegenOptions& options) {
   // The library's own checks first: they are the definition of a usable gains file and options.
   try {
     const estimation::LpvObserver observer(gains, d.options.observer);
-    const estimation::FaultAlarm alarm(d.options.alarm, gains.sample_time);
+    const estimation::FaultVerdict verdict(estimation::VerdictOptions{d.options.alarm, d.options.mismatch_threshold},
+                                           gains.sample_time);
     (void)observer;
-    (void)alarm;
+    (void)verdict;
   } catch (const std::invalid_argument& e) {
     throw InputError(gains.source + ": cannot generate an observer: " + e.what());
   }
