@@ -17,6 +17,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/ident/damper_calibration.h"
 #include "lpvfe/io/atomic_file.h"
+#include "lpvfe/io/output_guard.h"
 #include "lpvfe/io/json.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/io/vehicle_file.h"
@@ -107,6 +108,11 @@ int runCalibrate(const CalibrateOptions& options) {
   calibration_options.estimator_rate = options.rate == "estimator";
   // The damper table can only be replaced in place if the file has one (checked before the fit).
   ident::replaceDamperTable(original, "[damper]\n", vehicle_path);
+  // An output that is an input (the log, or the vehicle file itself) is refused before the fit.
+  const std::string output = options.output.empty() ? defaultOutput(vehicle_path) : options.output;
+  io::refuseOverwritingInputs(output, "-o", {{"--data", options.data}, {"--vehicle", vehicle_path}}, false);
+  io::refuseOverwritingInputs(options.fit_csv, "--fit-csv",
+                              {{"--data", options.data}, {"--vehicle", vehicle_path}, {"-o", output}}, false);
 
   std::cerr << "calibrate: deriving the damper force from " << series.rows() << " samples of " << options.data
             << " with m_s = " << vehicle.corner.m_s << " kg, k_s = " << vehicle.corner.k_s << " N/m of "
@@ -125,7 +131,6 @@ int runCalibrate(const CalibrateOptions& options) {
     std::cerr << "calibrate: warning: corners." << name
               << " overrides damper values of the base [damper]; the override is kept\n";
   }
-  const std::string output = options.output.empty() ? defaultOutput(vehicle_path) : options.output;
   if (options.output.empty()) std::filesystem::create_directories(std::filesystem::path(output).parent_path());
   const std::string text =
       ident::replaceDamperTable(original, calibratedTable(calibration, vehicle_path, options.data, overriding), vehicle_path);

@@ -249,7 +249,13 @@ TEST(BadInputTable, SimulateOnAFullDiskExitsNonZeroAndLeavesNothing) {
   // A real full disk: a 64 KiB tmpfs in a private mount namespace (skipped where none can be made).
   // estimate writes there (simulate refuses such a run before it starts, as it should: see below).
   TemporaryDirectory dir;
-  if (std::system("unshare -rm true > /dev/null 2>&1") != 0) GTEST_SKIP() << "no user namespaces here";
+  {
+    // The probe mounts too: a machine may allow user namespaces but not a tmpfs mount in them.
+    const fs::path probe = dir.path() / "probe";
+    fs::create_directories(probe);
+    const std::string command = "unshare -rm sh -c \"mount -t tmpfs -o size=64k tmpfs '" + probe.string() + "'\" > /dev/null 2>&1";
+    if (std::system(command.c_str()) != 0) GTEST_SKIP() << "no tmpfs in a user namespace here";
+  }
   const auto onSmallDisk = [&](const std::string& command_after_mount, const std::string& listed) {
     const fs::path mount = dir.path() / "small";
     fs::create_directories(mount);

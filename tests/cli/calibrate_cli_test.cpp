@@ -120,6 +120,15 @@ TEST(CalibrateCli, AMissingColumnExitsWith2AndNamesIt) {
                                    scratch);
   EXPECT_EQ(map.exit_code, 2);
   EXPECT_NE(map.err.find("'accel'"), std::string::npos) << map.err;
+
+  // An output that is one of the inputs is refused (exit 2), before anything is fitted or written.
+  const std::string before = readWhole(log);
+  const CommandResult onto_log = runCli(join({"calibrate --vehicle ", quoted(sobenCar()), " --data ", quoted(log), " -o ",
+                                              quoted(log)}),
+                                        scratch);
+  EXPECT_EQ(onto_log.exit_code, 2);
+  EXPECT_NE(onto_log.err.find("--data"), std::string::npos) << onto_log.err;
+  EXPECT_EQ(readWhole(log), before);
 }
 
 }  // namespace
