@@ -178,19 +178,23 @@ TEST(DamperIdentification, ZeroDutyLeavesBeta1AndBeta2NotIdentifiable) {
   EXPECT_NEAR(result.parameter(kTau).value, 0.015, 0.05 * 0.015);
 }
 
+// Every parameter held at its prior, each with a reason containing `why`.
+void expectNothingIdentified(const IdentificationResult& result, const std::string& why) {
+  for (const ParameterEstimate& p : result.parameters) {
+    SCOPED_TRACE(p.name);
+    EXPECT_FALSE(p.identifiable);
+    EXPECT_EQ(p.value, p.prior);
+    EXPECT_NE(p.reason.find(why), std::string::npos) << p.reason;
+  }
+}
+
 TEST(DamperIdentification, NoMotionIdentifiesNothing) {
   SyntheticLogOptions options{testTruth()};
   options.duration = 3.0;
   options.motion_scale = 0.0;
   const DamperLog log = makeDamperLog(syntheticLog(options));
   const vehicle::DamperParameters prior;
-  const IdentificationResult result = identifyDamper(log, prior);
-  for (const ParameterEstimate& p : result.parameters) {
-    SCOPED_TRACE(p.name);
-    EXPECT_FALSE(p.identifiable);
-    EXPECT_EQ(p.value, p.prior);
-    EXPECT_NE(p.reason.find("no motion"), std::string::npos) << p.reason;
-  }
+  expectNothingIdentified(identifyDamper(log, prior), "no motion");
 }
 
 // A log whose force column never changes (a disconnected sensor, a zero-filled column) identifies nothing,
@@ -202,13 +206,7 @@ TEST(DamperIdentification, AConstantForceIdentifiesNothing) {
   for (std::size_t i = 0; i < series.names.size(); ++i) {
     if (series.names[i] == "F_ER") std::fill(series.columns[i].begin(), series.columns[i].end(), 0.0);
   }
-  const IdentificationResult result = identifyDamper(makeDamperLog(series), vehicle::DamperParameters{});
-  for (const ParameterEstimate& p : result.parameters) {
-    SCOPED_TRACE(p.name);
-    EXPECT_FALSE(p.identifiable);
-    EXPECT_EQ(p.value, p.prior);
-    EXPECT_NE(p.reason.find("the force is constant"), std::string::npos) << p.reason;
-  }
+  expectNothingIdentified(identifyDamper(makeDamperLog(series), vehicle::DamperParameters{}), "the force is constant");
 }
 
 // A force of the wrong sign (a load cell mounted the other way): the fit drives c_nom to its lower bound
