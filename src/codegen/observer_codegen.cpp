@@ -21,8 +21,8 @@
 //   generateOnlineDamperModel  estimation::OnlineDamperModel       (online_damper_model.cpp)
 //   generateSpring             vehicle::springForce                (corner_forces.cpp)
 //   generateLpvObserver        estimation::LpvObserver             (lpv_observer.cpp: tables, interpolate, step)
-//   generateFaultAlarm         estimation::FaultAlarm              (fault_alarm.cpp), twice: the alarm and the
-//                              verdict's mismatch test (fault_verdict.cpp)
+//   generateFaultAlarm         estimation::FaultAlarm              (fault_alarm.cpp): the alarm and the
+//                              verdict's mismatch test on one excitation ring (fault_verdict.cpp)
 //   generateApi                sim::runEstimators' per-sample loop (the observer, then the alarm on its output)
 // Each returns the state struct it adds to the header, its code for the .c file and its flop count. The
 // constants derived from the gains file (filter coefficients, e^{-T/tau}, ...) are computed here with the
@@ -558,7 +558,7 @@ Part generateFaultAlarm(const Design& d, const Target& t) {
   Part p;
   // The verdict's mismatch test is a second FaultAlarm in the library (fault_verdict.h) with the same gate
   // (the same window over the same alpha_updating): here it shares the gate's ring and keeps only its
-  // counters, so the verdict costs 20-32 bytes of state instead of a second ring.
+  // counters, so the verdict costs 20 B (float) to 40 B (double) of state instead of a second ring.
   p.state = "/* estimation::FaultAlarm's persistence counters, for one threshold. */\ntypedef struct {\n"
             "  uint_least32_t above, below; /* samples with the loss above / below the thresholds */\n"
             "  lpvfe_real loss_sum;\n  int active;\n  lpvfe_real severity;\n} lpvfe_alarm_counters;\n\n"
