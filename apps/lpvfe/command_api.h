@@ -60,10 +60,11 @@ struct CalibrateOptions {
   std::string loss = "huber";
   double loss_scale = 0.0;
   double derivative_cutoff = 0.0;
-  double max_relative_error = 0.5;
+  double max_relative_error = 0.0;  // not given (0): ident::calibrationIdentificationDefaults(rate)
   std::string force_limit = "identify";
   std::string rate = "estimator";  // estimator | filter (ident/damper_calibration.h, estimator_rate)
   bool json = false;
+  double uncertain_sign = -1.0;  // x the rate noise, 0: off; not given (-1): the defaults for the rate
 };
 int runCalibrate(const CalibrateOptions& options);
 

@@ -93,19 +93,21 @@ int runCalibrate(const CalibrateOptions& options) {
   applyMaps(series, options.maps);
 
   ident::CalibrationOptions calibration_options;
-  ident::IdentificationOptions& fit = calibration_options.identification;
-  fit.loss = ident::parseRobustLoss(options.loss);
-  if (!(options.loss_scale >= 0.0)) throw InputError("--loss-scale must be >= 0 N (0: automatic)");
-  fit.loss_scale = options.loss_scale;
-  if (!(options.max_relative_error > 0.0)) throw InputError("--max-relative-error must be > 0");
-  fit.max_relative_standard_error = options.max_relative_error;
-  fit.prior_source = vehicle_path;
-  fit.force_limit = ident::parseForceLimitMode(options.force_limit);
-  calibration_options.log.derivative_cutoff_hz = options.derivative_cutoff;
   if (options.rate != "estimator" && options.rate != "filter") {
     throw InputError("--rate '" + options.rate + "': expected estimator or filter");
   }
   calibration_options.estimator_rate = options.rate == "estimator";
+  calibration_options.identification = ident::calibrationIdentificationDefaults(calibration_options.estimator_rate);
+  ident::IdentificationOptions& fit = calibration_options.identification;
+  fit.loss = ident::parseRobustLoss(options.loss);
+  if (!(options.loss_scale >= 0.0)) throw InputError("--loss-scale must be >= 0 N (0: automatic)");
+  fit.loss_scale = options.loss_scale;
+  // Not given: the defaults for the rate (the option checks refuse a given value outside the range).
+  if (options.max_relative_error > 0.0) fit.max_relative_standard_error = options.max_relative_error;
+  if (options.uncertain_sign >= 0.0) fit.uncertain_sign_threshold = options.uncertain_sign;
+  fit.prior_source = vehicle_path;
+  fit.force_limit = ident::parseForceLimitMode(options.force_limit);
+  calibration_options.log.derivative_cutoff_hz = options.derivative_cutoff;
   // The damper table can only be replaced in place if the file has one (checked before the fit).
   ident::replaceDamperTable(original, "[damper]\n", vehicle_path);
   // An output that is an input (the log, or the vehicle file itself) is refused before the fit.
@@ -202,7 +204,14 @@ void registerCalibrate(CLI::App& app) {
   sub->add_option("--derivative-cutoff", options.derivative_cutoff,
                   "cutoff of the z_def_dot filter (--rate filter), Hz (default: chosen from 50, 100, 150, 200 Hz by the fit)");
   sub->add_option("--max-relative-error", options.max_relative_error,
-                  "relative standard error above which a parameter is not identifiable (default 0.5)");
+                  "relative standard error above which a parameter is not identifiable and is kept at the\n"
+                  "vehicle file's value (default: 0.5 with --rate estimator, 0.1 with --rate filter)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--uncertain-sign", options.uncertain_sign,
+                  "where |z_def_dot| is below this many times its noise, its sign is uncertain, and the model\n"
+                  "restarts there from the derived force (0: off; default: off with --rate estimator, 2 with\n"
+                  "--rate filter; docs/identification.md)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--force-limit", options.force_limit,
                   "identify (default: no limit or a limit value, from the data) or prior (the file's force_max, held)");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");

@@ -148,6 +148,10 @@ void printIdentification(const ident::IdentificationResult& result, const std::s
   const std::string prefix = command + ": ";
   err << prefix << result.samples << " samples; z_def_dot " << result.rate_source << "\n";
   if (!result.derivative_choice.empty()) err << prefix << result.derivative_choice << "\n";
+  if (result.uncertain_sign_rate > 0.0) {
+    err << prefix << result.uncertain_sign_samples << " samples with |z_def_dot| < " << result.uncertain_sign_rate
+        << " m/s (an uncertain sign): the model restarts there from the measured force\n";
+  }
   err << prefix << "duty levels present while moving:";
   for (double level : result.duty_levels) err << " " << level;
   err << "\n";
@@ -190,6 +194,8 @@ void addIdentificationJson(const ident::IdentificationResult& result, io::Json& 
   summary["samples"] = result.samples;
   summary["rate_source"] = result.rate_source;
   summary["derivative_choice"] = result.derivative_choice;
+  summary["uncertain_sign_samples"] = result.uncertain_sign_samples;
+  summary["uncertain_sign_rate"] = result.uncertain_sign_rate;
   summary["loss"] = result.loss;
   summary["loss_scale"] = result.loss_scale;
   io::Json estimates, errors, intervals, identifiable, parameters;

@@ -69,11 +69,14 @@ bool isHeader(const std::string& line) {
 
 // The run-time estimator's rate (estimation/rate_estimator.h) for every sample, aligned: its output for raw
 // sample k + delay is the rate of sample k; the last `delay` samples are flushed by holding the last one.
-std::vector<double> estimatorRate(const std::vector<double>& t, const std::vector<double>& z_def) {
+// `noise_gain` receives the rate's white-noise gain, 1/s (rate noise std = z_def noise std x noise_gain).
+std::vector<double> estimatorRate(const std::vector<double>& t, const std::vector<double>& z_def,
+                                  double& noise_gain) {
   const std::size_t n = z_def.size();
   if (n < 2) throw InputError("calibration: the log has fewer than 2 samples");
   const double sample_time = (t.back() - t.front()) / static_cast<double>(n - 1);
   estimation::RateEstimator rate(estimation::RateOptions{}, sample_time);
+  noise_gain = std::sqrt(rate.whiteNoiseGain());
   const auto delay = static_cast<std::size_t>(rate.delay());
   std::vector<double> rates;
   rates.reserve(n);
@@ -87,6 +90,15 @@ std::vector<double> estimatorRate(const std::vector<double>& t, const std::vecto
 }
 
 }  // namespace
+
+IdentificationOptions calibrationIdentificationDefaults(bool estimator_rate) {
+  IdentificationOptions options;
+  if (!estimator_rate) {
+    options.uncertain_sign_threshold = 2.0;
+    options.max_relative_standard_error = 0.1;
+  }
+  return options;
+}
 
 std::vector<double> derivedDamperForce(const std::vector<double>& z_def, const std::vector<double>& zs_ddot,
                                        const vehicle::VehicleParameters& vehicle) {
@@ -123,15 +135,19 @@ CalibrationResult calibrateDamper(const io::TimeSeries& series, const vehicle::V
   log.source = series.source;
   log.add("t", series.column("t"));
   log.add("z_def", z_def);
+  DamperLogOptions log_options = options.log;
   if (series.has("z_def_dot")) {
     log.add("z_def_dot", series.column("z_def_dot"));
   } else if (options.estimator_rate) {
-    log.add("z_def_dot", estimatorRate(series.column("t"), z_def));
+    double noise_gain = 0.0;
+    log.add("z_def_dot", estimatorRate(series.column("t"), z_def, noise_gain));
+    // Its noise, for the identification's data rules (which samples clearly move). With the default
+    // settings for this rate there are no restarts (calibrationIdentificationDefaults).
+    log_options.rate_column_noise = result.z_def_noise * noise_gain;
   }
   log.add(options.log.duty_column, series.column(options.log.duty_column));
   const std::string force_column = "F_damper (derived: -(m_s zs_ddot + F_spring(z_def)))";
   log.add(force_column, derivedDamperForce(z_def, zs_ddot, vehicle));
-  DamperLogOptions log_options = options.log;
   log_options.require_force = true;
   log_options.require_duty = true;
   log_options.force_column = force_column;

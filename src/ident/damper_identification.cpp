@@ -154,6 +154,44 @@ detail::LagModelData modelData(const DamperLog& log, const vehicle::DamperParame
   return data;
 }
 
+// Marks the samples whose rate's sign is uncertain (|z_def_dot| < threshold x rate noise) as restarts from
+// the measured force (damper_identification.h, "Uncertain sign"); returns the threshold in m/s (0: off).
+double addUncertainSignRestarts(detail::LagModelData& data, const DamperLog& log, double threshold_in_noise) {
+  if (!(threshold_in_noise > 0.0) || !(log.rate_noise > 0.0)) return 0.0;
+  const double threshold = threshold_in_noise * log.rate_noise;
+  const std::size_t n = log.size();
+  data.restart.assign(n, kNaN);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::abs(log.z_def_dot[i]) < threshold) data.restart[i] = log.force[i];
+  }
+  // The interval leaving an uncertain run takes the next certain sample's sign: the reversal, if any, is
+  // inside the run, and the restart already holds the force it produced.
+  for (std::size_t i = n - 1; i-- > 0;) {
+    if (std::isfinite(data.restart[i])) data.sign[i] = data.sign[i + 1];
+  }
+  return threshold;
+}
+
+bool isRestart(const detail::LagModelData& data, std::size_t i) {
+  return !data.restart.empty() && std::isfinite(data.restart[i]);
+}
+
+std::size_t restartCount(const detail::LagModelData& data) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < data.restart.size(); ++i) count += isRestart(data, i) ? 1 : 0;
+  return count;
+}
+
+// The residuals of the samples that carry one (restarts left out).
+std::vector<double> informativeResiduals(const detail::LagModelData& data, const std::vector<double>& residual) {
+  std::vector<double> kept;
+  kept.reserve(residual.size());
+  for (std::size_t i = 0; i < residual.size(); ++i) {
+    if (!isRestart(data, i)) kept.push_back(residual[i]);
+  }
+  return kept;
+}
+
 std::vector<double> runModel(const detail::LagModelData& data, const Theta& theta) {
   std::vector<double> force(data.t->size());
   detail::runLagModelWithLimit(data, theta[0], theta[1], theta[2], theta[3], theta[4], theta[kLimit],
@@ -495,7 +533,8 @@ FitState fitModel(const ForceResidual& functor, const DamperLog& log, const Thet
     }
     std::vector<const double*> blocks;
     for (std::size_t j : free) blocks.push_back(&theta[j]);
-    const double dof = static_cast<double>(n) - static_cast<double>(free.size());
+    const double dof =
+        static_cast<double>(n - restartCount(*functor.data)) - static_cast<double>(free.size());
     // Residual variance, times the long-run factor over 10 tau (the lag's memory).
     std::vector<double> residual(n);
     {
@@ -503,7 +542,9 @@ FitState fitModel(const ForceResidual& functor, const DamperLog& log, const Thet
       functor(&current[0], &current[1], &current[2], &current[3], &current[4], &current[5], residual.data());
     }
     const auto lags = static_cast<std::size_t>(std::ceil(10.0 * theta[kTau] / log.sample_time));
-    state.correlation_factor = longRunVarianceFactor(residual, std::min<std::size_t>(lags, n / 10));
+    const std::vector<double> informative = informativeResiduals(*functor.data, residual);
+    state.correlation_factor =
+        longRunVarianceFactor(informative, std::min<std::size_t>(lags, informative.size() / 10));
     const double variance = 2.0 * summary.final_cost / std::max(dof, 1.0) * state.correlation_factor;
     state.residual_std = std::sqrt(2.0 * summary.final_cost / std::max(dof, 1.0));
     Eigen::MatrixXd matrix(static_cast<Eigen::Index>(free.size()), static_cast<Eigen::Index>(free.size()));
@@ -641,11 +682,13 @@ IdentificationResult identifyDamper(const DamperLog& log, const vehicle::DamperP
   }
   start.theta[kLimit] = identify_limit ? kNoLimit : prior_theta[kLimit];
   detail::LagModelData data = modelData(log, prior, log.d_c, chord);
+  result.uncertain_sign_rate = addUncertainSignRestarts(data, log, options.uncertain_sign_threshold);
+  result.uncertain_sign_samples = restartCount(data);
   {
     const std::vector<double> model = runModel(data, start.theta);
     std::vector<double> residual(n);
     for (std::size_t i = 0; i < n; ++i) residual[i] = model[i] - log.force[i];
-    result.initial_sigma = kMadToSigma * medianAbsoluteDeviation(residual);
+    result.initial_sigma = kMadToSigma * medianAbsoluteDeviation(informativeResiduals(data, residual));
   }
   const double sigma = std::max(result.initial_sigma, 1e-12);
   double delta = 0.0;
@@ -674,7 +717,8 @@ IdentificationResult identifyDamper(const DamperLog& log, const vehicle::DamperP
   } else {
     const FitState unlimited = fit;
     limit.cost_no_limit = unlimited.cost;
-    const double n_eff = static_cast<double>(n) / std::max(unlimited.correlation_factor, 1.0);
+    const double n_eff =
+        static_cast<double>(n - result.uncertain_sign_samples) / std::max(unlimited.correlation_factor, 1.0);
     limit.penalty = std::log(n_eff);
     limit.largest_static_force = staticForceReach(log, withTheta(prior, unlimited.theta), kInfinity).second;
     std::vector<double> magnitude(n);
@@ -817,18 +861,25 @@ IdentificationResult identifyDamper(const DamperLog& log, const vehicle::DamperP
   result.t = log.t;
   result.force_measured = log.force;
   result.force_model = runModel(data, theta);
+  result.sign_uncertain.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) result.sign_uncertain[i] = isRestart(data, i) ? 1 : 0;
+  // Over the samples that carry a residual (a restart fits its sample exactly by construction).
+  const std::size_t kept = std::max<std::size_t>(n - result.uncertain_sign_samples, 1);
+  double mean = 0.0;
+  for (std::size_t i = 0; i < n; ++i) mean += isRestart(data, i) ? 0.0 : log.force[i];
+  mean /= static_cast<double>(kept);
   double sse = 0.0, spread = 0.0;
-  const double mean = std::accumulate(log.force.begin(), log.force.end(), 0.0) / static_cast<double>(n);
   for (std::size_t i = 0; i < n; ++i) {
+    if (isRestart(data, i)) continue;
     const double r = result.force_model[i] - log.force[i];
     sse += r * r;
     spread += (log.force[i] - mean) * (log.force[i] - mean);
   }
-  result.rmse = std::sqrt(sse / static_cast<double>(n));
+  result.rmse = std::sqrt(sse / static_cast<double>(kept));
   result.nrmse = spread > 0.0 ? std::sqrt(sse / spread) : kInfinity;
   result.fit_percent = 100.0 * (1.0 - result.nrmse);
   result.saturated_fraction = staticForceReach(log, result.damper, result.damper.force_max).first;
-  if (result.residual_std == 0.0) result.residual_std = std::sqrt(sse / static_cast<double>(n));
+  if (result.residual_std == 0.0) result.residual_std = std::sqrt(sse / static_cast<double>(kept));
   if (!result.converged && result.iterations > 0) {
     result.warnings.push_back("Ceres stopped before convergence: " + result.brief_report);
   }
@@ -856,9 +907,10 @@ IdentificationResult identifyDamper(const io::TimeSeries& series, const DamperLo
     DamperLogOptions trial = log_options;
     trial.derivative_cutoff_hz = std::min(cutoff, 0.4 * nyquist);
     IdentificationResult result = identifyDamper(makeDamperLog(series, trial), prior, options);
-    std::vector<double> residual(result.t.size());
-    for (std::size_t i = 0; i < residual.size(); ++i) {
-      residual[i] = std::abs(result.force_model[i] - result.force_measured[i]);
+    std::vector<double> residual;
+    residual.reserve(result.t.size());
+    for (std::size_t i = 0; i < result.t.size(); ++i) {
+      if (result.sign_uncertain[i] == 0) residual.push_back(std::abs(result.force_model[i] - result.force_measured[i]));
     }
     const double score = median(std::move(residual));
     choice << " " << trial.derivative_cutoff_hz << " Hz: " << number(score, 4) << " N;";

@@ -143,6 +143,7 @@ DamperLog makeDamperLog(const io::TimeSeries& series, const DamperLogOptions& op
   if (series.has("z_def_dot")) {
     log.z_def_dot = finiteColumn(series, "z_def_dot");
     log.rate_measured = true;
+    log.rate_noise = options.rate_column_noise;
     log.rate_source = "measured (the log's z_def_dot column)";
     return log;
   }

@@ -32,6 +32,9 @@ struct LagModelData {
   // crossing[k] in [0, 1]: where in interval k the sign flips (theta); empty: from v by interpolation.
   std::vector<double> crossing;
   double force_max = std::numeric_limits<double>::infinity();
+  // restart[k] finite: F_k is the measured force restart[k], not the recursion's value (samples where the
+  // rate's sign is uncertain, damper_identification.h). Empty, or NaN at k: no restart at k.
+  std::vector<double> restart;
 };
 
 // Calls sink(k, F_k) for k = 0 .. N-1, with the force limit `limit` (N, +infinity: none) in place of
@@ -63,6 +66,8 @@ void runLagModelWithLimit(const LagModelData& data, const T& k_nom, const T& c_n
   };
   if (n == 0) return;
   T force = clip(k_nom * z[0] + c_nom * (n > 1 ? viscousRate(0, false) : v[0]) + controlled(d[0]) * data.sign[0]);
+  const auto restarted = [&](std::size_t k) { return !data.restart.empty() && std::isfinite(data.restart[k]); };
+  if (restarted(0)) force = T(data.restart[0]);
   sink(std::size_t{0}, force);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double h = t[i + 1] - t[i];
@@ -89,6 +94,7 @@ void runLagModelWithLimit(const LagModelData& data, const T& k_nom, const T& c_n
     } else {
       force = a * force + w0 * clip(u_start) + w1 * clip(u_end);
     }
+    if (restarted(i + 1)) force = T(data.restart[i + 1]);
     sink(i + 1, force);
   }
 }

@@ -55,6 +55,7 @@ io::TimeSeries sensorsOnly(const io::TimeSeries& run) {
 CalibrationOptions fixedCutoff() {
   CalibrationOptions options;
   options.estimator_rate = false;
+  options.identification = calibrationIdentificationDefaults(false);
   options.log.derivative_cutoff_hz = 100.0;  // the cutoff the bench log's search picks; saves the search
   return options;
 }
@@ -93,29 +94,69 @@ TEST(DamperCalibration, DerivedForceIsTheForceBalanceOfTheSprungMass) {
   }
 }
 
+// Every parameter the calibration calls identifiable within 3 % of the plant's; the ones it holds are held
+// for the relative standard error (not for a data rule: the drive moves the damper at six duty levels).
+void expectIdentifiableWithin3Percent(const CalibrationResult& calibration, const vehicle::DamperParameters& plant) {
+  const IdentificationResult& result = calibration.identification;
+  const auto truth = values(plant);
+  for (std::size_t j = 0; j < kParameterCount; ++j) {
+    const ParameterEstimate& p = result.parameters[j];
+    SCOPED_TRACE(p.name);
+    if (p.identifiable) {
+      EXPECT_NEAR(p.value, truth[j], 0.03 * truth[j]);
+    } else {
+      EXPECT_NE(p.reason.find("relative standard error"), std::string::npos) << p.reason;
+    }
+  }
+}
+
 TEST(DamperCalibration, RecoversTheDamperOfAHealthyDriveFromTheCarsOwnSensors) {
   const vehicle::VehicleParameters car = io::loadVehicle(sobenCarPath());
   const CalibrationResult calibration = calibrateDamper(sensorsOnly(moderateDrive()), car, fixedCutoff());
   SCOPED_TRACE(describe(calibration));
   const IdentificationResult& result = calibration.identification;
-  const auto truth = values(car.damper);
   // z_def_dot derived from a 0.1 mm deflection sensor: the viscous term takes the filtered rate (the chord
   // slope would put 8.5 N of noise per sample into the static force before the clip).
   EXPECT_EQ(result.viscous_rate, "filtered rate");
-  // The dominant terms within 3 %; beta2 within 5 % (measured +4.2 %: the reversals of z_def_dot placed
-  // from the noisy deflection); k_nom z_def (0.45 N at the stroke) is below that model error and is not
-  // checked (measured +61 %, standard error 13 N/m).
-  for (std::size_t j : {std::size_t{kCNom}, std::size_t{kBeta1}, std::size_t{kTau}}) {
-    SCOPED_TRACE(result.parameters[j].name);
-    EXPECT_TRUE(result.parameters[j].identifiable);
-    EXPECT_NEAR(result.parameters[j].value, truth[j], 0.03 * truth[j]);
+  // Measured: c_nom +0.3 %, beta1 -0.3 %, beta2 -0.3 %, tau +0.1 %; k_nom z_def (0.2-0.4 N) is determined
+  // only to a relative standard error of 12 % and is held at the file's value.
+  expectIdentifiableWithin3Percent(calibration, car.damper);
+  for (std::size_t j : {std::size_t{kCNom}, std::size_t{kBeta1}, std::size_t{kBeta2}, std::size_t{kTau}}) {
+    EXPECT_TRUE(result.parameters[j].identifiable) << result.parameters[j].name << ": " << result.parameters[j].reason;
   }
-  EXPECT_TRUE(result.parameter(kBeta2).identifiable);
-  EXPECT_NEAR(result.parameter(kBeta2).value, truth[kBeta2], 0.05 * truth[kBeta2]);
+  // The restarts where the rate's sign is uncertain (|z_def_dot| < 2 x its noise): a few % of the samples.
+  EXPECT_GT(result.uncertain_sign_samples, result.samples / 100);
+  EXPECT_LT(result.uncertain_sign_samples, result.samples / 5);
   EXPECT_GT(result.fit_percent, 95.0);
   // The derived force's noise: m_s sigma_a + k_s sigma_z = 0.11 + 0.14 N, rss 0.18 N; z_def's estimate is good.
   EXPECT_NEAR(calibration.z_def_noise, 1e-4, 0.1e-4);
   EXPECT_LT(result.rmse, 0.5);
+}
+
+TEST(DamperCalibration, RestartsWhereTheRateSignIsUncertainRemoveTheBiasOfADriveThatSticks) {
+  // At 3.5 mm the damper sticks more often than at 4 mm, and the sign of a rate derived from a 0.1 mm
+  // sensor is a coin toss near every reversal. Run through those samples with that sign, the model is
+  // wrong there and for ~3 tau after. Measured on this 12 s drive: without the restarts c_nom +4.2 %,
+  // beta1 +7.0 %, beta2 +9.4 %; restarted from the derived force there (the default) c_nom +0.1 %, beta1
+  // +1.8 %, beta2 +0.8 %, tau +0.2 % (24 s at 3.5 mm: all within 2 %).
+  const vehicle::VehicleParameters car = io::loadVehicle(sobenCarPath());
+  const io::TimeSeries log = sensorsOnly(healthyDrive(sobenCarPath(), 0.0035, 12.0));
+  {
+    const CalibrationResult calibration = calibrateDamper(log, car, fixedCutoff());
+    SCOPED_TRACE("filter rate, restarts\n" + describe(calibration));
+    expectIdentifiableWithin3Percent(calibration, car.damper);
+    EXPECT_TRUE(calibration.identification.parameter(kBeta2).identifiable);
+  }
+  {
+    CalibrationOptions without = fixedCutoff();
+    without.identification.uncertain_sign_threshold = 0.0;
+    const CalibrationResult calibration = calibrateDamper(log, car, without);
+    SCOPED_TRACE("filter rate, no restarts\n" + describe(calibration));
+    EXPECT_EQ(calibration.identification.uncertain_sign_samples, 0u);
+    const auto truth = values(car.damper);
+    EXPECT_GT(calibration.identification.parameter(kBeta1).value, 1.05 * truth[kBeta1]);
+    EXPECT_GT(calibration.identification.parameter(kBeta2).value, 1.05 * truth[kBeta2]);
+  }
 }
 
 TEST(DamperCalibration, WithALoggedRateRecoversEveryParameterWithin3Percent) {
@@ -215,7 +256,11 @@ TEST(DamperCalibration, AConsistentScaleErrorOfMsAndKsScalesTheDamperForcesAlike
   const auto a = values(right.identification.damper);
   const auto b = values(wrong.identification.damper);
   // The force-like parameters scale by 1.1, the shape parameters do not (the fit is scale-equivariant).
+  // k_nom only where both calibrations identify it (from a 0.1 mm sensor it is held at the file's value).
   for (std::size_t j : {std::size_t{kKNom}, std::size_t{kCNom}, std::size_t{kBeta1}}) {
+    if (j == kKNom && !(right.identification.parameters[j].identifiable && wrong.identification.parameters[j].identifiable)) {
+      continue;
+    }
     EXPECT_NEAR(b[j] / a[j], 1.1, 0.005) << right.identification.parameters[j].name;
   }
   EXPECT_NEAR(b[kBeta2] / a[kBeta2], 1.0, 0.005);

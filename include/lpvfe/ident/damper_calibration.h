@@ -49,8 +49,29 @@
 
 namespace lpvfe::ident {
 
+// The identification settings a calibration starts from, per rate (CalibrationOptions::estimator_rate):
+// - the estimator's rate (true, the default): identify's own defaults. That calibration exists to fit the
+//   model as the observer will run it, through the uncertain samples with their noisy sign, and k_nom free
+//   absorbs part of the model error the noisy rate leaves (held at 10 %, beta1 went from within 5 % to
+//   +7 % on the calibrate CLI test's drive).
+// - the filter's rate (false: the physical parameters):
+//   - uncertain_sign_threshold = 2: the model restarts from the derived force where |z_def_dot| is below
+//     2x its noise (damper_identification.h, "Uncertain sign"). With a 0.1 mm deflection sensor the rate's
+//     sign is a coin toss near every reversal and wherever the damper sticks; without the restarts c_nom,
+//     beta1 and beta2 came out 2-5 % high on a 4 mm drive and 4-9 % on a 3.5 mm one (where it sticks
+//     more); with them all four are within 2 % on drives of 3 to 5 mm (docs/identification.md). Not on
+//     the estimator's rate: measured on the stress campaign, restarts there took the hysteretic
+//     (Bouc-Wen) damper's fault-free LPV bias from -0.010 to +0.036 (they fit beta1 to the strokes
+//     between reversals, 28 N against 36 N, and the observer then runs that weaker model through the
+//     reversals as well);
+//   - max_relative_standard_error = 0.1: a parameter the drive determines only to worse than 10 % is held
+//     at the vehicle file's value, and said so, rather than written as if measured (k_nom from a 0.1 mm
+//     sensor: its term is 0.2-0.4 N, standard errors of 10-25 %, errors of up to 2 of them).
+IdentificationOptions calibrationIdentificationDefaults(bool estimator_rate);
+
 struct CalibrationOptions {
-  IdentificationOptions identification;  // prior_source: name the vehicle file here
+  // prior_source: the vehicle file. Set estimator_rate first, then calibrationIdentificationDefaults(it).
+  IdentificationOptions identification = calibrationIdentificationDefaults(true);
   DamperLogOptions log;                  // derivative cutoff; the force column is the derived force
   std::string acceleration_column = "zs_ddot";  // m/s^2
   // Without a logged z_def_dot: true (default) takes the rate the run-time estimator itself computes, the

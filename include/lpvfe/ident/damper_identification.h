@@ -23,6 +23,24 @@
 // interval, the Coulomb step is placed at the zero of z_def_dot interpolated linearly and its lag integrated
 // exactly on both sides (src/ident/lag_model.h): smearing it over the interval costs ~0.05-0.1 N rms.
 //
+// Uncertain sign (off unless uncertain_sign_threshold > 0; calibration turns it on). Where |z_def_dot| is
+// below uncertain_sign_threshold times the rate's noise,
+// the sign S of a derived (or noisy) rate is a coin toss, and so is the Coulomb term of the model; on a real
+// damper those are also the samples where it sticks (the force is whatever holds the stroke still, not
+// +-beta1 d_c^beta2). A model run through them with the noisy sign is wrong there and, through the lag, for
+// ~3 tau after; that error is not zero-mean (the sign errors fall where the force reverses) and biased
+// c_nom, beta1 and beta2 by 2-22 % on drives that stick (measured on the Soben-car calibration drives at
+// 3.5 and 4 mm, 0.1 mm deflection noise; docs/identification.md). So at those samples the model state is
+// restarted from the measured force (F_k := F_measured,k), the sample carries no residual, and the sign of
+// the interval that leaves the run is that of the next certain sample (the reversal happened inside the
+// run). The parameters are then identified from the strokes between, each starting from the measured
+// force: the restart costs the derived force's noise (white, so no bias) and the information of the
+// uncertain samples. Every residual statistic (MAD scale, s^2 with N - p, the long-run factor, rmse and
+// fit_percent, the limit's n_eff) counts only the other samples. Why it is off for `identify`: a bench log
+// (10 um deflection sensor) has few uncertain samples and a force sensor; there the restarts gain nothing
+// and the restart from a noisy force value moved tau by 0.14 % on the synthetic bench log, outside its own
+// 95 % interval (a standard error of 0.07 %).
+//
 // Fit. Residuals r_k = F_model,k - F_measured,k over every sample; automatic differentiation (ceres::Jet)
 // through the recursion. Robust loss rho per sample: Ceres' LossFunction acts on a whole residual block's
 // squared norm, and the recursion couples all samples into one block, so each residual is mapped to
@@ -115,6 +133,11 @@ struct IdentificationOptions {
   double loss_scale = 0.0;  // N; 0: 1.345 (Huber) or 2.385 (Cauchy) times 1.4826 MAD of the initial fit
   double max_relative_standard_error = 0.5;  // above it a parameter is "not identifiable"
   int max_iterations = 200;                  // Ceres iterations per solve
+  // Samples whose |z_def_dot| is below this many times the rate's noise (DamperLog::rate_noise) have an
+  // uncertain sign: there the model is restarted from the measured force and the sample carries no
+  // residual (see "Uncertain sign" above). 0 (the default for `identify`) turns it off; with an unknown
+  // rate noise it is off. Calibration uses 2 (damper_calibration.h).
+  double uncertain_sign_threshold = 0.0;
   // Where the prior values come from, for the reports ("vehicles/soben-car.toml", "built-in soben-car").
   std::string prior_source = "built-in soben-car (Table 2)";
 };
@@ -182,9 +205,15 @@ struct IdentificationResult {
   std::string viscous_rate;          // what the viscous term used: "measured", "chord slope", "filtered rate"
   std::string derivative_choice;     // how the derivative cutoff was chosen (series overload), or empty
   std::size_t samples = 0;
+  // Samples where the rate's sign was uncertain (|z_def_dot| < uncertain_sign_threshold x rate noise): the
+  // model restarts there from the measured force, and they are left out of every residual statistic.
+  std::size_t uncertain_sign_samples = 0;
+  double uncertain_sign_rate = 0.0;  // the threshold used, m/s (0: off)
   std::vector<std::string> warnings;
-  // Model versus measurement (the paper's Fig 3).
+  // Model versus measurement (the paper's Fig 3). force_model equals force_measured where the sign was
+  // uncertain (the restarts); sign_uncertain marks those samples (1).
   std::vector<double> t, force_measured, force_model;
+  std::vector<unsigned char> sign_uncertain;
 
   const ParameterEstimate& parameter(ParameterIndex index) const { return parameters[index]; }
 };

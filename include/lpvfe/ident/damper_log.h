@@ -39,6 +39,10 @@ struct DamperLogOptions {
   double derivative_cutoff_hz = 0.0;   // derivative filter cutoff, Hz; 0: min(50 Hz, 0.2 / sample time)
   double derivative_zeta = 0.0;        // derivative filter damping ratio; 0: 0.5 zero-phase, 0.7 causal
   bool causal_rate = false;            // derive z_def_dot with the forward (causal) filter only
+  // The white-noise standard deviation of a z_def_dot column the log brings, m/s (0: unknown, as for a
+  // rate sensor). Calibration sets it for the run-time estimator's rate it adds (damper_calibration.h), so
+  // the identification knows where that rate's sign is uncertain.
+  double rate_column_noise = 0.0;
 };
 
 struct DamperLog {
@@ -53,7 +57,8 @@ struct DamperLog {
   double sample_time = 0.0;         // mean sample interval, s
   double derivative_cutoff_hz = 0.0;  // cutoff used when z_def_dot was derived, Hz (0 if measured)
   // Noise of the derived z_def_dot, m/s: sigma_z (estimated from the second differences of z_def, whose
-  // signal part h^2 z'' is negligible at bench rates) times the filter's white-noise gain. 0 if measured.
+  // signal part h^2 z'' is negligible at bench rates) times the filter's white-noise gain. For a z_def_dot
+  // column: DamperLogOptions::rate_column_noise (0: unknown).
   double z_def_noise = 0.0;           // m
   double rate_noise = 0.0;            // m/s
 
