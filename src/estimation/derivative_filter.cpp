@@ -23,31 +23,20 @@ DerivativeFilter::DerivativeFilter(const DerivativeFilterOptions& options) : opt
   const double wc = 2.0 * std::numbers::pi * options.cutoff_hz;
   const double K = 2.0 / T;  // Tustin, no prewarping (see the header)
   const double a0 = K * K + 2.0 * options.zeta * wc * K + wc * wc;
-  b0_ = wc * wc * K / a0;
-  a1_ = 2.0 * (wc * wc - K * K) / a0;
-  a2_ = (K * K - 2.0 * options.zeta * wc * K + wc * wc) / a0;
+  design_.b0 = wc * wc * K / a0;
+  design_.a1 = 2.0 * (wc * wc - K * K) / a0;
+  design_.a2 = (K * K - 2.0 * options.zeta * wc * K + wc * wc) / a0;
+  lpvfe_filter_reset(&state_);
 }
 
-void DerivativeFilter::reset(double z0) {
-  x1_ = x2_ = z0;
-  y1_ = y2_ = 0.0;
-  initialised_ = true;
-}
+void DerivativeFilter::reset(double z0) { lpvfe_filter_reset_at(&state_, z0); }
 
-double DerivativeFilter::step(double z) {
-  if (!initialised_) reset(z);
-  const double y = b0_ * (z - x2_) - a1_ * y1_ - a2_ * y2_;
-  x2_ = x1_;
-  x1_ = z;
-  y2_ = y1_;
-  y1_ = y;
-  return y;
-}
+double DerivativeFilter::step(double z) { return lpvfe_filter_step(&design_, &state_, z); }
 
 std::complex<double> DerivativeFilter::frequencyResponse(double frequency_hz) const {
   const double theta = 2.0 * std::numbers::pi * frequency_hz * options_.sample_time;
   const std::complex<double> zi = std::polar(1.0, -theta);  // z^-1
-  return b0_ * (1.0 - zi * zi) / (1.0 + a1_ * zi + a2_ * zi * zi);
+  return design_.b0 * (1.0 - zi * zi) / (1.0 + design_.a1 * zi + design_.a2 * zi * zi);
 }
 
 std::complex<double> DerivativeFilter::prototypeResponse(double frequency_hz) const {
@@ -62,7 +51,7 @@ double DerivativeFilter::whiteNoiseGain() const {
   double x1 = 0.0, x2 = 0.0, y1 = 0.0, y2 = 0.0, sum = 0.0;
   for (long k = 0; k < 100000000L; ++k) {
     const double x = k == 0 ? 1.0 : 0.0;
-    const double y = b0_ * (x - x2) - a1_ * y1 - a2_ * y2;
+    const double y = design_.b0 * (x - x2) - design_.a1 * y1 - design_.a2 * y2;
     x2 = x1;
     x1 = x;
     y2 = y1;

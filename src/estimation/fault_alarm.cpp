@@ -14,50 +14,40 @@ FaultAlarm::FaultAlarm(const AlarmOptions& options, double sample_time) : option
                                 "0 <= hysteresis < threshold and min_excited_fraction in [0, 1] (threshold " +
                                 std::to_string(options.threshold) + ", persistence " + std::to_string(options.persistence) + " s)");
   }
-  excited_.assign(static_cast<std::size_t>(std::ceil(options.excitation_window / sample_time)), 0);
-  persistence_samples_ = static_cast<int>(std::ceil(options.persistence / sample_time));
+  sample_time_ = sample_time;
+  gate_design_.window = static_cast<unsigned long>(std::ceil(options.excitation_window / sample_time));
+  // The gate opens with a full window and excited >= min_excited_fraction x window samples: for an integer
+  // count that is excited >= the ceiling.
+  gate_design_.min_excited =
+      static_cast<unsigned long>(std::ceil(options.min_excited_fraction * static_cast<double>(gate_design_.window)));
+  counters_design_ = countersDesign(options.threshold);
+  ring_.assign(lpvfe_gate_ring_bytes(&gate_design_), 0);
   reset();
 }
 
+lpvfe_counters_design FaultAlarm::countersDesign(double threshold) const {
+  lpvfe_counters_design d{};
+  d.persistence = static_cast<unsigned long>(std::ceil(options_.persistence / sample_time_));
+  d.threshold = threshold;
+  d.clear = threshold - options_.hysteresis;
+  return d;
+}
+
 void FaultAlarm::reset() {
-  std::fill(excited_.begin(), excited_.end(), 0);
-  next_ = filled_ = excited_count_ = 0;
-  above_ = below_ = 0;
-  loss_sum_ = 0.0;
-  state_ = AlarmState{};
+  lpvfe_gate_reset(&gate_);
+  lpvfe_counters_reset(&counters_);
 }
 
 AlarmState FaultAlarm::step(double alpha_hat, bool alpha_updating) {
-  if (filled_ == excited_.size()) {
-    excited_count_ -= excited_[next_];
-  } else {
-    ++filled_;
+  // counters hold while the gate is closed: a held alpha_hat is no new evidence
+  if (lpvfe_gate_step(&gate_design_, &gate_, ring_.data(), alpha_updating ? 1 : 0)) {
+    lpvfe_counters_step(&counters_design_, &counters_, 1.0 - alpha_hat);
   }
-  excited_[next_] = alpha_updating ? 1 : 0;
-  excited_count_ += excited_[next_];
-  next_ = (next_ + 1) % excited_.size();
-  state_.verdict_available = filled_ == excited_.size() &&
-                             static_cast<double>(excited_count_) >= options_.min_excited_fraction * static_cast<double>(filled_);
-  if (!state_.verdict_available) return state_;  // counters hold: a held alpha_hat is no new evidence
-
-  const double loss = 1.0 - alpha_hat;
-  if (loss > options_.threshold) {
-    loss_sum_ = above_ == 0 ? loss : loss_sum_ + loss;
-    ++above_;
-  } else {
-    above_ = 0;
-  }
-  below_ = loss < options_.threshold - options_.hysteresis ? below_ + 1 : 0;
-  if (!state_.active && above_ >= persistence_samples_) {
-    state_.active = true;
-    state_.severity = loss_sum_ / above_;
-  } else if (state_.active && below_ >= persistence_samples_) {
-    state_.active = false;
-    state_.severity = 0.0;
-  } else if (state_.active && above_ > 0) {
-    state_.severity = loss_sum_ / above_;
-  }
-  return state_;
+  AlarmState state;
+  state.active = counters_.active != 0;
+  state.verdict_available = gate_.available != 0;
+  state.severity = counters_.severity;
+  return state;
 }
 
 }  // namespace lpvfe::estimation

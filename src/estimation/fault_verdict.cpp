@@ -2,6 +2,11 @@
 
 namespace lpvfe::estimation {
 
+static_assert(static_cast<int>(Verdict::kNotExcited) == LPVFE_VERDICT_NOT_EXCITED && static_cast<int>(Verdict::kHealthy) == LPVFE_VERDICT_HEALTHY &&
+                  static_cast<int>(Verdict::kDegraded) == LPVFE_VERDICT_DEGRADED &&
+                  static_cast<int>(Verdict::kModelMismatch) == LPVFE_VERDICT_MODEL_MISMATCH,
+              "the kernel's verdict codes are the library's");
+
 const char* toString(Verdict verdict) {
   switch (verdict) {
     case Verdict::kNotExcited: return "not_excited";
@@ -12,34 +17,29 @@ const char* toString(Verdict verdict) {
   return "unknown";
 }
 
-AlarmOptions FaultVerdict::mirrored(const VerdictOptions& options) {
+FaultVerdict::FaultVerdict(const VerdictOptions& options, double sample_time) {
+  // The alarm's checks, for its options and for the mirrored ones (the mismatch threshold in their place).
+  const FaultAlarm alarm(options.alarm, sample_time);
   AlarmOptions excess = options.alarm;
   excess.threshold = options.mismatch_threshold;
-  return excess;
+  (void)FaultAlarm(excess, sample_time);
+  design_.gate = alarm.gateDesign();
+  design_.loss = alarm.countersDesign(options.alarm.threshold);
+  design_.excess = alarm.countersDesign(options.mismatch_threshold);
+  ring_.assign(lpvfe_gate_ring_bytes(&design_.gate), 0);
+  reset();
 }
 
-FaultVerdict::FaultVerdict(const VerdictOptions& options, double sample_time)
-    : alarm_(options.alarm, sample_time), excess_(mirrored(options), sample_time) {}
-
-void FaultVerdict::reset() {
-  alarm_.reset();
-  excess_.reset();
-}
+void FaultVerdict::reset() { lpvfe_verdict_reset(&state_); }
 
 VerdictState FaultVerdict::step(double alpha_hat, bool alpha_updating) {
+  lpvfe_output out{};
+  lpvfe_verdict_step(&design_, &state_, ring_.data(), alpha_hat, alpha_updating ? 1 : 0, &out);
   VerdictState state;
-  state.alarm = alarm_.step(alpha_hat, alpha_updating);
-  // 1 - (2 - alpha_hat) = alpha_hat - 1: the excess over a healthy damper, judged like a loss.
-  const bool excess = excess_.step(2.0 - alpha_hat, alpha_updating).active;
-  if (state.alarm.active) {
-    state.verdict = Verdict::kDegraded;
-  } else if (excess) {
-    state.verdict = Verdict::kModelMismatch;
-  } else if (!state.alarm.verdict_available) {
-    state.verdict = Verdict::kNotExcited;
-  } else {
-    state.verdict = Verdict::kHealthy;
-  }
+  state.verdict = static_cast<Verdict>(out.verdict);
+  state.alarm.active = out.alarm_active != 0;
+  state.alarm.verdict_available = out.verdict_available != 0;
+  state.alarm.severity = out.severity;
   return state;
 }
 

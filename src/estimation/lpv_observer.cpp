@@ -7,133 +7,134 @@
 #include "lpvfe/vehicle/corner_forces.h"
 
 namespace lpvfe::estimation {
+
+// The gains file's tables in the kernel's layout (row-major per grid point), and the design pointing into them.
+struct LpvObserver::Tables {
+  std::vector<double> grid, phi, gamma, gamma_ramp;
+  std::vector<lpvfe_segment> segments;
+  lpvfe_lpv_design design{};
+  Tables() = default;
+  Tables(const Tables&) = delete;  // the design points into the vectors
+  Tables& operator=(const Tables&) = delete;
+};
+
+namespace {
+
+void appendRowMajor(const Eigen::MatrixXd& m, std::vector<double>& out) {
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out.push_back(m(i, j));
+  }
+}
+
+lpvfe_spring_design springDesign(const vehicle::VehicleParameters& vehicle, bool compensate) {
+  const vehicle::SpringNonlinearity& spring = vehicle.spring;
+  lpvfe_spring_design d{};
+  d.k_s = vehicle.corner.k_s;
+  d.k_s3 = spring.k_s3;
+  d.bump = spring.bump_stop_gap > 0.0 && spring.bump_stop_k > 0.0 ? 1 : 0;  // as vehicle::springForce
+  d.bump_stop_gap = spring.bump_stop_gap;
+  d.bump_stop_k = spring.bump_stop_k;
+  d.nonlinear = spring.k_s3 != 0.0 || d.bump ? 1 : 0;
+  // A linear spring's F_s - k_s z_def is exactly 0: the kernel skips it.
+  d.compensate = compensate && d.nonlinear ? 1 : 0;
+  return d;
+}
+
+}  // namespace
+
 LpvObserver::LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& options)
-    : vehicle_(gains.vehicle),
-      damper_(gains.vehicle.damper, options.rate, gains.sample_time),
-      options_(options),
-      sample_time_(gains.sample_time),
-      rho_max_(gains.rho_max),
-      rho_eps_(gains.rho_eps),
-      rate_freeze_(options.rate_uncertainty_factor * gains.noise_z_def * damper_.rateNoiseGain()),
-      output_decay_(options.output_time_constant > 0.0 ? std::exp(-gains.sample_time / options.output_time_constant) : 0.0),
-      banded_(gains.scheduling == "banded"),
-      alpha_index_(gains.alpha_index),
-      grid_(gains.rho_grid) {
+    : vehicle_(gains.vehicle), sample_time_(gains.sample_time), delay_(0) {
+  const OnlineDamperModel damper(gains.vehicle.damper, options.rate, gains.sample_time);
+  delay_ = damper.delay();
+  const std::vector<double>& grid = gains.rho_grid;
   const int n = gains.states();
-  if (n > kMaxStates || gains.phi.size() != grid_.size() || gains.gamma.size() != grid_.size() ||
-      gains.gamma_ramp.size() != grid_.size() || grid_.size() < 2) {
+  if (n > kMaxStates || gains.phi.size() != grid.size() || gains.gamma.size() != grid.size() ||
+      gains.gamma_ramp.size() != grid.size() || grid.size() < 2 || grid.size() > 65535 || gains.alpha_index < 0 ||
+      gains.alpha_index >= n) {
     throw std::invalid_argument("LPV observer: inconsistent gains table in " + gains.source);
   }
-  for (std::size_t i = 0; i < grid_.size(); ++i) {
-    phi_.emplace_back(gains.phi[i]);
-    gamma_.emplace_back(gains.gamma[i]);
-    gamma_ramp_.emplace_back(gains.gamma_ramp[i]);
+  static_assert(kMaxStates == LPVFE_MAX_STATES, "the kernel's state holds the largest model");
+  auto tables = std::make_shared<Tables>();
+  tables->grid = grid;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    appendRowMajor(gains.phi[i], tables->phi);
+    appendRowMajor(gains.gamma[i], tables->gamma);
+    appendRowMajor(gains.gamma_ramp[i], tables->gamma_ramp);
   }
+  const bool banded = gains.scheduling == "banded";
   // Segments: runs of strictly ascending grid points (a repeated or reset point starts a new one).
-  Segment current;
-  for (std::size_t i = 1; i <= grid_.size(); ++i) {
-    if (i == grid_.size() || !(grid_[i] > grid_[i - 1])) {
-      current.last = i - 1;
-      const double middle = 0.5 * (grid_[current.first] + grid_[current.last]);
-      current.frozen = banded_ && std::abs(middle) < rho_eps_;
-      segments_.push_back(current);
-      current.first = i;
+  lpvfe_segment current{};
+  for (std::size_t i = 1; i <= grid.size(); ++i) {
+    if (i == grid.size() || !(grid[i] > grid[i - 1])) {
+      current.last = static_cast<unsigned short>(i - 1);
+      const double middle = 0.5 * (grid[current.first] + grid[current.last]);
+      current.frozen = banded && std::abs(middle) < gains.rho_eps ? 1 : 0;
+      tables->segments.push_back(current);
+      current.first = static_cast<unsigned short>(i);
     }
   }
-  const bool has_frozen = std::any_of(segments_.begin(), segments_.end(), [](const Segment& s) { return s.frozen; });
-  const bool has_active = std::any_of(segments_.begin(), segments_.end(), [](const Segment& s) { return !s.frozen; });
-  if (!has_active || (banded_ && !has_frozen)) {
+  const auto& segments = tables->segments;
+  const bool has_frozen = std::any_of(segments.begin(), segments.end(), [](const lpvfe_segment& s) { return s.frozen != 0; });
+  const bool has_active = std::any_of(segments.begin(), segments.end(), [](const lpvfe_segment& s) { return s.frozen == 0; });
+  if (!has_active || (banded && !has_frozen)) {
     throw std::invalid_argument("LPV observer: the rho table of " + gains.source + " lacks a segment of its schedule");
   }
-  x_.resize(n);
-  next_.resize(n);
-  phi_now_.resize(n, n);
-  gamma_now_.resize(n, 3);
-  gamma_ramp_now_.resize(n, 3);
+  lpvfe_lpv_design& d = tables->design;
+  d.damper = damper.kernelDesign();
+  d.spring = springDesign(gains.vehicle, options.compensate_spring);
+  d.states = static_cast<unsigned>(n);
+  d.alpha_index = static_cast<unsigned>(gains.alpha_index);
+  d.grid_points = static_cast<unsigned>(grid.size());
+  d.grid = tables->grid.data();
+  d.segment_count = static_cast<unsigned>(segments.size());
+  d.segments = segments.data();
+  d.phi = tables->phi.data();
+  d.gamma = tables->gamma.data();
+  d.gamma_ramp = tables->gamma_ramp.data();
+  d.rho_max = gains.rho_max;
+  d.rho_eps = gains.rho_eps;
+  d.banded = banded ? 1 : 0;
+  d.rate_freeze = options.rate_uncertainty_factor * gains.noise_z_def * damper.rateNoiseGain();
+  d.output_decay = options.output_time_constant > 0.0 ? std::exp(-gains.sample_time / options.output_time_constant) : 0.0;
+  d.output_gain = 1.0 - d.output_decay;
+  d.alpha_initial = options.alpha_initial;
+  tables_ = std::move(tables);
   reset();
 }
 
+const lpvfe_lpv_design& LpvObserver::kernelDesign() const { return tables_->design; }
+
 void LpvObserver::reset() {
-  damper_.reset();
-  x_.setZero();
-  x_(alpha_index_) = options_.alpha_initial;
-  started_ = false;
-  alpha_filtered_ = options_.alpha_initial;
-  previous_input_.setZero();
-  previous_rho_ = 0.0;
-  rho_ = 0.0;
-  spring_force_ = 0.0;
+  lpvfe_lpv_reset(&tables_->design, &state_);
+  aligned_ = SensorSample{};
 }
 
-void LpvObserver::interpolate(double rho) {
-  const bool frozen = banded_ && std::abs(rho) < rho_eps_;
-  // The segment of the right kind that contains rho (or is nearest: the band edges are open on one side).
-  const Segment* best = nullptr;
-  double best_distance = 0.0;
-  for (const Segment& s : segments_) {
-    if (s.frozen != frozen) continue;
-    const double lo = grid_[s.first], hi = grid_[s.last];
-    const double distance = rho < lo ? lo - rho : (rho > hi ? rho - hi : 0.0);
-    if (best == nullptr || distance < best_distance) {
-      best = &s;
-      best_distance = distance;
-    }
-  }
-  const double r = std::clamp(rho, grid_[best->first], grid_[best->last]);
-  const auto begin = grid_.begin() + static_cast<std::ptrdiff_t>(best->first);
-  const auto end = grid_.begin() + static_cast<std::ptrdiff_t>(best->last) + 1;
-  std::size_t i = static_cast<std::size_t>(std::upper_bound(begin, end, r) - grid_.begin());
-  i = std::clamp(i, best->first + 1, best->last);
-  const double w = (r - grid_[i - 1]) / (grid_[i] - grid_[i - 1]);
-  phi_now_.noalias() = (1.0 - w) * phi_[i - 1] + w * phi_[i];
-  gamma_now_.noalias() = (1.0 - w) * gamma_[i - 1] + w * gamma_[i];
-  gamma_ramp_now_.noalias() = (1.0 - w) * gamma_ramp_[i - 1] + w * gamma_ramp_[i];
+LpvObserver::Vector LpvObserver::state() const {
+  Vector x(static_cast<Eigen::Index>(tables_->design.states));
+  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = state_.x[i];
+  return x;
 }
 
 EstimatorOutput LpvObserver::step(const SensorSample& sample) { return finish(prepare(sample).zs_ddot); }
 
 const SensorSample& LpvObserver::prepare(const SensorSample& raw) {
-  rho_ = damper_.step(raw);
-  spring_force_ = vehicle::springForce(vehicle_, damper_.aligned().z_def);
-  return damper_.aligned();
+  checkDuty(raw.d_c);
+  const lpvfe_input in = toKernel(raw);
+  aligned_ = fromKernel(*lpvfe_lpv_prepare(&tables_->design, &state_, &in));
+  return aligned_;
 }
 
-double LpvObserver::estimatedBodyForce() const {
-  return -spring_force_ - alpha_filtered_ * rho_;
-}
+double LpvObserver::estimatedBodyForce() const { return -state_.spring_force - state_.alpha_filtered * state_.rho; }
 
 EstimatorOutput LpvObserver::finish(double zs_ddot) {
-  const SensorSample& sample = damper_.aligned();
+  lpvfe_output kernel{};
+  lpvfe_lpv_finish(&tables_->design, &state_, zs_ddot, &kernel);
   EstimatorOutput out;
-  out.z_def_dot = sample.z_def_dot;
-  const double rho = rho_;
-  const double known_force =
-      options_.compensate_spring ? spring_force_ - vehicle_.corner.k_s * sample.z_def : 0.0;
-  const Eigen::Vector3d input(sample.z_def, zs_ddot, known_force);
-  const double interval_rho = started_ ? 0.5 * (previous_rho_ + rho) : rho;
-  const double schedule_rho = std::clamp(interval_rho, -rho_max_, rho_max_);
-  out.outside_design_range = std::abs(interval_rho) > rho_max_;
-  // s of the header: the edge observer runs on alpha scaled by s (exactly 1 inside the range, so the
-  // in-range step is bit for bit the plain one).
-  const double scale = out.outside_design_range ? interval_rho / schedule_rho : 1.0;
-  out.alpha_updating = !(banded_ && std::abs(interval_rho) < rho_eps_) && !(banded_ && std::abs(out.z_def_dot) < rate_freeze_);
-  if (started_) {
-    interpolate(schedule_rho);
-    const double alpha_before = x_(alpha_index_);
-    x_(alpha_index_) = scale * alpha_before;
-    next_.noalias() = phi_now_ * x_;
-    next_.noalias() += gamma_now_ * previous_input_;
-    next_.noalias() += gamma_ramp_now_ * (input - previous_input_);
-    x_ = next_;
-    // In the band the table's alpha row is the identity row in exact arithmetic; hold alpha bit for bit.
-    x_(alpha_index_) = out.alpha_updating ? next_(alpha_index_) / scale : alpha_before;
-  }
-  started_ = true;
-  previous_input_ = input;
-  previous_rho_ = rho;
-  out.rho = rho;
-  alpha_filtered_ = output_decay_ * alpha_filtered_ + (1.0 - output_decay_) * x_(alpha_index_);
-  out.alpha_hat = alpha_filtered_;
+  out.alpha_hat = kernel.alpha_hat;
+  out.rho = kernel.rho;
+  out.z_def_dot = kernel.z_def_dot;
+  out.alpha_updating = kernel.alpha_updating != 0;
+  out.outside_design_range = kernel.outside_design_range != 0;
   return out;
 }
 

@@ -50,51 +50,50 @@ RateEstimator::RateEstimator(const RateOptions& options, double sample_time)
       s6 += j2 * j2 * j2;
     }
     const double determinant = (s2 * s6 - s4 * s4) * sample_time;
-    for (int j = -delay_; j <= delay_; ++j) {
+    // c_j for j = 0..h (c_0 = 0; c_{-j} = -c_j, applied to differences by the kernel).
+    for (int j = 0; j <= delay_; ++j) {
       const double jd = j;
-      coefficients_[static_cast<std::size_t>(j + delay_)] = (s6 * jd - s4 * jd * jd * jd) / determinant;
+      design_.coefficients[j] = (s6 * jd - s4 * jd * jd * jd) / determinant;
     }
   }
+  design_.centred = options.method == RateOptions::Method::kCentred ? 1 : 0;
+  design_.window = static_cast<unsigned>(window_);
+  design_.delay = static_cast<unsigned>(delay_);
+  design_.filter = causal_.kernelDesign();
   reset();
 }
 
-void RateEstimator::reset() {
-  causal_ = DerivativeFilter(causal_.options());
-  started_ = false;
-  newest_ = 0;
+void RateEstimator::reset() { lpvfe_rate_reset(&state_); }
+
+lpvfe_input toKernel(const SensorSample& sample) {
+  lpvfe_input in{};
+  in.z_def = sample.z_def;
+  in.zs_ddot = sample.zs_ddot;
+  in.d_c = sample.d_c;
+  in.has_z_def_dot = std::isfinite(sample.z_def_dot) ? 1 : 0;
+  in.z_def_dot = in.has_z_def_dot ? sample.z_def_dot : 0.0;
+  return in;
+}
+
+SensorSample fromKernel(const lpvfe_input& sample) {
+  SensorSample out;
+  out.z_def = sample.z_def;
+  out.zs_ddot = sample.zs_ddot;
+  out.d_c = sample.d_c;
+  out.z_def_dot = sample.z_def_dot;
+  return out;
 }
 
 const SensorSample& RateEstimator::step(const SensorSample& raw) {
-  if (options_.method == RateOptions::Method::kCausal) {
-    const double filtered = causal_.step(raw.z_def);
-    aligned_ = raw;
-    if (!std::isfinite(raw.z_def_dot)) aligned_.z_def_dot = filtered;
-    return aligned_;
-  }
-  if (!started_) {
-    ring_.fill(raw);  // at rest on the first sample
-    started_ = true;
-  }
-  newest_ = (newest_ + 1) % window_;
-  ring_[static_cast<std::size_t>(newest_)] = raw;
-  // v = sum_{j=1..h} c_j (z[c + j] - z[c - j]) around the centre c = k - h: the antisymmetric weights
-  // applied to differences, so a constant (or a large static offset) cancels exactly.
-  const int centre = (newest_ + window_ - delay_) % window_;
-  double rate = 0.0;
-  for (int j = 1; j <= delay_; ++j) {
-    const double ahead = ring_[static_cast<std::size_t>((centre + j) % window_)].z_def;
-    const double behind = ring_[static_cast<std::size_t>((centre - j + window_) % window_)].z_def;
-    rate += coefficient(j) * (ahead - behind);
-  }
-  aligned_ = ring_[static_cast<std::size_t>(centre)];
-  if (!std::isfinite(aligned_.z_def_dot)) aligned_.z_def_dot = rate;
+  const lpvfe_input in = toKernel(raw);
+  aligned_ = fromKernel(*lpvfe_rate_step(&design_, &state_, &in));
   return aligned_;
 }
 
 double RateEstimator::whiteNoiseGain() const {
   if (options_.method == RateOptions::Method::kCausal) return causal_.whiteNoiseGain();
   double sum = 0.0;
-  for (int i = 0; i < window_; ++i) sum += coefficients_[static_cast<std::size_t>(i)] * coefficients_[static_cast<std::size_t>(i)];
+  for (int j = -delay_; j <= delay_; ++j) sum += coefficient(j) * coefficient(j);  // in this order: rate_freeze's bits
   return sum;
 }
 

@@ -32,9 +32,11 @@
 // (46 deg at 70 Hz) but noise std grows as cutoff^1.5; a lower one (say 40 Hz) would attenuate wheel hop by
 // ~23 %. zeta 0.7 gives the flattest gain (Butterworth-like) without overshoot peaking.
 // Implementation: direct form I on the input difference x_k - x_{k-2}, so a large static deflection offset
-// cancels exactly instead of being carried in the filter states. No allocation, no dependency beyond the C++
-// standard library: this runs on microcontrollers.
+// cancels exactly instead of being carried in the filter states. No allocation. The per-sample step is the
+// run-time kernel's (src/kernel/lpvfe_kernel.c, lpvfe_filter_step), the one the generated C code runs.
 #include <complex>
+
+#include "lpvfe_kernel.h"
 
 namespace lpvfe::estimation {
 
@@ -64,13 +66,13 @@ class DerivativeFilter {
   double whiteNoiseGain() const;
 
   const DerivativeFilterOptions& options() const { return options_; }
+  // The coefficients b0 (1/s), a1, a2 as the kernel takes them.
+  const lpvfe_filter_design& kernelDesign() const { return design_; }
 
  private:
   DerivativeFilterOptions options_;
-  double b0_ = 0.0, a1_ = 0.0, a2_ = 0.0;
-  double x1_ = 0.0, x2_ = 0.0;  // z_{k-1}, z_{k-2}
-  double y1_ = 0.0, y2_ = 0.0;  // outputs at k-1, k-2
-  bool initialised_ = false;
+  lpvfe_filter_design design_{};
+  lpvfe_filter_state state_{};  // z and the output at k-1, k-2
 };
 
 }  // namespace lpvfe::estimation

@@ -7,8 +7,11 @@
 //   seconds, alpha was being updated (|rho| >= rho_eps) at least `min_excited_fraction` of the time: with a
 //   stuck or unexcited damper alpha_hat is only held, and a held value is no new evidence.
 //   Severity: the loss averaged over the persistence window, when raised.
-// Allocation-free after construction (a ring buffer of the window).
+// Allocation-free after construction (a ring of bits over the window). The per-sample logic is the run-time
+// kernel's (src/kernel/lpvfe_kernel.c: lpvfe_gate_step, lpvfe_counters_step), the one the generated C runs.
 #include <vector>
+
+#include "lpvfe_kernel.h"
 
 namespace lpvfe::estimation {
 
@@ -33,14 +36,19 @@ class FaultAlarm {
   void reset();
   AlarmState step(double alpha_hat, bool alpha_updating);
 
+  // The kernel's constants: the gate (window and the least excited count, samples) and the persistence
+  // counters for `threshold` (the alarm's own, or the verdict's mismatch threshold).
+  const lpvfe_gate_design& gateDesign() const { return gate_design_; }
+  lpvfe_counters_design countersDesign(double threshold) const;
+
  private:
   AlarmOptions options_;
-  std::vector<unsigned char> excited_;  // ring buffer over the excitation window
-  std::size_t next_ = 0, filled_ = 0, excited_count_ = 0;
-  int persistence_samples_;
-  int above_ = 0, below_ = 0;
-  double loss_sum_ = 0.0;
-  AlarmState state_;
+  double sample_time_;
+  lpvfe_gate_design gate_design_{};
+  lpvfe_counters_design counters_design_{};
+  lpvfe_gate_state gate_{};
+  lpvfe_counters_state counters_{};
+  std::vector<unsigned char> ring_;  // the excitation window, one bit per sample
 };
 
 }  // namespace lpvfe::estimation

@@ -14,7 +14,10 @@
 // Precedence: degraded > model_mismatch > not_excited > healthy. A raised alarm stays "degraded" while the
 // gate is closed (the alarm holds its state: the last evidence was a fault).
 // The mismatch test is the fault alarm mirrored about alpha = 1 (the same persistence, hysteresis and
-// excitation gate), so both sides of 1 are judged by the same rules. Allocation-free after construction.
+// excitation gate), so both sides of 1 are judged by the same rules, behind the one gate. Allocation-free after
+// construction. The per-sample logic is the run-time kernel's (src/kernel/lpvfe_kernel.c, lpvfe_verdict_step).
+#include <vector>
+
 #include "lpvfe/estimation/fault_alarm.h"
 
 namespace lpvfe::estimation {
@@ -43,11 +46,13 @@ class FaultVerdict {
   FaultVerdict(const VerdictOptions& options, double sample_time);
   void reset();
   VerdictState step(double alpha_hat, bool alpha_updating);
+  // The kernel's constants: the gate, the alarm's counters and the mismatch test's (on 2 - alpha_hat).
+  const lpvfe_verdict_design& kernelDesign() const { return design_; }
 
  private:
-  static AlarmOptions mirrored(const VerdictOptions& options);
-  FaultAlarm alarm_;
-  FaultAlarm excess_;  // the alarm on 2 - alpha_hat: raised when alpha_hat - 1 > mismatch_threshold
+  lpvfe_verdict_design design_{};
+  lpvfe_verdict_state state_{};
+  std::vector<unsigned char> ring_;  // the excitation window, one bit per sample
 };
 
 }  // namespace lpvfe::estimation

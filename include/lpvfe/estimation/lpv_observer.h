@@ -27,6 +27,10 @@
 // rho and inputs linear over the sample; rho at the interval's mean makes the scheme second order in T.
 // Initial state: at rest, alpha_hat = 1 (a healthy damper until the data say otherwise).
 // The sample time is the gains file's: feeding data at another rate is refused by the callers.
+// The per-sample step is the run-time kernel's (src/kernel/lpvfe_kernel.c: lpvfe_lpv_prepare, lpvfe_lpv_finish),
+// the one `lpvfe codegen` copies beside the tables: this class builds the kernel's design from the gains file
+// (the tables in the kernel's layout, shared by copies of the observer) and converts samples.
+#include <memory>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -78,41 +82,22 @@ class LpvObserver final : public FaultEstimator {
   // -F_s(z_def) - alpha_hat rho (N, vehicle/full_vehicle.h's f_i), with the alpha_hat of the last step.
   double estimatedBodyForce() const;
 
-  const Vector& state() const { return x_; }
+  Vector state() const;  // the observer's state x_hat (alpha unfiltered, before the output low-pass)
   double sampleTime() const { return sample_time_; }
-  int delay() const { return damper_.delay(); }  // samples the outputs lag the sensors (rate_estimator.h)
+  int delay() const { return delay_; }  // samples the outputs lag the sensors (rate_estimator.h)
   const vehicle::VehicleParameters& vehicle() const { return vehicle_; }
+  // The kernel's design: its pointers stay valid while this observer (or a copy of it) lives.
+  const lpvfe_lpv_design& kernelDesign() const;
 
  private:
-  struct Segment {
-    std::size_t first = 0, last = 0;  // grid indices, inclusive
-    bool frozen = false;
-  };
-  void interpolate(double rho);
+  struct Tables;  // the tables and segments the design points into
 
   vehicle::VehicleParameters vehicle_;
-  OnlineDamperModel damper_;
-  LpvObserverOptions options_;
   double sample_time_;
-  double rho_max_, rho_eps_;
-  double rate_freeze_;  // m/s
-  double output_decay_;  // e^{-T / output_time_constant}
-  double alpha_filtered_ = 1.0;
-  bool banded_;
-  int alpha_index_;
-  std::vector<double> grid_;
-  std::vector<Matrix> phi_;
-  std::vector<InputMatrix> gamma_, gamma_ramp_;
-  std::vector<Segment> segments_;
-  // Work space, sized once: step() does not allocate.
-  Vector x_, next_;
-  Matrix phi_now_;
-  InputMatrix gamma_now_, gamma_ramp_now_;
-  bool started_ = false;
-  Eigen::Vector3d previous_input_ = Eigen::Vector3d::Zero();
-  double previous_rho_ = 0.0;
-  double rho_ = 0.0;           // of the prepared sample, N
-  double spring_force_ = 0.0;  // F_s(z_def) of the prepared sample, N
+  int delay_;
+  std::shared_ptr<const Tables> tables_;
+  lpvfe_lpv_state state_{};
+  SensorSample aligned_;  // of the prepared sample
 };
 
 }  // namespace lpvfe::estimation

@@ -12,7 +12,8 @@
 //   S0 = F_static at t[k-1] (the duty of that interval), S1 = F_static at t[k] with the same duty.
 //   A zero-order hold instead lags rho by half a sample, which shows up as an alpha bias of about 1 %.
 // sign() is the damper's own (exact, or tanh(v/v0) when its smooth_sign_velocity v0 > 0: docs/paper-notes.md 4.4,
-// worth it on a differentiated, noisy rate). No allocation; depends on the standard library only.
+// worth it on a differentiated, noisy rate). No allocation. The per-sample step is the run-time kernel's
+// (src/kernel/lpvfe_kernel.c, lpvfe_damper_step), the one the generated C code runs.
 #include <cmath>
 
 #include "lpvfe/estimation/fault_estimator.h"
@@ -34,16 +35,19 @@ class OnlineDamperModel {
   // Std of the rate estimate's noise per metre of white z_def noise std (1/s).
   double rateNoiseGain() const { return std::sqrt(rate_.whiteNoiseGain()); }
   const vehicle::ErDamper& damper() const { return damper_; }
+  // The kernel's constants (eq 13, the lag's a = e^{-T/tau} and 1 - (tau/T)(1 - a), the rate estimator's).
+  const lpvfe_damper_design& kernelDesign() const { return design_; }
 
  private:
   vehicle::ErDamper damper_;
-  RateEstimator rate_;
+  RateEstimator rate_;  // its constants and analysis (the kernel holds its state)
+  lpvfe_damper_design design_{};
+  lpvfe_damper_state state_{};
   SensorSample aligned_;
-  double decay_;   // a = e^{-T/tau}
-  double ramp_gain_;  // 1 - (tau/T)(1 - a)
-  double force_ = 0.0;
-  bool started_ = false;
-  double previous_z_def_ = 0.0, previous_rate_ = 0.0, previous_duty_ = 0.0;
 };
+
+// Throws std::invalid_argument for a duty cycle outside [0, 1] (the kernel would clamp it; the library
+// refuses it, naming it as vehicle::ErDamper does).
+void checkDuty(double d_c);
 
 }  // namespace lpvfe::estimation

@@ -26,7 +26,8 @@
 // step() takes the raw sample k and returns sample k - delay() with z_def_dot filled in: the measured rate
 // of that sample when it is finite (a log with a rate sensor), else the estimate. Before the window has
 // filled, the stream starts as if the first sample had held forever (at rest: rate 0, no transient).
-// No allocation (a fixed ring buffer); depends on the standard library only: this runs on microcontrollers.
+// No allocation (a fixed ring buffer). The per-sample step is the run-time kernel's (src/kernel/lpvfe_kernel.c,
+// lpvfe_rate_step), the one the generated C code runs; this class derives its constants and converts samples.
 #include <array>
 
 #include "lpvfe/estimation/derivative_filter.h"
@@ -58,24 +59,29 @@ class RateEstimator {
   int delay() const { return delay_; }      // samples
   int window() const { return window_; }    // samples (1 for kCausal)
   // The weight c_j of z[k - h + j], j = -h..h, in (m/s)/m; kCentred only.
-  double coefficient(int j) const { return coefficients_[static_cast<std::size_t>(j + delay_)]; }
+  double coefficient(int j) const { return j < 0 ? -design_.coefficients[-j] : design_.coefficients[j]; }
   // Output variance per unit input variance of white noise, (1/s)^2: rate noise std = z noise std * sqrt().
   double whiteNoiseGain() const;
   // The rate estimate's response to z = e^{j 2 pi f t}, relative to the exact derivative at the aligned
   // time: 1 is perfect (the delay removed).
   std::complex<double> relativeResponse(double frequency_hz) const;
   const RateOptions& options() const { return options_; }
+  // The kernel's constants: the method, window, delay, c_0..c_h and the causal filter.
+  const lpvfe_rate_design& kernelDesign() const { return design_; }
 
  private:
   RateOptions options_;
   double sample_time_;
   int window_ = 1, delay_ = 0;
-  std::array<double, kMaxWindow> coefficients_{};
-  std::array<SensorSample, kMaxWindow> ring_{};  // the last window_ raw samples
-  int newest_ = 0;
-  bool started_ = false;
-  DerivativeFilter causal_;
+  DerivativeFilter causal_;  // kCausal: its coefficients and analysis (the kernel holds its state)
+  lpvfe_rate_design design_{};
+  lpvfe_rate_state state_{};
   SensorSample aligned_;
 };
+static_assert(RateEstimator::kMaxWindow == LPVFE_MAX_RATE_WINDOW, "the kernel's ring holds the longest window");
+
+// A sensor sample as the kernel takes it (a finite z_def_dot is a measured rate) and back.
+lpvfe_input toKernel(const SensorSample& sample);
+SensorSample fromKernel(const lpvfe_input& sample);
 
 }  // namespace lpvfe::estimation

@@ -1,0 +1,376 @@
+/* lpvfe_kernel.c: the run-time fault estimator of lpvfe, per sample, as C99 (lpvfe_kernel.h).
+ * Compiled into the C++ library and copied unchanged by `lpvfe codegen`: edit it here only. */
+#include "lpvfe_kernel.h"
+
+#if LPVFE_USE_MATH
+#include <math.h>
+#if LPVFE_FLOAT
+#define LPVFE_TANH tanhf
+#define LPVFE_POW powf
+#else
+#define LPVFE_TANH tanh
+#define LPVFE_POW pow
+#endif
+#endif
+
+/* A literal of the real type: exact for the few constants used (0, 0.5, 1, 2), and no double arithmetic in
+ * the float build. */
+#define LPVFE_C(x) ((lpvfe_real)(x))
+
+/* std::abs and std::clamp without <math.h>; the clamp passes a NaN through as std::clamp does. */
+static lpvfe_real lpvfe_abs(lpvfe_real v) { return v < LPVFE_C(0) ? -v : v; }
+static lpvfe_real lpvfe_clamp(lpvfe_real v, lpvfe_real lo, lpvfe_real hi) { return v < lo ? lo : (hi < v ? hi : v); }
+
+/* ---- Derivative filter: direct form I on z_k - z_{k-2}, so a static deflection offset cancels exactly ---- */
+void lpvfe_filter_reset(lpvfe_filter_state *s)
+{
+  s->x1 = s->x2 = s->y1 = s->y2 = LPVFE_C(0);
+  s->initialised = 0;
+}
+
+void lpvfe_filter_reset_at(lpvfe_filter_state *s, lpvfe_real z0)
+{
+  s->x1 = s->x2 = z0;
+  s->y1 = s->y2 = LPVFE_C(0);
+  s->initialised = 1;
+}
+
+lpvfe_real lpvfe_filter_step(const lpvfe_filter_design *d, lpvfe_filter_state *s, lpvfe_real z)
+{
+  lpvfe_real y;
+  if (!s->initialised) lpvfe_filter_reset_at(s, z); /* at rest on the first sample: output 0 */
+  y = d->b0 * (z - s->x2) - d->a1 * s->y1 - d->a2 * s->y2;
+  s->x2 = s->x1;
+  s->x1 = z;
+  s->y2 = s->y1;
+  s->y1 = y;
+  return y;
+}
+
+/* ---- Rate estimator ---------------------------------------------------------------------------------- */
+void lpvfe_rate_reset(lpvfe_rate_state *s)
+{
+  lpvfe_filter_reset(&s->filter);
+  s->started = 0;
+  s->newest = 0;
+}
+
+const lpvfe_input *lpvfe_rate_step(const lpvfe_rate_design *d, lpvfe_rate_state *s, const lpvfe_input *raw)
+{
+  unsigned i, j, centre;
+  lpvfe_real rate = LPVFE_C(0);
+  if (!d->centred) {
+    /* the filter runs even when a rate is measured, so a log may mix both */
+    const lpvfe_real filtered = lpvfe_filter_step(&d->filter, &s->filter, raw->z_def);
+    s->aligned = *raw;
+    if (!raw->has_z_def_dot) s->aligned.z_def_dot = filtered;
+    return &s->aligned;
+  }
+  if (!s->started) {
+    for (i = 0; i < d->window; ++i) s->ring[i] = *raw; /* at rest on the first sample */
+    s->started = 1;
+  }
+  s->newest = (s->newest + 1u) % d->window;
+  s->ring[s->newest] = *raw;
+  /* v = sum_{j=1..h} c_j (z[c + j] - z[c - j]) around the centre c = k - h: antisymmetric weights on
+   * differences, so a constant (or a large static offset) cancels exactly. */
+  centre = (s->newest + d->window - d->delay) % d->window;
+  for (j = 1u; j <= d->delay; ++j) {
+    const lpvfe_real ahead = s->ring[(centre + j) % d->window].z_def;
+    const lpvfe_real behind = s->ring[(centre + d->window - j) % d->window].z_def;
+    rate += d->coefficients[j] * (ahead - behind);
+  }
+  s->aligned = s->ring[centre];
+  if (!s->aligned.has_z_def_dot) s->aligned.z_def_dot = rate;
+  return &s->aligned;
+}
+
+/* ---- Online damper model ------------------------------------------------------------------------------- */
+void lpvfe_damper_reset(lpvfe_damper_state *s)
+{
+  lpvfe_rate_reset(&s->rate);
+  s->force = LPVFE_C(0);
+  s->started = 0;
+  s->previous_z_def = s->previous_rate = s->previous_duty = LPVFE_C(0);
+}
+
+/* beta1 d_c^beta2 (N), the duty clamped to [0, 1] (the library refuses one outside before it gets here). */
+lpvfe_real lpvfe_damper_controlled_force(const lpvfe_damper_design *d, lpvfe_real d_c)
+{
+  const lpvfe_real duty = lpvfe_clamp(d_c, LPVFE_C(0), LPVFE_C(1));
+#if LPVFE_USE_MATH
+  if (d->beta2 != LPVFE_C(1)) return d->beta1 * LPVFE_POW(duty, d->beta2);
+#endif
+  return d->beta1 * duty; /* pow(d, 1) is d exactly */
+}
+
+/* k_nom z_def + c_nom z_def_dot + controlled sign(z_def_dot), clipped at +-force_max (eq 13), N. */
+lpvfe_real lpvfe_damper_static_force(const lpvfe_damper_design *d, lpvfe_real z_def, lpvfe_real z_def_dot,
+                                     lpvfe_real controlled)
+{
+  lpvfe_real sign = (lpvfe_real)((z_def_dot > LPVFE_C(0)) - (z_def_dot < LPVFE_C(0)));
+  lpvfe_real force;
+#if LPVFE_USE_MATH
+  if (d->sign_velocity > LPVFE_C(0)) sign = LPVFE_TANH(z_def_dot / d->sign_velocity);
+#endif
+  force = d->k_nom * z_def + d->c_nom * z_def_dot + controlled * sign;
+  return d->limited ? lpvfe_clamp(force, -d->force_max, d->force_max) : force;
+}
+
+/* tau F' + F = F_static, exact for F_static linear over the sample (first-order hold), both ends with the
+ * interval's duty: F[k] = a F[k-1] + (1 - a) S0 + (S1 - S0) (1 - (tau/T)(1 - a)). */
+lpvfe_real lpvfe_damper_step(const lpvfe_damper_design *d, lpvfe_damper_state *s, const lpvfe_input *raw)
+{
+  const lpvfe_input *in = lpvfe_rate_step(&d->rate, &s->rate, raw);
+  const lpvfe_real rate = in->z_def_dot;
+  if (s->started) {
+    const lpvfe_real controlled = lpvfe_damper_controlled_force(d, s->previous_duty);
+    const lpvfe_real start = lpvfe_damper_static_force(d, s->previous_z_def, s->previous_rate, controlled);
+    const lpvfe_real end = lpvfe_damper_static_force(d, in->z_def, rate, controlled);
+    s->force = d->decay * s->force + d->one_minus_decay * start + (end - start) * d->ramp_gain;
+  }
+  s->started = 1;
+  s->previous_z_def = in->z_def;
+  s->previous_rate = rate;
+  s->previous_duty = in->d_c;
+  return s->force;
+}
+
+/* ---- Spring: k_s z + k_s3 z^3 + bump stops, N ---------------------------------------------------------- */
+lpvfe_real lpvfe_spring_force(const lpvfe_spring_design *d, lpvfe_real z_def)
+{
+  lpvfe_real force = d->k_s * z_def;
+  if (!d->nonlinear) return force;
+  force += d->k_s3 * z_def * z_def * z_def;
+  if (d->bump) {
+    const lpvfe_real excess = lpvfe_abs(z_def) - d->bump_stop_gap;
+    if (excess > LPVFE_C(0)) force += z_def < LPVFE_C(0) ? -(d->bump_stop_k * excess) : d->bump_stop_k * excess;
+  }
+  return force;
+}
+
+/* ---- LPV observer ------------------------------------------------------------------------------------ */
+void lpvfe_lpv_reset(const lpvfe_lpv_design *d, lpvfe_lpv_state *s)
+{
+  unsigned j;
+  lpvfe_damper_reset(&s->damper);
+  /* alpha at alpha_initial, the rest at rest; written per entry, not as a block, so that no compiler turns
+   * the loop into a memset call (the object must link without a C library). */
+  for (j = 0; j < LPVFE_MAX_STATES; ++j) s->x[j] = j == d->alpha_index ? d->alpha_initial : LPVFE_C(0);
+  s->alpha_filtered = d->alpha_initial;
+  s->started = 0;
+  s->previous_input[0] = s->previous_input[1] = s->previous_input[2] = LPVFE_C(0);
+  s->previous_rho = s->rho = s->spring_force = LPVFE_C(0);
+}
+
+/* The segment of the right kind (frozen or not) that contains rho or is nearest, rho clamped into it, the
+ * grid interval [i-1, i] (the first point above rho, as std::upper_bound, kept inside the segment) and the
+ * weight w of point i. */
+static unsigned lpvfe_lpv_interval(const lpvfe_lpv_design *d, lpvfe_real rho, lpvfe_real *weight)
+{
+  const unsigned char frozen = (unsigned char)(d->banded && lpvfe_abs(rho) < d->rho_eps);
+  unsigned k, best = d->segment_count, first, last, lo, count, i;
+  lpvfe_real best_distance = LPVFE_C(0), r;
+  for (k = 0; k < d->segment_count; ++k) {
+    lpvfe_real a, b, distance;
+    if (d->segments[k].frozen != frozen) continue;
+    a = d->grid[d->segments[k].first];
+    b = d->grid[d->segments[k].last];
+    distance = rho < a ? a - rho : (rho > b ? rho - b : LPVFE_C(0));
+    if (best == d->segment_count || distance < best_distance) {
+      best = k;
+      best_distance = distance;
+    }
+  }
+  first = d->segments[best].first; /* a segment of each kind exists: the design's builder checks it */
+  last = d->segments[best].last;
+  r = lpvfe_clamp(rho, d->grid[first], d->grid[last]);
+  lo = first;
+  count = last - first + 1u;
+  while (count > 0u) {
+    const unsigned half = count / 2u;
+    if (!(r < d->grid[lo + half])) {
+      lo += half + 1u;
+      count -= half + 1u;
+    } else {
+      count = half;
+    }
+  }
+  i = lo < first + 1u ? first + 1u : (lo > last ? last : lo);
+  *weight = (r - d->grid[i - 1u]) / (d->grid[i] - d->grid[i - 1u]);
+  return i;
+}
+
+const lpvfe_input *lpvfe_lpv_prepare(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, const lpvfe_input *raw)
+{
+  s->rho = lpvfe_damper_step(&d->damper, &s->damper, raw);
+  s->spring_force = lpvfe_spring_force(&d->spring, s->damper.rate.aligned.z_def);
+  return &s->damper.rate.aligned;
+}
+
+void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real zs_ddot, lpvfe_output *out)
+{
+  const lpvfe_input *sample = &s->damper.rate.aligned;
+  const lpvfe_real rho = s->rho; /* the model's own force: only the gain schedule is clamped to the range */
+  const unsigned n = d->states, a = d->alpha_index;
+  lpvfe_real input[3], interval_rho, schedule_rho, scale;
+  out->z_def_dot = sample->z_def_dot;
+  input[0] = sample->z_def;
+  input[1] = zs_ddot;
+  input[2] = d->spring.compensate ? s->spring_force - d->spring.k_s * sample->z_def : LPVFE_C(0);
+  interval_rho = s->started ? LPVFE_C(0.5) * (s->previous_rho + rho) : rho;
+  schedule_rho = lpvfe_clamp(interval_rho, -d->rho_max, d->rho_max);
+  /* beyond the design range the edge observer runs on alpha scaled by s = rho / rho_max (exactly 1 inside,
+   * so the in-range step is the plain one bit for bit) */
+  out->outside_design_range = lpvfe_abs(interval_rho) > d->rho_max;
+  scale = out->outside_design_range ? interval_rho / schedule_rho : LPVFE_C(1);
+  /* alpha is held in the band |rho| < rho_eps and where the sign of the rate is a coin toss */
+  out->alpha_updating = !(d->banded && lpvfe_abs(interval_rho) < d->rho_eps) &&
+                        !(d->banded && lpvfe_abs(sample->z_def_dot) < d->rate_freeze);
+  if (s->started) {
+    lpvfe_real w, next[LPVFE_MAX_STATES], change[3];
+    const unsigned i = lpvfe_lpv_interval(d, schedule_rho, &w);
+    const lpvfe_real w0 = LPVFE_C(1) - w; /* weight of grid point i - 1 */
+    const lpvfe_real alpha_before = s->x[a];
+    const lpvfe_real *phi0 = d->phi + (i - 1u) * n * n, *phi1 = d->phi + i * n * n;
+    const lpvfe_real *gamma0 = d->gamma + (i - 1u) * n * 3u, *gamma1 = d->gamma + i * n * 3u;
+    const lpvfe_real *ramp0 = d->gamma_ramp + (i - 1u) * n * 3u, *ramp1 = d->gamma_ramp + i * n * 3u;
+    unsigned row, col;
+    s->x[a] = scale * alpha_before;
+    for (col = 0; col < 3u; ++col) change[col] = input[col] - s->previous_input[col];
+    for (row = 0; row < n; ++row) {
+      /* x[k] = Phi x[k-1] + Gamma v[k-1] + GammaRamp (v[k] - v[k-1]), each entry interpolated
+       * ((1 - w) M[i-1] + w M[i]) as it is read */
+      const lpvfe_real *p0 = phi0 + row * n, *p1 = phi1 + row * n;
+      const lpvfe_real *g0 = gamma0 + row * 3u, *g1 = gamma1 + row * 3u;
+      const lpvfe_real *r0 = ramp0 + row * 3u, *r1 = ramp1 + row * 3u;
+      lpvfe_real free_response = (w0 * p0[0] + w * p1[0]) * s->x[0];
+      lpvfe_real held = (w0 * g0[0] + w * g1[0]) * s->previous_input[0];
+      lpvfe_real ramp = (w0 * r0[0] + w * r1[0]) * change[0];
+      for (col = 1; col < n; ++col) free_response += (w0 * p0[col] + w * p1[col]) * s->x[col];
+      for (col = 1; col < 3u; ++col) {
+        held += (w0 * g0[col] + w * g1[col]) * s->previous_input[col];
+        ramp += (w0 * r0[col] + w * r1[col]) * change[col];
+      }
+      next[row] = free_response + held + ramp;
+    }
+    for (row = 0; row < n; ++row) s->x[row] = next[row];
+    /* in the band the table's alpha row is the identity row in exact arithmetic: hold alpha bit for bit */
+    s->x[a] = out->alpha_updating ? next[a] / scale : alpha_before;
+  }
+  s->started = 1;
+  s->previous_input[0] = input[0];
+  s->previous_input[1] = input[1];
+  s->previous_input[2] = input[2];
+  s->previous_rho = rho;
+  out->rho = rho;
+  s->alpha_filtered = d->output_decay * s->alpha_filtered + d->output_gain * s->x[a];
+  out->alpha_hat = s->alpha_filtered;
+}
+
+/* ---- Excitation gate: a ring of bits, was alpha updated at that sample ---------------------------------- */
+unsigned long lpvfe_gate_ring_bytes(const lpvfe_gate_design *d) { return (d->window + 7u) / 8u; }
+
+/* The ring needs no clearing: every bit is written before the window is full, and only then read. */
+void lpvfe_gate_reset(lpvfe_gate_state *s)
+{
+  s->next = s->filled = s->excited_count = 0;
+  s->available = 0;
+}
+
+int lpvfe_gate_step(const lpvfe_gate_design *d, lpvfe_gate_state *s, unsigned char *ring, int alpha_updating)
+{
+  const unsigned long byte = s->next / 8u;
+  const unsigned char bit = (unsigned char)(1u << (s->next % 8u));
+  if (s->filled == d->window) {
+    if (ring[byte] & bit) --s->excited_count;
+  } else {
+    ++s->filled;
+  }
+  if (alpha_updating) {
+    ring[byte] = (unsigned char)(ring[byte] | bit);
+    ++s->excited_count;
+  } else {
+    ring[byte] = (unsigned char)(ring[byte] & (unsigned char)~bit);
+  }
+  s->next = (s->next + 1u) % d->window;
+  /* min_excited is the smallest integer count >= min_excited_fraction x window */
+  s->available = s->filled == d->window && s->excited_count >= d->min_excited;
+  return s->available;
+}
+
+/* ---- Persistence counters of one threshold ----------------------------------------------------------- */
+void lpvfe_counters_reset(lpvfe_counters_state *s)
+{
+  s->above = s->below = 0;
+  s->loss_sum = LPVFE_C(0);
+  s->active = 0;
+  s->severity = LPVFE_C(0);
+}
+
+void lpvfe_counters_step(const lpvfe_counters_design *d, lpvfe_counters_state *s, lpvfe_real loss)
+{
+  if (loss > d->threshold) {
+    s->loss_sum = s->above == 0u ? loss : s->loss_sum + loss;
+    ++s->above;
+  } else {
+    s->above = 0;
+  }
+  s->below = loss < d->clear ? s->below + 1u : 0u;
+  if (!s->active && s->above >= d->persistence) {
+    s->active = 1;
+    s->severity = s->loss_sum / (lpvfe_real)s->above;
+  } else if (s->active && s->below >= d->persistence) {
+    s->active = 0;
+    s->severity = LPVFE_C(0);
+  } else if (s->active && s->above > 0u) {
+    s->severity = s->loss_sum / (lpvfe_real)s->above;
+  }
+}
+
+/* ---- Verdict: the alarm and its mirror about alpha = 1 behind one gate --------------------------------- */
+void lpvfe_verdict_reset(lpvfe_verdict_state *s)
+{
+  lpvfe_gate_reset(&s->gate);
+  lpvfe_counters_reset(&s->loss);
+  lpvfe_counters_reset(&s->excess);
+}
+
+void lpvfe_verdict_step(const lpvfe_verdict_design *d, lpvfe_verdict_state *s, unsigned char *ring, lpvfe_real alpha_hat,
+                        int alpha_updating, lpvfe_output *out)
+{
+  if (lpvfe_gate_step(&d->gate, &s->gate, ring, alpha_updating)) {
+    /* counters hold while the gate is closed: a held alpha_hat is no new evidence */
+    lpvfe_counters_step(&d->loss, &s->loss, LPVFE_C(1) - alpha_hat);
+    /* 1 - (2 - alpha_hat) = alpha_hat - 1, judged like a loss, as the library's second alarm on 2 - alpha_hat */
+    lpvfe_counters_step(&d->excess, &s->excess, LPVFE_C(1) - (LPVFE_C(2) - alpha_hat));
+  }
+  out->alarm_active = s->loss.active;
+  out->verdict_available = s->gate.available;
+  out->severity = s->loss.severity;
+  /* precedence: degraded > model_mismatch > not_excited > healthy */
+  if (s->loss.active) {
+    out->verdict = LPVFE_VERDICT_DEGRADED;
+  } else if (s->excess.active) {
+    out->verdict = LPVFE_VERDICT_MODEL_MISMATCH;
+  } else if (!s->gate.available) {
+    out->verdict = LPVFE_VERDICT_NOT_EXCITED;
+  } else {
+    out->verdict = LPVFE_VERDICT_HEALTHY;
+  }
+}
+
+/* ---- The whole estimator ------------------------------------------------------------------------------- */
+void lpvfe_estimator_reset(const lpvfe_estimator_design *d, lpvfe_estimator_state *s)
+{
+  lpvfe_lpv_reset(&d->lpv, &s->lpv);
+  lpvfe_verdict_reset(&s->verdict);
+}
+
+void lpvfe_estimator_step(const lpvfe_estimator_design *d, lpvfe_estimator_state *s, unsigned char *ring,
+                          const lpvfe_input *in, lpvfe_output *out)
+{
+  const lpvfe_input *aligned = lpvfe_lpv_prepare(&d->lpv, &s->lpv, in);
+  lpvfe_lpv_finish(&d->lpv, &s->lpv, aligned->zs_ddot, out);
+  lpvfe_verdict_step(&d->verdict, &s->verdict, ring, out->alpha_hat, out->alpha_updating, out);
+}
