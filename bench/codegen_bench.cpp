@@ -90,7 +90,7 @@ Compiled& compiled(lpvfe::codegen::Precision precision) {
   lpvfe::codegen::writeObserver(generated, dir.string());
   std::ofstream(dir / "shim.c") << kShim;
   const std::string d = "'" + dir.string() + "/";
-  if (run("gcc -std=c99 -O2 -fPIC -shared -I" + d + "' " + d + "shim.c' " + d + "lpvfe_observer.c' -o " + d + "observer.so' -lm") != 0) {
+  if (run("gcc -std=c99 -O2 -fPIC -shared -I" + d + "' " + d + "shim.c' " + d + "lpvfe_observer.c' " + d + "lpvfe_kernel.c' -Wl,-Bsymbolic -o " + d + "observer.so' -lm") != 0) {
     throw std::runtime_error("codegen_bench: gcc failed on the generated code in " + dir.string());
   }
   void* handle = dlopen((dir / "observer.so").c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -100,8 +100,10 @@ Compiled& compiled(lpvfe::codegen::Precision precision) {
   c.init = reinterpret_cast<void (*)(void*)>(dlsym(handle, "bench_init"));
   c.step = reinterpret_cast<double (*)(void*, double, double, double)>(dlsym(handle, "bench_step"));
   c.flops = generated.flops.total();
+  // Both files (the data and the kernel) in one object, so one size line covers them.
+  std::ofstream(dir / "m4.c") << "#include \"lpvfe_observer.c\"\n#include \"lpvfe_kernel.c\"\n";
   if (run("arm-none-eabi-gcc -std=c99 -ffreestanding -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2 -c " + d +
-          "lpvfe_observer.c' -o " + d + "m4.o' && arm-none-eabi-size " + d + "m4.o' > " + d + "size.txt'") == 0) {
+          "m4.c' -I" + d + "' -o " + d + "m4.o' && arm-none-eabi-size " + d + "m4.o' > " + d + "size.txt'") == 0) {
     std::ifstream in(dir / "size.txt");
     std::stringstream text;
     text << in.rdbuf();

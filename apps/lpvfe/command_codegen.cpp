@@ -1,6 +1,7 @@
 // lpvfe codegen --gains GAINS [--float] -o DIR [--json]
-// Writes DIR/lpvfe_observer.h and DIR/lpvfe_observer.c: the complete run-time estimator of the gains file
-// (damper model, derivative filter, LPV observer with its frozen band, output low-pass, fault alarm) as
+// Writes DIR/lpvfe_observer.h and .c (the gains file's data and the API), DIR/lpvfe_config.h and the run-time
+// kernel DIR/lpvfe_kernel.h and .c (the library's own code, copied): the complete run-time estimator of the
+// gains file (damper model, rate estimate, LPV observer with its frozen band, output low-pass, fault alarm) as
 // dependency-free C99 for a microcontroller, with the run-time options `estimate` and `simulate` use
 // (codegen/observer_codegen.h, docs/embedded.md). --float makes every real a float. A gains file with a
 // missing field, made for another model or holding a model the generator does not know is refused (exit 2).
@@ -53,13 +54,15 @@ int runCodegen(const CodegenCommandOptions& options) {
     if (!created.empty()) std::filesystem::remove_all(created, ignored);
     throw;
   }
-  std::cerr << "codegen: wrote " << (std::filesystem::path(options.output) / codegen::kHeaderName).string() << " and "
-            << codegen::kSourceName << " (" << (options.single ? "float" : "double") << ", " << generated.flops.total()
+  std::cerr << "codegen: wrote " << (std::filesystem::path(options.output) / codegen::kHeaderName).string() << ", "
+            << codegen::kSourceName << ", " << codegen::kConfigName << ", " << codegen::kKernelHeaderName << " and "
+            << codegen::kKernelSourceName << " (" << (options.single ? "float" : "double") << ", " << generated.flops.total()
             << " flops per step, " << generated.table_bytes << " bytes of tables)\n";
   if (options.json) {
     io::Json summary;
     summary["header"] = (std::filesystem::path(options.output) / codegen::kHeaderName).string();
     summary["source"] = (std::filesystem::path(options.output) / codegen::kSourceName).string();
+    summary["kernel_source"] = (std::filesystem::path(options.output) / codegen::kKernelSourceName).string();
     summary["precision"] = options.single ? "float" : "double";
     summary["flops_per_step"] = generated.flops.total();
     summary["math_calls_per_step"] = generated.flops.mathCalls();

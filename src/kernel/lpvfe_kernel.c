@@ -254,9 +254,11 @@ void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real 
       }
       next[row] = free_response + held + ramp;
     }
-    for (row = 0; row < n; ++row) s->x[row] = next[row];
-    /* in the band the table's alpha row is the identity row in exact arithmetic: hold alpha bit for bit */
-    s->x[a] = out->alpha_updating ? next[a] / scale : alpha_before;
+    /* in the band the table's alpha row is the identity row in exact arithmetic: hold alpha bit for bit. (One
+     * loop with the alpha case inside, not a copy then a fix-up, so no compiler turns it into a memcpy call.) */
+    for (row = 0; row < n; ++row) {
+      s->x[row] = row != a ? next[row] : (out->alpha_updating ? next[a] / scale : alpha_before);
+    }
   }
   s->started = 1;
   s->previous_input[0] = input[0];

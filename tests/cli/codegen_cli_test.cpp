@@ -41,7 +41,10 @@ TEST(CodegenCli, WritesCompilableC99WithTheGainsFilesProvenance) {
     EXPECT_EQ(summary["precision"], precision.empty() ? "double" : "float");
     const std::string header = readWhole(out / "lpvfe_observer.h");
     const std::string source = readWhole(out / "lpvfe_observer.c");
-    EXPECT_NE(header.find(precision.empty() ? "typedef double lpvfe_real;" : "typedef float lpvfe_real;"), std::string::npos);
+    EXPECT_NE(readWhole(out / "lpvfe_config.h").find(precision.empty() ? "#define LPVFE_FLOAT 0" : "#define LPVFE_FLOAT 1"),
+              std::string::npos);
+    EXPECT_TRUE(std::filesystem::exists(out / "lpvfe_kernel.c"));
+    EXPECT_TRUE(std::filesystem::exists(out / "lpvfe_kernel.h"));
     for (const std::string& text : {header, source}) {
       EXPECT_NE(text.find("vehicle:   soben-car"), std::string::npos);
       EXPECT_NE(text.find(f.gains.string()), std::string::npos);
@@ -65,6 +68,7 @@ void expectRefused(const std::string& gains_text, const std::string& key, const 
   EXPECT_NE(r.err.find(key), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out / "lpvfe_observer.h"));
   EXPECT_FALSE(std::filesystem::exists(out / "lpvfe_observer.c"));
+  EXPECT_FALSE(std::filesystem::exists(out / "lpvfe_kernel.c"));
 }
 
 TEST(CodegenCli, RefusesAGainsFileWithAMissingField) {

@@ -1,7 +1,7 @@
 #pragma once
 // Shared by the codegen tests: shell commands, a scratch directory, the paper scenarios' logged sensors with
 // their gains (designed in-process, cached), the library's estimator run on them, and the generated C
-// compiled with a small driver that reads sensor samples and prints every output with %.17g.
+// compiled (its data and the kernel) with a small driver that reads sensor samples and prints every output with %.17g.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -207,7 +207,8 @@ inline bool buildDriver(const GeneratedObserver& generated, const Scratch& scrat
   writeObserver(generated, dir.string());
   std::ofstream(dir / "driver.c") << kDriver;
   const ShellResult r = shell(std::string(kStrictC99) + " -O2 -I'" + dir.string() + "' '" + (dir / "driver.c").string() + "' '" +
-                                  (dir / kSourceName).string() + "' -o '" + (dir / "driver").string() + "' -lm",
+                                  (dir / kSourceName).string() + "' '" + (dir / kKernelSourceName).string() + "' -o '" +
+                                  (dir / "driver").string() + "' -lm",
                               scratch);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return r.exit_code == 0;

@@ -1,6 +1,7 @@
-// The generated C estimator: it compiles as strict C99 on the host and for a Cortex-M4 (sizes reported), it
-// reproduces the library's LpvObserver + FaultVerdict on the paper scenarios' logged sensors (double to 1e-9,
-// float to 1e-3), through every branch of the damper and spring models, and unusable gains are refused.
+// The generated C estimator: the kernel it ships is byte for byte the one the library compiles, it compiles as
+// strict C99 on the host and for a Cortex-M4 (sizes reported), it reproduces the library's LpvObserver +
+// FaultVerdict on the paper scenarios' logged sensors (double bit for bit: the same kernel on the same
+// numbers; float to 1e-3), through every branch of the damper and spring models, and unusable gains are refused.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -36,14 +37,15 @@ void expectMatches(const std::string& scenario, Precision precision, double tole
                 scenario.c_str(), suffix.c_str(), name.c_str(), c.alpha, c.rho, c.alarm_mismatches, c.updating_mismatches,
                 library.alpha_hat.size());
     ::testing::Test::RecordProperty(scenario + suffix + "_" + name + "_max_alpha_diff", std::to_string(c.alpha));
-    EXPECT_LT(c.alpha, tolerance) << scenario << suffix;
+    EXPECT_LE(c.alpha, tolerance) << scenario << suffix;
     // The alarm and hold decisions: identical in double; in float a rounding may flip a comparison that sits
     // on its threshold for a sample or two.
     if (precision == Precision::kDouble) {
       EXPECT_EQ(c.alarm_mismatches, 0) << scenario << suffix;
       EXPECT_EQ(c.updating_mismatches, 0) << scenario << suffix;
       EXPECT_EQ(c.verdict_mismatches, 0) << scenario << suffix;
-      EXPECT_LT(c.severity, tolerance) << scenario << suffix;
+      EXPECT_EQ(c.severity, 0.0) << scenario << suffix;
+      EXPECT_EQ(c.rho, 0.0) << scenario << suffix;
     } else {
       EXPECT_LE(c.updating_mismatches, static_cast<int>(library.alpha_hat.size() / 200)) << scenario << suffix;
       EXPECT_LE(c.alarm_mismatches, 50) << scenario << suffix;  // at most 50 ms of alarm-edge shift
@@ -57,12 +59,12 @@ void expectMatches(const std::string& scenario, Precision precision, double tole
   }
 }
 
-TEST(GeneratedObserver, DoubleVersionMatchesTheLibraryOnPaperSim) { expectMatches("paper-sim", Precision::kDouble, 1e-9); }
+TEST(GeneratedObserver, DoubleVersionMatchesTheLibraryOnPaperSim) { expectMatches("paper-sim", Precision::kDouble, 0.0); }
 TEST(GeneratedObserver, DoubleVersionMatchesTheLibraryOnPaperAppendixA) {
-  expectMatches("paper-appendix-a", Precision::kDouble, 1e-9);
+  expectMatches("paper-appendix-a", Precision::kDouble, 0.0);
 }
 TEST(GeneratedObserver, DoubleVersionMatchesTheLibraryOnPaperBenchEveryCorner) {
-  expectMatches("paper-bench", Precision::kDouble, 1e-9);
+  expectMatches("paper-bench", Precision::kDouble, 0.0);
 }
 TEST(GeneratedObserver, FloatVersionMatchesTheLibraryOnPaperSim) { expectMatches("paper-sim", Precision::kFloat, 1e-3); }
 TEST(GeneratedObserver, FloatVersionMatchesTheLibraryOnPaperAppendixA) {
@@ -93,7 +95,7 @@ TEST(GeneratedObserver, VerdictMatchesTheLibraryThroughEveryCode) {
     const Outputs generated = runDriver(scratch, "verdict", sensorText(*run, "", false));
     const Comparison c = compare(library, generated);
     EXPECT_EQ(c.verdict_mismatches, 0);
-    EXPECT_LT(c.alpha, 1e-9);
+    EXPECT_EQ(c.alpha, 0.0);
     for (int v : library.verdict) ++seen[static_cast<std::size_t>(v)];
   }
   for (int code = 0; code < estimation::kVerdictCount; ++code) {
@@ -136,14 +138,10 @@ TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly
     io::GainsFile gains = *l.gains;
     v.change(gains);
     const GeneratedObserver generated = generate(gains, Precision::kDouble);
-    if (v.name == "smooth-sign-and-pow") {
-      EXPECT_TRUE(generated.needs_math_library);
-      EXPECT_NE(generated.source.find("tanh("), std::string::npos);
-      EXPECT_NE(generated.source.find("pow("), std::string::npos);
-    } else {
-      EXPECT_FALSE(generated.needs_math_library) << v.name;
-      EXPECT_EQ(generated.source.find("#include <math.h>"), std::string::npos) << v.name;
-    }
+    // <math.h> (the kernel's tanh/pow branches) only for the design that needs it.
+    const bool math = v.name == "smooth-sign-and-pow";
+    EXPECT_EQ(generated.needs_math_library, math) << v.name;
+    EXPECT_NE(generated.config.find(math ? "#define LPVFE_USE_MATH 1" : "#define LPVFE_USE_MATH 0"), std::string::npos) << v.name;
     ASSERT_TRUE(buildDriver(generated, scratch, v.name));
     const Outputs library = runLibrary(gains, l.run, "", v.measured_rate);
     const Outputs twice = runDriver(scratch, v.name, sensorText(l.run, "", v.measured_rate), 2);
@@ -163,8 +161,8 @@ TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly
     const Comparison c = compare(library, first);
     std::printf("[codegen] paper-appendix-a %s double: max |alpha_hat diff| %.3g, max |rho diff| %.3g N\n", v.name.c_str(),
                 c.alpha, c.rho);
-    EXPECT_LT(c.alpha, 1e-9) << v.name;
-    EXPECT_LT(c.rho, 1e-9) << v.name;
+    EXPECT_EQ(c.alpha, 0.0) << v.name;
+    EXPECT_EQ(c.rho, 0.0) << v.name;
     EXPECT_EQ(c.updating_mismatches, 0) << v.name;
     EXPECT_EQ(c.alarm_mismatches, 0) << v.name;
     EXPECT_EQ(c.verdict_mismatches, 0) << v.name;
@@ -186,10 +184,12 @@ TEST(GeneratedObserver, CompilesAsStrictC99WithExtraWarnings) {
     // arithmetic slips into the float version), at -O0 and -O2, and as C11.
     for (const std::string flags : {"-O0", "-O2 -Wconversion -Wshadow -Wdouble-promotion -Wstrict-prototypes -Wmissing-prototypes",
                                     "-O2 -std=c11 -Wcast-qual -Wundef"}) {
-      const ShellResult r = shell(std::string(kStrictC99) + " " + flags + " -c '" + (dir / kSourceName).string() + "' -o '" +
-                                      (dir / "o.o").string() + "'",
-                                  scratch);
-      EXPECT_EQ(r.exit_code, 0) << flags << "\n" << r.output;
+      for (const char* file : {kSourceName, kKernelSourceName}) {
+        const ShellResult r = shell(std::string(kStrictC99) + " " + flags + " -c '" + (dir / file).string() + "' -o '" +
+                                        (dir / "o.o").string() + "'",
+                                    scratch);
+        EXPECT_EQ(r.exit_code, 0) << file << " " << flags << "\n" << r.output;
+      }
     }
   }
 }
@@ -206,40 +206,59 @@ TEST(GeneratedObserver, CompilesForCortexM4WithoutLibraryCalls) {
     const auto dir = scratch.path() / name;
     std::filesystem::create_directories(dir);
     writeObserver(generate(*l.gains, precision), dir.string());
-    const auto object = dir / "lpvfe_observer.o";
-    const ShellResult build =
-        shell("arm-none-eabi-gcc -std=c99 -Wall -Wextra -Werror -pedantic -ffreestanding -mcpu=cortex-m4 -mthumb "
-              "-mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2 -fstack-usage -c '" + (dir / kSourceName).string() + "' -o '" + object.string() + "'",
-              scratch);
-    ASSERT_EQ(build.exit_code, 0) << build.output;
-    const ShellResult size = shell("arm-none-eabi-size '" + object.string() + "'", scratch);
-    ASSERT_EQ(size.exit_code, 0) << size.output;
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(size.output, m, std::regex(R"(\n\s*(\d+)\s+(\d+)\s+(\d+)\s+(\d+))"))) << size.output;
-    const long text = std::stol(m[1]), data = std::stol(m[2]), bss = std::stol(m[3]);
-    // The worst stack frame among the functions (static ones are inlined into lpvfe_observer_step at -O2).
-    long stack = 0;
-    std::ifstream su(dir / "lpvfe_observer.su");
-    for (std::string line; std::getline(su, line);) {
-      std::smatch f;
-      if (std::regex_search(line, f, std::regex(R"(\t(\d+)\t)"))) stack = std::max(stack, std::stol(f[1]));
+    // The plain flags, without -ffreestanding: the objects must not call memset/memcpy either.
+    const std::string flags = "arm-none-eabi-gcc -std=c99 -Wall -Wextra -Werror -pedantic -mcpu=cortex-m4 -mthumb "
+                              "-mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2 -fstack-usage -c ";
+    long text = 0, data = 0, bss = 0, stack = 0;
+    std::vector<std::filesystem::path> objects;
+    for (const std::string file : {"lpvfe_observer", "lpvfe_kernel"}) {
+      const auto object = dir / (file + ".o");
+      const ShellResult build = shell(flags + "'" + (dir / (file + ".c")).string() + "' -o '" + object.string() + "'", scratch);
+      ASSERT_EQ(build.exit_code, 0) << build.output;
+      const ShellResult size = shell("arm-none-eabi-size '" + object.string() + "'", scratch);
+      ASSERT_EQ(size.exit_code, 0) << size.output;
+      std::smatch m;
+      ASSERT_TRUE(std::regex_search(size.output, m, std::regex(R"(\n\s*(\d+)\s+(\d+)\s+(\d+)\s+(\d+))"))) << size.output;
+      std::printf("[codegen] Cortex-M4 %s %s.o: text %s data %s bss %s\n", name.c_str(), file.c_str(), m[1].str().c_str(),
+                  m[2].str().c_str(), m[3].str().c_str());
+      text += std::stol(m[1]);
+      data += std::stol(m[2]);
+      bss += std::stol(m[3]);
+      // The worst stack frame among the functions.
+      std::ifstream su(dir / (file + ".su"));
+      for (std::string line; std::getline(su, line);) {
+        std::smatch f;
+        if (std::regex_search(line, f, std::regex(R"(\t(\d+)\t)"))) stack = std::max(stack, std::stol(f[1]));
+      }
+      objects.push_back(object);
     }
-    std::printf("[codegen] Cortex-M4 %s: text %ld data %ld bss %ld bytes (flash %ld, static RAM %ld), max stack frame %ld\n",
-                name.c_str(), text, data, bss, text + data, data + bss, stack);
+    // The caller's state (RAM per damper): the size of one lpvfe_observer, as a zero-initialised object.
+    std::ofstream(dir / "probe.c") << "#include \"lpvfe_observer.h\"\nlpvfe_observer lpvfe_probe;\n";
+    const ShellResult probe = shell(flags + "-I'" + dir.string() + "' '" + (dir / "probe.c").string() + "' -o '" + (dir / "probe.o").string() +
+                                        "' && arm-none-eabi-size '" + (dir / "probe.o").string() + "'",
+                                    scratch);
+    std::smatch p;
+    ASSERT_TRUE(std::regex_search(probe.output, p, std::regex(R"(\n\s*(\d+)\s+(\d+)\s+(\d+)\s+(\d+))"))) << probe.output;
+    std::printf("[codegen] Cortex-M4 %s: text %ld data %ld bss %ld bytes (flash %ld, static RAM %ld), max stack frame %ld, "
+                "state (sizeof lpvfe_observer) %s bytes\n",
+                name.c_str(), text, data, bss, text + data, data + bss, stack, p[3].str().c_str());
     ::testing::Test::RecordProperty("m4_" + name + "_text", std::to_string(text));
     ::testing::Test::RecordProperty("m4_" + name + "_data", std::to_string(data));
     ::testing::Test::RecordProperty("m4_" + name + "_bss", std::to_string(bss));
     EXPECT_GT(text, 1000);
     EXPECT_EQ(bss, 0) << "the caller owns every byte of state";
     EXPECT_LT(text + data, 64 * 1024) << "should fit a small microcontroller's flash";
-    const ShellResult undefined = shell("arm-none-eabi-nm -u '" + object.string() + "'", scratch);
-    ASSERT_EQ(undefined.exit_code, 0) << undefined.output;
-    std::istringstream symbols(undefined.output);
-    for (std::string kind, symbol; symbols >> kind >> symbol;) {
-      if (precision == Precision::kFloat) {
-        ADD_FAILURE() << "the float version calls " << symbol;
-      } else {
-        EXPECT_EQ(symbol.rfind("__aeabi_", 0), 0u) << "the double version calls " << symbol;  // soft double helpers
+    for (const auto& object : objects) {
+      const ShellResult undefined = shell("arm-none-eabi-nm -u '" + object.string() + "'", scratch);
+      ASSERT_EQ(undefined.exit_code, 0) << undefined.output;
+      std::istringstream symbols(undefined.output);
+      for (std::string kind, symbol; symbols >> kind >> symbol;) {
+        if (symbol.rfind("lpvfe_", 0) == 0) continue;  // the data's calls into the kernel
+        if (precision == Precision::kFloat) {
+          ADD_FAILURE() << object.filename() << " (float) calls " << symbol;
+        } else {
+          EXPECT_EQ(symbol.rfind("__aeabi_", 0), 0u) << object.filename() << " (double) calls " << symbol;  // soft double helpers
+        }
       }
     }
   }
@@ -258,7 +277,7 @@ TEST(GeneratedObserver, CarriesProvenanceUnitsAndTheFlopCount) {
   EXPECT_NE(g.header.find("#define LPVFE_OBSERVER_FLOPS_PER_STEP " + std::to_string(g.flops.total())), std::string::npos);
   EXPECT_NE(g.header.find("m/s^2"), std::string::npos);
   // --float: every real is a float and every floating literal carries the f suffix; no malloc anywhere.
-  EXPECT_NE(g.header.find("typedef float lpvfe_real;"), std::string::npos);
+  EXPECT_NE(g.config.find("#define LPVFE_FLOAT 1"), std::string::npos);
   for (const std::string& text : {g.header, g.source}) {
     std::string code = std::regex_replace(text, std::regex(R"(/\*[\s\S]*?\*/)"), " ");  // comments out
     EXPECT_EQ(code.find("double"), std::string::npos);
@@ -326,8 +345,24 @@ TEST(GeneratedObserver, WritesBothFilesOrNeither) {
   EXPECT_THROW(writeObserver(g, (scratch.path() / "missing").string()), InputError);
   EXPECT_TRUE(std::filesystem::is_empty(scratch.path()));
   writeObserver(g, scratch.path().string());
-  EXPECT_EQ(readWhole(scratch.path() / kHeaderName), g.header);
-  EXPECT_EQ(readWhole(scratch.path() / kSourceName), g.source);
+  for (const auto& [name, text] : g.files()) EXPECT_EQ(readWhole(scratch.path() / name), *text) << name;
+}
+
+// The kernel the generator ships is the file the library compiled, byte for byte, in both precisions: the
+// library and the generated code cannot drift apart.
+TEST(GeneratedObserver, ShipsTheLibrarysKernelByteForByte) {
+  const Logged& l = logged("paper-appendix-a", kDuration);
+  const std::string header = readWhole(std::filesystem::path(LPVFE_SOURCE_DIR) / "src/kernel" / kKernelHeaderName);
+  const std::string source = readWhole(std::filesystem::path(LPVFE_SOURCE_DIR) / "src/kernel" / kKernelSourceName);
+  ASSERT_GT(source.size(), 1000u);
+  for (const Precision precision : {Precision::kDouble, Precision::kFloat}) {
+    const GeneratedObserver g = generate(*l.gains, precision);
+    EXPECT_TRUE(g.kernel_header == header) << "lpvfe_kernel.h differs from src/kernel's (rebuild: CMake embeds it)";
+    EXPECT_TRUE(g.kernel_source == source) << "lpvfe_kernel.c differs from src/kernel's (rebuild: CMake embeds it)";
+    // The data file holds no estimator code of its own: only tables, the design constant and the three API calls.
+    EXPECT_EQ(g.source.find("for ("), std::string::npos);
+    EXPECT_EQ(g.source.find("if ("), std::string::npos);
+  }
 }
 
 }  // namespace

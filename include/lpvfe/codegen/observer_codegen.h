@@ -1,20 +1,24 @@
 #pragma once
-// Embedded C code generation: the complete run-time estimator of a gains file (the online damper model with
-// its derivative filter, the spring compensation, the LPV observer with its frozen band and rate hold, the
-// output low-pass and the fault alarm) as two C99 files, lpvfe_observer.h and lpvfe_observer.c, for a
-// microcontroller (docs/embedded.md).
+// Embedded C code generation: the complete run-time estimator of a gains file as C99 for a microcontroller
+// (docs/embedded.md), in five files:
+//   lpvfe_kernel.h, lpvfe_kernel.c  the run-time kernel (src/kernel), byte for byte the files the library
+//                                    compiles and wraps (embedded in this binary at build time)
+//   lpvfe_config.h                   the kernel's configuration: float or double, <math.h> or not, array bounds
+//                                    of this design (so the state has no unused room)
+//   lpvfe_observer.h, .c             the data: the gains as const tables and every option as a constant in one
+//                                    `static const lpvfe_estimator_design`, and the API (init, reset, step)
+// The generator emits only data: the constants are the library's own (read from the kernel designs that
+// estimation::LpvObserver and estimation::FaultVerdict build), printed so that they read back as the same
+// doubles (or the nearest floats with --float). The double version therefore runs the library's arithmetic
+// on the library's numbers: alpha_hat is equal bit for bit (tests/codegen). Fixed-size arrays, no malloc,
+// static const tables, a caller-owned state struct; <math.h> only when the damper model needs tanh (smooth
+// sign) or pow (beta2 != 1).
 //
-// The generated code is a transliteration of the library's classes, one generator function per class
-// (observer_codegen.cpp), with every design constant baked in as a literal that reads back as the library's
-// double (or the nearest float with --float): the double version reproduces estimation::LpvObserver and
-// estimation::FaultAlarm to rounding (tests/codegen). It has fixed-size arrays, no malloc, static const
-// tables and a caller-owned state struct; it includes only <stdint.h> (a freestanding header), and
-// <math.h> only when the damper model needs tanh (smooth sign) or pow (beta2 != 1).
-//
-// The run-time options (derivative filter, rate hold, output low-pass, alarm) are the library's defaults
-// unless given: the CLI's `codegen` uses the same defaults as `estimate` and `simulate`.
+// The run-time options (rate estimate, rate hold, output low-pass, alarm) are the library's defaults unless
+// given: the CLI's `codegen` uses the same defaults as `estimate` and `simulate`.
 #include <string>
 #include <vector>
+#include <utility>
 
 #include "lpvfe/estimation/fault_alarm.h"
 #include "lpvfe/estimation/fault_verdict.h"
@@ -49,20 +53,28 @@ struct FlopCount {
 struct GeneratedObserver {
   std::string header;  // lpvfe_observer.h
   std::string source;  // lpvfe_observer.c
+  std::string config;  // lpvfe_config.h
+  std::string kernel_header;  // lpvfe_kernel.h, as compiled into the library
+  std::string kernel_source;  // lpvfe_kernel.c, as compiled into the library
+  // Every file with its name, in the order writeObserver writes them.
+  std::vector<std::pair<std::string, const std::string*>> files() const;
   FlopCount flops;
-  std::size_t table_bytes = 0;  // const data of the generated tables (rho grid, Phi, Gamma, GammaRamp)
+  std::size_t table_bytes = 0;  // const data of the generated tables (rho grid, Phi, Gamma, GammaRamp, segments)
   bool needs_math_library = false;  // <math.h> (tanh or pow) is used: link with -lm on a hosted target
 };
 
 inline constexpr const char* kHeaderName = "lpvfe_observer.h";
 inline constexpr const char* kSourceName = "lpvfe_observer.c";
+inline constexpr const char* kConfigName = "lpvfe_config.h";
+inline constexpr const char* kKernelHeaderName = "lpvfe_kernel.h";
+inline constexpr const char* kKernelSourceName = "lpvfe_kernel.c";
 
 // Throws lpvfe::InputError naming the gains file and the field when the file cannot be generated: a table
 // inconsistent with its model, a non-finite number, a spring or damper model the generator does not know.
 GeneratedObserver generateObserver(const io::GainsFile& gains, const CodegenOptions& options = {});
 
-// Writes `directory`/lpvfe_observer.h and .c, each atomically (io/atomic_file.h); if the second write fails
-// the first file is removed again, so the directory never holds a mismatched pair. InputError if
+// Writes the five files into `directory`, each atomically (io/atomic_file.h); if a write fails the files
+// already written are removed again, so the directory never holds a mismatched set. InputError if
 // `directory` does not exist or is not writable.
 void writeObserver(const GeneratedObserver& generated, const std::string& directory);
 
