@@ -13,6 +13,12 @@ option(LPVFE_WERROR "Treat warnings as errors" OFF)
 option(LPVFE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LPVFE_BUILD_TESTS "Build the tests" ON)
 option(LPVFE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# Campaigns over MPI ranks (docs/campaigns.md): on whenever CMake finds MPI; -DLPVFE_MPI=OFF builds without.
+find_package(MPI COMPONENTS CXX QUIET)
+option(LPVFE_MPI "Run campaigns over MPI ranks (mpirun -n N lpvfe campaign ...)" ${MPI_CXX_FOUND})
+if(LPVFE_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "LPVFE_MPI=ON but CMake found no MPI (install libopenmpi-dev, or -DLPVFE_MPI=OFF)")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(LPVFE_WERROR)
@@ -23,6 +29,7 @@ if(LPVFE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
 find_package(Ceres REQUIRED)
@@ -76,6 +83,12 @@ if(LPVFE_SANITIZE AND TARGET lpvfe_ident)
 endif()
 # The stress campaign: calibrate, design (GPL side, through lpv), estimate.
 lpvfe_module(stress DEPS lpvfe_lpv lpvfe_sim lpvfe_ident lpvfe_estimation lpvfe_io)
+# Campaigns: many stress-runner cases from factors, on threads or MPI ranks (docs/campaigns.md).
+lpvfe_module(campaign DEPS lpvfe_stress lpvfe_io Threads::Threads)
+if(LPVFE_MPI)
+  target_link_libraries(lpvfe_campaign PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(lpvfe_campaign PRIVATE LPVFE_HAVE_MPI=1)
+endif()
 
 # The licensing boundary (docs/licensing.md): every BSD module's transitive link libraries, written at
 # configure time for tests/licensing, which fails if one reaches the GPL side (SLICOT, through lpvfe_lti) or

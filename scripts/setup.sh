@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libsdp-dev libslicot-dev liblapack-dev libblas-dev libboost-dev
   libceres-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmatio-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libpng-dev coinor-csdp
+  libopenmpi-dev openmpi-bin
   gcc-arm-none-eabi libnewlib-arm-none-eabi
 )
 missing=()

@@ -29,6 +29,13 @@ lpvfe_module_tests(sim lpvfe_sim lpvfe_lpv)  # lpv: the tests design observers f
 lpvfe_module_tests(codegen lpvfe_codegen lpvfe_sim lpvfe_lpv)
 lpvfe_module_tests(report lpvfe_report PNG::PNG)
 lpvfe_module_tests(stress lpvfe_stress)
+lpvfe_module_tests(campaign lpvfe_campaign nlohmann_json::nlohmann_json)
+if(TARGET campaign_tests)
+  add_dependencies(campaign_tests lpvfe)  # the bad-file and MPI tests run the built executable
+  find_program(LPVFE_MPIRUN NAMES mpirun mpiexec)
+  target_compile_definitions(campaign_tests PRIVATE LPVFE_MPIRUN="$<IF:$<BOOL:${LPVFE_MPIRUN}>,${LPVFE_MPIRUN},>"
+                                                    LPVFE_WITH_MPI=$<BOOL:${LPVFE_MPI}>)
+endif()
 lpvfe_module_tests(cli lpvfe_io nlohmann_json::nlohmann_json PNG::PNG)
 lpvfe_module_tests(licensing)  # reads the source tree and the configure-time link listing
 if(TARGET licensing_tests)

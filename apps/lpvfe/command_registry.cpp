@@ -13,6 +13,7 @@ void registerCalibrate(CLI::App& app);
 void registerMimic(CLI::App& app);
 void registerCodegen(CLI::App& app);
 void registerStress(CLI::App& app);
+void registerCampaign(CLI::App& app);
 void registerReport(CLI::App& app);
 
 void registerCommands(CLI::App& app) {
@@ -26,6 +27,7 @@ void registerCommands(CLI::App& app) {
   registerMimic(app);
   registerCodegen(app);
   registerStress(app);
+  registerCampaign(app);
   registerReport(app);
 }
 

@@ -68,9 +68,9 @@ StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector
     lpv::SynthesisSettings synthesis = options.synthesis;
     if (spec.decay_rate && !options.override_decay_rate) synthesis.decay_rate = *spec.decay_rate;
     result.decay_rate = synthesis.decay_rate;
-    const io::GainsFile gains =
-        lpv::defaultGains(vehicle, spec.drive.vehicle + (options.calibrate ? " (calibrated)" : ""),
-                          observerRoadModel(spec.drive), spec.drive.dt, synthesis);
+    const std::string label = spec.drive.vehicle + (options.calibrate ? " (calibrated)" : "");
+    const io::GainsFile gains = options.design ? options.design(vehicle, label, observerRoadModel(spec.drive), spec.drive.dt, synthesis)
+                                               : lpv::defaultGains(vehicle, label, observerRoadModel(spec.drive), spec.drive.dt, synthesis);
 
     io::TimeSeries run = sim::simulatePlant(spec.drive);
     const bool sine = gains.road_model == "sine";
@@ -91,6 +91,7 @@ StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector
       outcome.metrics = sim::computeMetrics(run, name, spec.drive.metrics_window[0], spec.drive.metrics_window[1],
                                             fault.onset(), fault.lastChangeStart());
       outcome.verdicts = sim::summarizeVerdicts(run, name, gains.rho_max);
+      if (options.inspect) options.inspect(run, name, StressCaseResultView{fault.onset(), spec.drive.duration});
       result.outcomes.push_back(outcome);
     }
   } catch (const std::exception& error) {

@@ -11,12 +11,16 @@
 //      roads: their road model is a sine), with the verdicts (estimation/fault_verdict.h);
 //   5. the metrics (sim/metrics.h) and the verdict summary (sim/verdict_summary.h) per estimator.
 // A failing case is recorded with its error; it does not stop the others.
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "lpvfe/estimation/fault_verdict.h"
+#include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/stress_campaign_file.h"
+#include "lpvfe/io/time_series.h"
+#include "lpvfe/lpv/augmented_model.h"
 #include "lpvfe/lpv/observer_synthesis.h"
 #include "lpvfe/sim/metrics.h"
 #include "lpvfe/sim/verdict_summary.h"
@@ -27,12 +31,27 @@ namespace lpvfe::stress {
 // The loss of effectiveness every alarm must catch (stress_targets.h): 1 - alpha >= 0.2.
 inline constexpr double kDetectableLoss = 0.2;
 
+// What StressOptions::inspect is told about the case besides the run (s; +inf without a fault).
+struct StressCaseResultView {
+  double onset;
+  double duration;
+};
+
 struct StressOptions {
   bool calibrate = true;
   estimation::VerdictOptions verdict;
   lpv::SynthesisSettings synthesis;  // of every case's design (the built-in defaults)
   // false: a case's (or the campaign's) decay_rate replaces synthesis.decay_rate; true: it does not
   bool override_decay_rate = false;
+  // The design of a case (lpv::defaultGains's arguments). Empty: lpv::defaultGains itself. A campaign
+  // (campaign/campaign_runner.h) passes a cache here, so that one design serves every case of the same
+  // vehicle, road model, sample time and settings.
+  std::function<io::GainsFile(const vehicle::VehicleParameters&, const std::string& vehicle_file, const lpv::RoadModel&,
+                              double sample_time, const lpv::SynthesisSettings&)>
+      design;
+  // Called once per estimator after its metrics, with the whole run (the estimators' columns included), so
+  // that a campaign can derive more statistics from the traces without storing them. Empty: not called.
+  std::function<void(const io::TimeSeries& run, const std::string& estimator, const StressCaseResultView& view)> inspect;
 };
 
 struct EstimatorOutcome {

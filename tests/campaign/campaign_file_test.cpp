@@ -1,0 +1,176 @@
+// Campaign files (campaign/campaign_file.h): a grid has every combination once, the random factors follow
+// their distributions (Kolmogorov-Smirnov with a fixed seed), the draws depend only on (seed, case), and a
+// bad file is refused naming the file and the key, before any case runs (exit 2 from the CLI).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "lpvfe/campaign/campaign_file.h"
+#include "lpvfe/error.h"
+#include "lpvfe/io/vehicle_file.h"
+
+namespace lpvfe::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A campaign file in a fresh temporary directory, its base scenario the stress step drive.
+std::string writeCampaign(const std::string& name, const std::string& body) {
+  io::setDataDirectory(LPVFE_SOURCE_DIR);
+  const fs::path dir = fs::temp_directory_path() / ("lpvfe-campaign-file-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  std::ofstream(path) << "scenarios = [\"" << LPVFE_SOURCE_DIR << "/scenarios/stress/step.toml\"]\n" << body;
+  return path.string();
+}
+
+const FactorValue& factor(const CampaignCase& k, const std::string& name) {
+  for (const auto& [n, v] : k.factors) {
+    if (n == name) return v;
+  }
+  throw std::out_of_range("no factor " + name);
+}
+
+std::string loadError(const std::string& path) {
+  try {
+    loadCampaign(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CampaignFile, GridHasEveryCombinationOnce) {
+  const std::string path = writeCampaign("grid.toml",
+                                         "[grid]\nfault.size = [0.0, 0.2]\nroad.frequency = [2.0, 4.0, 6.0]\n"
+                                         "damper.model = [\"er\", \"bouc-wen\"]\n");
+  const Campaign c = loadCampaign(path);
+  ASSERT_EQ(c.cases.size(), 12u);
+  std::set<std::string> seen;
+  for (const CampaignCase& k : c.cases) {
+    std::string key;
+    for (const auto& [name, value] : k.factors) key += name + "=" + value.toString() + ";";
+    EXPECT_TRUE(seen.insert(key).second) << "twice: " << key;
+    // The factors are applied to the drive, not only listed.
+    const sim::Scenario& s = k.spec.drive;
+    EXPECT_EQ(s.road.frequency, factor(k, "road.frequency").number);
+    EXPECT_EQ(s.fault.kind == vehicle::FaultSpec::Kind::kNone, factor(k, "fault.size").number == 0.0);
+    EXPECT_EQ(s.fault.alpha_end, 1.0 - factor(k, "fault.size").number);
+    EXPECT_EQ(s.plant_damper.model == sim::PlantDamperSpec::Model::kBoucWen, factor(k, "damper.model").text == "bouc-wen");
+  }
+  for (const double size : {0.0, 0.2}) {
+    for (const double f : {2.0, 4.0, 6.0}) {
+      for (const char* m : {"er", "bouc-wen"}) {
+        // In the order of application (campaign_file.h), whatever the file's order.
+        const std::string key = std::string("damper.model=") + m + ";road.frequency=" + FactorValue{false, f, {}}.toString() +
+                                ";fault.size=" + FactorValue{false, size, {}}.toString() + ";";
+        EXPECT_TRUE(seen.count(key)) << "missing " << key;
+      }
+    }
+  }
+}
+
+// The largest distance between the empirical CDF of `values` and `cdf`.
+template <typename Cdf>
+double ksDistance(std::vector<double> values, Cdf cdf) {
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(values.size());
+  double d = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double f = cdf(values[i]);
+    d = std::max({d, std::abs(f - static_cast<double>(i) / n), std::abs(static_cast<double>(i + 1) / n - f)});
+  }
+  return d;
+}
+
+TEST(CampaignFile, RandomFactorsFollowTheirDistributions) {
+  const std::string path = writeCampaign("random.toml",
+                                         "seed = 12345\nsamples = 2000\n[random]\n"
+                                         "damper.c_nom_scale = { distribution = \"normal\", mean = 1.0, sd = 0.1 }\n"
+                                         "damper.tau_scale = { distribution = \"lognormal\", median = 1.2, sigma = 0.3 }\n"
+                                         "road.speed = { distribution = \"uniform\", min = 8.0, max = 20.0 }\n");
+  const Campaign c = loadCampaign(path);
+  ASSERT_EQ(c.cases.size(), 2000u);
+  std::vector<double> normal, lognormal, uniform;
+  for (const CampaignCase& k : c.cases) {
+    normal.push_back(k.spec.drive.plant_damper.c_nom_scale);
+    lognormal.push_back(k.spec.drive.plant_damper.tau_scale);
+    uniform.push_back(k.spec.drive.road.speed);
+  }
+  // Kolmogorov-Smirnov at the 0.1 % level: D < 1.95 / sqrt(n) (0.0436 for n = 2000).
+  const double critical = 1.95 / std::sqrt(2000.0);
+  const auto phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  EXPECT_LT(ksDistance(normal, [&](double x) { return phi((x - 1.0) / 0.1); }), critical);
+  EXPECT_LT(ksDistance(lognormal, [&](double x) { return phi(std::log(x / 1.2) / 0.3); }), critical);
+  EXPECT_LT(ksDistance(uniform, [](double x) { return std::clamp((x - 8.0) / 12.0, 0.0, 1.0); }), critical);
+  // And the test has power: the normal draws are not those of a 20 % wider spread.
+  EXPECT_GT(ksDistance(normal, [&](double x) { return phi((x - 1.0) / 0.12); }), critical);
+  // The three factors are independent streams: their ranks do not correlate.
+  double cross = 0.0;
+  for (std::size_t i = 0; i < normal.size(); ++i) cross += (normal[i] - 1.0) / 0.1 * ((uniform[i] - 14.0) / (12.0 / std::sqrt(12.0)));
+  EXPECT_LT(std::abs(cross / static_cast<double>(normal.size())), 4.0 / std::sqrt(2000.0));
+}
+
+TEST(CampaignFile, DrawsDependOnlyOnSeedAndCase) {
+  RandomFactor f{"damper.c_nom_scale", Distribution::kNormal, 1.0, 0.1, 2};
+  EXPECT_EQ(drawFactor(f, 5, 17), drawFactor(f, 5, 17));
+  EXPECT_NE(drawFactor(f, 5, 17), drawFactor(f, 6, 17));
+  EXPECT_NE(drawFactor(f, 5, 17), drawFactor(f, 5, 18));
+  // The same case of a campaign with more samples draws the same values.
+  const Campaign small = loadCampaign(writeCampaign("s4.toml", "samples = 4\n[random]\nroad.speed = { distribution = \"uniform\", min = 8.0, max = 20.0 }\n"));
+  const Campaign large = loadCampaign(writeCampaign("s9.toml", "samples = 9\n[random]\nroad.speed = { distribution = \"uniform\", min = 8.0, max = 20.0 }\n"));
+  for (std::size_t i = 0; i < small.cases.size(); ++i) {
+    EXPECT_EQ(small.cases[i].spec.drive.road.speed, large.cases[i].spec.drive.road.speed);
+    EXPECT_EQ(small.cases[i].spec.drive.sensors.seed, large.cases[i].spec.drive.sensors.seed);
+  }
+  EXPECT_NE(small.cases[0].spec.drive.sensors.seed, small.cases[1].spec.drive.sensors.seed);
+}
+
+TEST(CampaignFile, BadFilesNameTheFileAndTheKey) {
+  struct Bad {
+    std::string body, key, what;
+  };
+  const std::vector<Bad> bad = {
+      {"[grid]\ndamper.c_nom_scal = [1.0]\n", "grid.damper.c_nom_scal", "unknown key"},
+      {"[grid]\nwheel.size = [1.0]\n", "grid.wheel", "unknown key"},
+      {"[grid]\nfault.size = []\n", "grid.fault.size", "empty range"},
+      {"[random]\nroad.speed = { distribution = \"uniform\", min = 12.0, max = 12.0 }\n", "random.road.speed.max", "empty"},
+      {"[random]\ndamper.c_nom_scale = { distribution = \"normal\", mean = 1.0, sd = -0.1 }\n", "random.damper.c_nom_scale.sd", ">= 0"},
+      {"[random]\ndamper.tau_scale = { distribution = \"lognormal\", median = 1.0, sigma = -1 }\n", "random.damper.tau_scale.sigma", ">= 0"},
+      {"[grid]\nfault.size = [1.5]\n", "grid.fault.size", "[0, 1]"},
+      {"[grid]\nroad.class = [\"Z\"]\n", "grid.road.class", "expected one of"},
+      {"[random]\nroad.speed = { distribution = \"uniform\", min = 1.0, max = 2.0, per_corner = true }\n", "per_corner", "not supported"},
+      {"samplez = 3\n", "samplez", "unknown key"},
+  };
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    const std::string path = writeCampaign("bad" + std::to_string(i) + ".toml", bad[i].body);
+    const std::string message = loadError(path);
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find(bad[i].key), std::string::npos) << message;
+    EXPECT_NE(message.find(bad[i].what), std::string::npos) << message;
+  }
+}
+
+TEST(CampaignFile, CliExitsTwoBeforeAnyCase) {
+  const std::string path = writeCampaign("cli-bad.toml", "[grid]\nfault.size = [0.2]\n[random]\ndamper.c_nom_scale = { distribution = \"normal\", mean = 1.0, sd = -0.05 }\n");
+  const fs::path out = fs::path(path).parent_path() / "cli-bad-out";
+  const fs::path err = fs::path(path).parent_path() / "cli-bad.err";
+  const std::string command = std::string(LPVFE_CLI) + " campaign " + path + " --out " + out.string() + " 2> " + err.string();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("random.damper.c_nom_scale.sd"), std::string::npos) << text;
+  EXPECT_NE(text.find(path), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out / "cases")) << "no case may run";
+}
+
+}  // namespace
+}  // namespace lpvfe::campaign

@@ -1,0 +1,205 @@
+// Running a campaign (campaign/campaign_runner.h) on the tiny campaign of tests/campaign/data: the
+// results are bit-identical with 1 and 2 threads, after an interrupted run is resumed, and under
+// `mpirun -n 2`; the ROC from the stored per-threshold statistics equals a direct rerun at that threshold;
+// a failing case is recorded with its error and the others complete.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "lpvfe/campaign/campaign_file.h"
+#include "lpvfe/campaign/campaign_runner.h"
+#include "lpvfe/io/vehicle_file.h"
+
+namespace lpvfe::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTiny = std::string(LPVFE_SOURCE_DIR) + "/tests/campaign/data/tiny.toml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("lpvfe-campaign-run-test-" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+std::string text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+// The per-case records without their wall time (the one field that differs between runs).
+std::vector<std::string> records(const fs::path& out) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(out / "cases")) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> result;
+  for (const fs::path& f : files) {
+    io::Json j = io::Json::parse(text(f));
+    j.erase("wall_seconds");
+    result.push_back(f.filename().string() + ":" + j.dump());
+  }
+  return result;
+}
+
+const Campaign& tiny() {
+  static const Campaign c = [] {
+    io::setDataDirectory(LPVFE_SOURCE_DIR);
+    return loadCampaign(kTiny);
+  }();
+  return c;
+}
+
+// One reference run on 1 thread, shared by the tests.
+const fs::path& reference() {
+  static const fs::path out = [] {
+    const fs::path dir = scratch("jobs1");
+    RunOptions options;
+    options.out = dir.string();
+    options.jobs = 1;
+    options.progress = false;
+    runCampaign(tiny(), options);
+    return dir;
+  }();
+  return out;
+}
+
+TEST(CampaignRun, IdenticalWithOneAndTwoThreadsAndAfterResume) {
+  const Campaign& c = tiny();
+  ASSERT_EQ(c.cases.size(), 6u);
+  const fs::path one = reference();
+  const std::string csv = text(one / "cases.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7) << csv;  // header + 6 cases x 1 estimator
+
+  const fs::path two = scratch("jobs2");
+  RunOptions options;
+  options.out = two.string();
+  options.jobs = 2;
+  options.progress = false;
+  runCampaign(c, options);
+  EXPECT_EQ(text(two / "cases.csv"), csv);
+  EXPECT_EQ(text(two / "roc.csv"), text(one / "roc.csv"));
+  EXPECT_EQ(records(two), records(one));
+
+  // Interrupted after 2 cases, then resumed on 2 threads: the same results, only the rest run again.
+  const fs::path resumed = scratch("resumed");
+  options.out = resumed.string();
+  options.limit = 2;
+  const io::Json partial = runCampaign(c, options);
+  EXPECT_EQ(partial["completed"], 2);
+  options.limit.reset();
+  options.resume = true;
+  const io::Json rest = runCampaign(c, options);
+  EXPECT_EQ(rest["resumed"], 2);
+  EXPECT_EQ(rest["ran"], 4);
+  EXPECT_EQ(text(resumed / "cases.csv"), csv);
+  EXPECT_EQ(text(resumed / "roc.csv"), text(one / "roc.csv"));
+  EXPECT_EQ(records(resumed), records(one));
+}
+
+TEST(CampaignRun, RocFromStoredStatisticsEqualsADirectRerun) {
+  const Campaign& c = tiny();
+  const fs::path out = reference();
+  std::vector<std::optional<io::Json>> stored;
+  for (std::size_t i = 0; i < c.cases.size(); ++i) {
+    std::ostringstream name;
+    name << std::setw(6) << std::setfill('0') << i << ".json";
+    stored.push_back(io::Json::parse(text(out / "cases" / name.str())));
+  }
+  const std::vector<RocPoint> roc = computeRoc(c, stored);
+  ASSERT_EQ(roc.size(), c.roc_thresholds.size());
+  DesignCache designs;
+  bool some_detection = false, some_miss = false, some_false_alarm = false;
+  for (std::size_t t = 0; t < c.roc_thresholds.size(); ++t) {
+    // Rerun every case with the alarm's threshold set to this one: its metrics count the alarms directly.
+    estimation::VerdictOptions verdict;
+    verdict.alarm.threshold = c.roc_thresholds[t];
+    int detected = 0, faulty = 0, false_alarms = 0;
+    double healthy_seconds = 0.0;
+    for (const CampaignCase& k : c.cases) {
+      const io::Json r = runCase(c, k, designs, verdict);
+      ASSERT_EQ(r["error"], "") << r["error"];
+      const io::Json& e = r["estimators"][0];
+      const double delay = e["detect_delay"].is_null() ? NAN : e["detect_delay"].get<double>();
+      // The stored statistic of this case at this threshold is the rerun's.
+      const io::Json& sweep = (*stored[k.index])["estimators"][0]["sweep"];
+      EXPECT_EQ(sweep["false_alarms"][t].get<int>(), e["false_alarms"].get<int>()) << k.index << " at " << c.roc_thresholds[t];
+      EXPECT_EQ(sweep["detect_delay"][t].dump(), e["detect_delay"].dump()) << k.index << " at " << c.roc_thresholds[t];
+      false_alarms += e["false_alarms"].get<int>();
+      healthy_seconds += r["healthy_seconds"].get<double>();
+      if (r["faulty"].get<bool>()) {
+        ++faulty;
+        if (delay <= c.detection_window) ++detected;
+      }
+    }
+    EXPECT_EQ(roc[t].threshold, c.roc_thresholds[t]);
+    EXPECT_EQ(roc[t].faulty_cases, faulty);
+    EXPECT_DOUBLE_EQ(roc[t].detection_probability, static_cast<double>(detected) / faulty);
+    EXPECT_DOUBLE_EQ(roc[t].false_alarms_per_hour, false_alarms / (healthy_seconds / 3600.0));
+    some_detection |= detected > 0;
+    some_miss |= detected < faulty;
+    some_false_alarm |= false_alarms > 0;
+  }
+  // The thresholds span the curve (the tiny campaign's slow damper lag makes the low thresholds alarm
+  // falsely): something is detected, something missed and something falsely alarmed.
+  EXPECT_TRUE(some_detection);
+  EXPECT_TRUE(some_miss);
+  EXPECT_TRUE(some_false_alarm);
+  EXPECT_EQ(designs.designs(), 1u);  // every case and threshold shares the one design
+}
+
+TEST(CampaignRun, AFailingCaseIsRecordedAndTheOthersComplete) {
+  Campaign c = tiny();
+  c.cases[1].spec.drive.plant_damper.c_nom_scale = -1.0;  // the plant refuses it when the case runs
+  const fs::path out = scratch("failing");
+  RunOptions options;
+  options.out = out.string();
+  options.jobs = 2;
+  options.progress = false;
+  const io::Json summary = runCampaign(c, options);
+  EXPECT_EQ(summary["completed"], 6);
+  EXPECT_EQ(summary["failed"], 1);
+  const io::Json record = io::Json::parse(text(out / "cases" / "000001.json"));
+  EXPECT_NE(record["error"].get<std::string>().find("c_nom"), std::string::npos) << record["error"];
+  const std::string csv = text(out / "cases.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
+  // The other cases are the reference run's, row for row.
+  std::istringstream mine(csv), theirs(text(reference() / "cases.csv"));
+  std::string a, b;
+  for (int row = 0; std::getline(mine, a) && std::getline(theirs, b); ++row) {
+    if (row != 2) EXPECT_EQ(a, b) << "row " << row;
+    else EXPECT_NE(a.find("c_nom"), std::string::npos) << a;
+  }
+}
+
+TEST(CampaignRun, MpiTwoRanksEqualTheLocalRun) {
+  if (!LPVFE_WITH_MPI) GTEST_SKIP() << "built with LPVFE_MPI=OFF";
+  if (std::string(LPVFE_MPIRUN).empty()) GTEST_SKIP() << "no mpirun on this machine";
+  const fs::path local = scratch("cli-local");
+  const fs::path mpi = scratch("cli-mpi");
+  const std::string cli = LPVFE_CLI;
+  // --allow-run-as-root: Open MPI refuses root without it (CI containers run as root); --oversubscribe: 2
+  // ranks even where fewer slots are free. LeakSanitizer is off for the ranks: Open MPI keeps memory to exit.
+  const std::string run_local = cli + " campaign " + kTiny + " --jobs 1 --quiet --out " + local.string();
+  const std::string run_mpi = "ASAN_OPTIONS=detect_leaks=0 " + std::string(LPVFE_MPIRUN) +
+                              " --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " + cli + " campaign " + kTiny +
+                              " --quiet --json --out " + mpi.string() + " > " + (mpi.string() + ".json");
+  ASSERT_EQ(std::system(run_local.c_str()), 0) << run_local;
+  ASSERT_EQ(std::system(run_mpi.c_str()), 0) << run_mpi;
+  const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));  // exactly one object: rank 0's
+  EXPECT_EQ(summary["mpi_ranks"], 2);
+  EXPECT_EQ(text(mpi / "cases.csv"), text(local / "cases.csv"));
+  EXPECT_EQ(text(mpi / "roc.csv"), text(local / "roc.csv"));
+  EXPECT_EQ(records(mpi), records(local));
+  EXPECT_EQ(text(local / "cases.csv"), text(reference() / "cases.csv"));
+}
+
+}  // namespace
+}  // namespace lpvfe::campaign
