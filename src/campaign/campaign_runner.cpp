@@ -52,31 +52,58 @@ std::string recordPath(const std::string& out, std::size_t index) {
 }
 
 // The alarm statistics of one estimator at every threshold, from its alpha_hat and updating columns: the
-// alarm of `verdict` with only the threshold changed, counted as sim/metrics.h counts them.
+// fault alarm of `verdict` (estimation/fault_alarm.h) with only the threshold changed, counted as
+// sim/metrics.h counts them. The alarm's excitation gate does not depend on the threshold, so it is
+// evaluated once per sample for all thresholds (running one FaultAlarm per threshold cost a sixth of a
+// case); the per-threshold rules below are FaultAlarm::step's, and the tests check the counts against a
+// rerun with the alarm itself at each threshold.
 std::vector<ThresholdStatistics> sweepThresholds(const io::TimeSeries& run, const std::string& estimator, double onset,
                                                  const std::vector<double>& thresholds, const estimation::VerdictOptions& verdict,
                                                  double dt) {
   const auto& t = run.column("t");
   const auto& alpha_hat = run.column("alpha_hat_" + estimator);
   const auto& updating = run.column("updating_" + estimator);
-  std::vector<ThresholdStatistics> out;
+  const estimation::AlarmOptions& a = verdict.alarm;
   for (const double threshold : thresholds) {
-    estimation::AlarmOptions options = verdict.alarm;
+    estimation::AlarmOptions options = a;
     options.threshold = threshold;
-    estimation::FaultAlarm alarm(options, dt);
-    ThresholdStatistics s;
-    s.threshold = threshold;
-    s.detect_delay = kNaN;
-    bool was_active = false;
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      const bool active = alarm.step(alpha_hat[k], updating[k] > 0.5).active;
-      if (active && !was_active) {
-        if (t[k] < onset) ++s.false_alarms;
-        else if (std::isnan(s.detect_delay)) s.detect_delay = t[k] - onset;
+    estimation::FaultAlarm check(options, dt);  // refuses the same options the alarm would
+  }
+  const std::size_t window = static_cast<std::size_t>(std::ceil(a.excitation_window / dt));
+  const int persistence = static_cast<int>(std::ceil(a.persistence / dt));
+  std::vector<unsigned char> excited(window, 0);
+  std::size_t next = 0, filled = 0, excited_count = 0;
+  struct Counter {
+    int above = 0, below = 0;
+    bool active = false;
+  };
+  std::vector<Counter> counters(thresholds.size());
+  std::vector<ThresholdStatistics> out(thresholds.size());
+  for (std::size_t i = 0; i < thresholds.size(); ++i) {
+    out[i].threshold = thresholds[i];
+    out[i].detect_delay = kNaN;
+  }
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (filled == window) excited_count -= excited[next];
+    else ++filled;
+    excited[next] = updating[k] > 0.5 ? 1 : 0;
+    excited_count += excited[next];
+    next = (next + 1) % window;
+    const bool gate = filled == window && static_cast<double>(excited_count) >= a.min_excited_fraction * static_cast<double>(filled);
+    if (!gate) continue;  // counters and states hold
+    const double loss = 1.0 - alpha_hat[k];
+    for (std::size_t i = 0; i < thresholds.size(); ++i) {
+      Counter& c = counters[i];
+      c.above = loss > thresholds[i] ? c.above + 1 : 0;
+      c.below = loss < thresholds[i] - a.hysteresis ? c.below + 1 : 0;
+      if (!c.active && c.above >= persistence) {
+        c.active = true;
+        if (t[k] < onset) ++out[i].false_alarms;
+        else if (std::isnan(out[i].detect_delay)) out[i].detect_delay = t[k] - onset;
+      } else if (c.active && c.below >= persistence) {
+        c.active = false;
       }
-      was_active = active;
     }
-    out.push_back(s);
   }
   return out;
 }

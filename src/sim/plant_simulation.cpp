@@ -50,6 +50,13 @@ class ForceSensorNoise {
 struct CornerRecord {
   std::vector<double> z_def, zs_ddot, d_c, f_er, f_er_healthy, alpha, z_def_true, z_def_dot_true, zs_ddot_true, z_r;
 
+  // The run's length is known: growing ten columns by doubling cost a third of a short run's plant time.
+  void reserve(std::size_t n) {
+    for (std::vector<double>* c : {&z_def, &zs_ddot, &d_c, &f_er, &f_er_healthy, &alpha, &z_def_true, &z_def_dot_true, &zs_ddot_true, &z_r}) {
+      c->reserve(n);
+    }
+  }
+
   void append(const vehicle::CornerOutputs& truth, const vehicle::Measurement& measured, double measured_force,
               double duty, double fault, double road) {
     z_def.push_back(measured.z_def);
@@ -100,6 +107,7 @@ io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOpti
   std::vector<double> time;
   time.reserve(n);
   CornerRecord record;
+  record.reserve(n);
   State x = State::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * scenario.dt;
@@ -157,6 +165,7 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
   std::vector<double> time;
   time.reserve(n);
   std::array<CornerRecord, 4> records;
+  for (CornerRecord& r : records) r.reserve(n);
   State x = State::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * scenario.dt;

@@ -35,7 +35,9 @@ double ErDamper::controlledForce(double d_c) const {
     message << "PWM duty cycle d_c = " << d_c << " is outside [0, 1] (it is a fraction, not a percentage)";
     throw std::invalid_argument(message.str());
   }
-  return parameters_.beta1 * std::pow(d_c, parameters_.beta2);
+  // pow(d_c, 1) is d_c exactly; skipping the call for the usual beta2 = 1 changes no result and saves
+  // most of the damper model's time.
+  return parameters_.beta1 * (parameters_.beta2 == 1.0 ? d_c : std::pow(d_c, parameters_.beta2));
 }
 
 double ErDamper::staticForce(double z_def, double z_def_dot, double d_c) const {
