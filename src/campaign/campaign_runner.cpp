@@ -511,7 +511,12 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
 
   int jobs = 1;
   if (mpi.active() && world.size > 1) {
-    detail::mpiMaster(world, todo, run, store);
+    try {
+      detail::mpiMaster(world, todo, run, store);
+    } catch (const std::exception& error) {
+      std::cerr << "lpvfe campaign: " << error.what() << " (stopping every MPI rank)\n";
+      detail::mpiAbort(1);
+    }
     jobs = world.size;
   } else {
     jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -132,6 +132,11 @@ void mpiWorker(const RunCase& run) {
   }
 }
 
+void mpiAbort(int code) {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);  // MPI_Abort does not return; this is for the compiler
+}
+
 #else  // no MPI in this build
 
 MpiSession::MpiSession() {}
@@ -140,6 +145,7 @@ void mpiMaster(const MpiWorld&, const std::vector<std::size_t>&, const RunCase&,
   throw std::logic_error("mpiMaster: built without MPI");
 }
 void mpiWorker(const RunCase&) { throw std::logic_error("mpiWorker: built without MPI"); }
+void mpiAbort(int code) { std::exit(code); }
 
 #endif
 

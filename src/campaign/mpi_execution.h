@@ -41,5 +41,8 @@ using StoreCase = std::function<void(std::size_t index, const std::string& recor
 
 void mpiMaster(const MpiWorld& world, const std::vector<std::size_t>& todo, const RunCase& run, const StoreCase& store);
 void mpiWorker(const RunCase& run);
+// Ends every rank (MPI_Abort) with `code`: rank 0 cannot go on (it cannot write), and the other ranks
+// would otherwise wait for work forever.
+[[noreturn]] void mpiAbort(int code);
 
 }  // namespace lpvfe::campaign::detail
