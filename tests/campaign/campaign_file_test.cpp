@@ -157,6 +157,32 @@ TEST(CampaignFile, BadFilesNameTheFileAndTheKey) {
   }
 }
 
+TEST(CampaignFile, ShippedCampaignsAndTheStressCaseSet) {
+  io::setDataDirectory(LPVFE_SOURCE_DIR);
+  const std::string dir = std::string(LPVFE_SOURCE_DIR) + "/campaigns/";
+  const Campaign quick = loadCampaign(dir + "quick.toml");
+  EXPECT_GE(quick.cases.size(), 24u);
+  EXPECT_LE(quick.cases.size(), 60u);
+  for (const CampaignCase& k : quick.cases) EXPECT_EQ(k.spec.drive.duration, 12.0);
+  EXPECT_GE(loadCampaign(dir + "robustness.toml").cases.size(), 1000u);
+  // The stress cases are a case set of the campaign runner: the same specs as `lpvfe stress` runs.
+  const io::StressCampaign stress = io::loadStressCampaign(std::string(LPVFE_SOURCE_DIR) + "/scenarios/stress/stress.toml");
+  const Campaign all = loadCampaign(dir + "stress.toml");
+  const Campaign subset = loadCampaign(dir + "stress-quick.toml");
+  ASSERT_EQ(all.cases.size(), stress.cases.size());
+  EXPECT_TRUE(all.calibrate);
+  std::size_t quick_cases = 0;
+  for (std::size_t i = 0; i < stress.cases.size(); ++i) {
+    EXPECT_EQ(all.cases[i].name, stress.cases[i].name);
+    EXPECT_EQ(all.cases[i].spec.drive.plant_damper.c_nom_scale, stress.cases[i].drive.plant_damper.c_nom_scale);
+    EXPECT_EQ(all.cases[i].spec.decay_rate, stress.cases[i].decay_rate);
+    if (stress.cases[i].quick) {
+      EXPECT_EQ(subset.cases.at(quick_cases++).name, stress.cases[i].name);
+    }
+  }
+  EXPECT_EQ(subset.cases.size(), quick_cases);
+}
+
 TEST(CampaignFile, CliExitsTwoBeforeAnyCase) {
   const std::string path = writeCampaign("cli-bad.toml", "[grid]\nfault.size = [0.2]\n[random]\ndamper.c_nom_scale = { distribution = \"normal\", mean = 1.0, sd = -0.05 }\n");
   const fs::path out = fs::path(path).parent_path() / "cli-bad-out";
