@@ -364,6 +364,12 @@ Campaign loadCampaign(const std::string& path) {
           if (it != values.end()) applyFactor(drive, name, it->second, ramp_length);
         }
         for (const std::string& name : c.factor_names) k.factors.emplace_back(name, values.at(name));
+        if (drive.fault.kind != vehicle::FaultSpec::Kind::kNone && !(drive.fault.t_start < drive.duration)) {
+          // A fault after the end would count as a missed detection without ever being there to detect.
+          throw InputError(path + ": case " + std::to_string(k.index) + " (" + base_path + ") has its fault's onset at " +
+                           io::detail::formatNumber(drive.fault.t_start) + " s, not before the end of its drive (" +
+                           io::detail::formatNumber(drive.duration) + " s): check fault.onset and duration");
+        }
         k.spec.name = k.name;
         k.spec.decay_rate = decay_rate;
         k.spec.drive = drive;

@@ -147,6 +147,7 @@ TEST(CampaignFile, BadFilesNameTheFileAndTheKey) {
       {"[grid]\nroad.class = [\"Z\"]\n", "grid.road.class", "expected one of"},
       {"[random]\nroad.speed = { distribution = \"uniform\", min = 1.0, max = 2.0, per_corner = true }\n", "per_corner", "not supported"},
       {"samplez = 3\n", "samplez", "unknown key"},
+      {"duration = 8.0\n[grid]\nfault.onset = [4.0, 9.0]\nfault.size = [0.2]\n", "fault.onset", "not before the end"},
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
     const std::string path = writeCampaign("bad" + std::to_string(i) + ".toml", bad[i].body);
