@@ -478,7 +478,8 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   detail::MpiSession mpi;
   const detail::MpiWorld world = mpi.world();
-  DesignCache designs;
+  DesignCache own_designs;
+  DesignCache& designs = options.designs ? *options.designs : own_designs;
   const detail::RunCase run = [&](std::size_t index) { return runCase(c, c.cases[index], designs).dump(); };
   if (mpi.active() && world.rank != 0) {
     detail::mpiWorker(run);

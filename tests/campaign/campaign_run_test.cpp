@@ -49,6 +49,12 @@ std::vector<std::string> records(const fs::path& out) {
   return result;
 }
 
+// One design cache for every in-process run: under the sanitizers a design takes many seconds.
+DesignCache& sharedDesigns() {
+  static DesignCache designs;
+  return designs;
+}
+
 const Campaign& tiny() {
   static const Campaign c = [] {
     io::setDataDirectory(LPVFE_SOURCE_DIR);
@@ -65,6 +71,7 @@ const fs::path& reference() {
     options.out = dir.string();
     options.jobs = 1;
     options.progress = false;
+    options.designs = &sharedDesigns();
     runCampaign(tiny(), options);
     return dir;
   }();
@@ -83,6 +90,7 @@ TEST(CampaignRun, IdenticalWithOneAndTwoThreadsAndAfterResume) {
   options.out = two.string();
   options.jobs = 2;
   options.progress = false;
+  options.designs = &sharedDesigns();
   runCampaign(c, options);
   EXPECT_EQ(text(two / "cases.csv"), csv);
   EXPECT_EQ(text(two / "roc.csv"), text(one / "roc.csv"));
@@ -115,9 +123,11 @@ TEST(CampaignRun, RocFromStoredStatisticsEqualsADirectRerun) {
   }
   const std::vector<RocPoint> roc = computeRoc(c, stored);
   ASSERT_EQ(roc.size(), c.roc_thresholds.size());
-  DesignCache designs;
+  DesignCache& designs = sharedDesigns();
   bool some_detection = false, some_miss = false, some_false_alarm = false;
-  for (std::size_t t = 0; t < c.roc_thresholds.size(); ++t) {
+  // Two of the thresholds, rerun (a rerun per threshold is the expensive part): 0.045, where the slow
+  // damper lag alarms falsely, and 0.3, where a loss of 0.2 is missed.
+  for (const std::size_t t : {std::size_t{1}, std::size_t{4}}) {
     // Rerun every case with the alarm's threshold set to this one: its metrics count the alarms directly.
     estimation::VerdictOptions verdict;
     verdict.alarm.threshold = c.roc_thresholds[t];
@@ -152,7 +162,7 @@ TEST(CampaignRun, RocFromStoredStatisticsEqualsADirectRerun) {
   EXPECT_TRUE(some_detection);
   EXPECT_TRUE(some_miss);
   EXPECT_TRUE(some_false_alarm);
-  EXPECT_EQ(designs.designs(), 1u);  // every case and threshold shares the one design
+  EXPECT_EQ(designs.designs(), 1u);  // every case, run and threshold shares the one design
 }
 
 TEST(CampaignRun, AFailingCaseIsRecordedAndTheOthersComplete) {
@@ -163,6 +173,7 @@ TEST(CampaignRun, AFailingCaseIsRecordedAndTheOthersComplete) {
   options.out = out.string();
   options.jobs = 2;
   options.progress = false;
+  options.designs = &sharedDesigns();
   const io::Json summary = runCampaign(c, options);
   EXPECT_EQ(summary["completed"], 6);
   EXPECT_EQ(summary["failed"], 1);

@@ -65,6 +65,9 @@ struct RunOptions {
   std::vector<std::size_t> only;     // run only these case indices (empty: all)
   bool progress = true;     // a progress line with rate and ETA on stderr
   std::string command;      // how the campaign was started, for the rerun commands of the worst cases
+  // The design cache to use (it must outlive the call); null: a fresh one for this run. Sharing one lets
+  // successive runs in a process (the tests) design each observer once.
+  DesignCache* designs = nullptr;
 };
 
 // Runs the campaign: locally on `jobs` threads, or under mpirun (when built with LPVFE_MPI and launched by
