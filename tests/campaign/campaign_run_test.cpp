@@ -193,23 +193,20 @@ TEST(CampaignRun, AFailingCaseIsRecordedAndTheOthersComplete) {
 TEST(CampaignRun, MpiTwoRanksEqualTheLocalRun) {
   if (!LPVFE_WITH_MPI) GTEST_SKIP() << "built with LPVFE_MPI=OFF";
   if (std::string(LPVFE_MPIRUN).empty()) GTEST_SKIP() << "no mpirun on this machine";
-  const fs::path local = scratch("cli-local");
   const fs::path mpi = scratch("cli-mpi");
   const std::string cli = LPVFE_CLI;
-  // --allow-run-as-root: Open MPI refuses root without it (CI containers run as root); --oversubscribe: 2
-  // ranks even where fewer slots are free. LeakSanitizer is off for the ranks: Open MPI keeps memory to exit.
-  const std::string run_local = cli + " campaign " + kTiny + " --jobs 1 --quiet --out " + local.string();
+  // Compared with the in-process run on 1 thread (the CLI calls the same runCampaign). --allow-run-as-root:
+  // Open MPI refuses root without it (CI containers run as root); --oversubscribe: 2 ranks even where fewer
+  // slots are free. LeakSanitizer is off for the ranks: Open MPI keeps memory to exit.
   const std::string run_mpi = "ASAN_OPTIONS=detect_leaks=0 " + std::string(LPVFE_MPIRUN) +
                               " --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " + cli + " campaign " + kTiny +
                               " --quiet --json --out " + mpi.string() + " > " + (mpi.string() + ".json");
-  ASSERT_EQ(std::system(run_local.c_str()), 0) << run_local;
   ASSERT_EQ(std::system(run_mpi.c_str()), 0) << run_mpi;
   const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));  // exactly one object: rank 0's
   EXPECT_EQ(summary["mpi_ranks"], 2);
-  EXPECT_EQ(text(mpi / "cases.csv"), text(local / "cases.csv"));
-  EXPECT_EQ(text(mpi / "roc.csv"), text(local / "roc.csv"));
-  EXPECT_EQ(records(mpi), records(local));
-  EXPECT_EQ(text(local / "cases.csv"), text(reference() / "cases.csv"));
+  EXPECT_EQ(text(mpi / "cases.csv"), text(reference() / "cases.csv"));
+  EXPECT_EQ(text(mpi / "roc.csv"), text(reference() / "roc.csv"));
+  EXPECT_EQ(records(mpi), records(reference()));
 }
 
 }  // namespace
