@@ -15,26 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kScenario = R"(duration = 3.0
-dt = 0.001
-vehicle = "soben-car"
-[plant]
-model = "quarter-car-nonlinear"
-[road]
-kind = "sine"
-amplitude = 0.005
-frequency = 6.0
-[pwm]
-constant = 0.25
-[fault]
-kind = "step"
-t_start = 1.5
-alpha_end = 0.8
-[estimators]
-run = ["lpv"]
-[metrics]
-window = [0.5, 3.0]
-)";
+const std::string kScenario = sineStepScenarioToml({.duration = 3.0, .duty = 0.25, .t_start = 1.5, .alpha_end = 0.8, .metrics_from = 0.5, .estimators = {"lpv"}});
 
 struct Fixture {
   TemporaryDirectory scratch;

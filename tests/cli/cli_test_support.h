@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 namespace lpvfe::testing {
@@ -63,6 +64,42 @@ inline CommandResult runShellCommand(const std::string& command, const Temporary
 // `environment` ("NAME=VALUE ...") is set for this run only.
 inline CommandResult runCli(const std::string& arguments, const TemporaryDirectory& scratch, const std::string& environment = "") {
   return runShellCommand((environment.empty() ? "" : "env " + environment + " ") + std::string(LPVFE_CLI) + " " + arguments, scratch);
+}
+
+// The short quarter-car scenario the CLI tests simulate: the Soben-car (quarter-car-nonlinear) on a 6 Hz,
+// 5 mm sine road at a constant duty, alpha stepping from 1 to alpha_end at t_start, metrics from
+// metrics_from to the end; estimators empty: the scenario's default set (no [estimators] table).
+struct SineStepScenario {
+  double duration = 1.0;  // s
+  double duty = 0.2;      // d_c, fraction
+  double t_start = 0.5;   // s
+  double alpha_end = 0.7;
+  double metrics_from = 0.0;  // s
+  std::vector<std::string> estimators;
+};
+
+// A TOML float: the shortest text, with ".0" where it would read as an integer (3 -> "3.0").
+inline std::string tomlFloat(double value) {
+  std::ostringstream text;
+  text << value;
+  std::string out = text.str();
+  if (out.find_first_of(".eE") == std::string::npos) out += ".0";
+  return out;
+}
+
+inline std::string sineStepScenarioToml(const SineStepScenario& s) {
+  std::string text = "duration = " + tomlFloat(s.duration) +
+                     "\ndt = 0.001\nvehicle = \"soben-car\"\n[plant]\nmodel = \"quarter-car-nonlinear\"\n"
+                     "[road]\nkind = \"sine\"\namplitude = 0.005\nfrequency = 6.0\n[pwm]\nconstant = " +
+                     tomlFloat(s.duty) + "\n[fault]\nkind = \"step\"\nt_start = " + tomlFloat(s.t_start) +
+                     "\nalpha_end = " + tomlFloat(s.alpha_end) + "\n";
+  if (!s.estimators.empty()) {
+    text += "[estimators]\nrun = [";
+    for (std::size_t i = 0; i < s.estimators.size(); ++i) text += (i ? ", \"" : "\"") + s.estimators[i] + "\"";
+    text += "]\n";
+  }
+  text += "[metrics]\nwindow = [" + tomlFloat(s.metrics_from) + ", " + tomlFloat(s.duration) + "]\n";
+  return text;
 }
 
 }  // namespace lpvfe::testing

@@ -10,26 +10,7 @@
 namespace lpvfe::testing {
 namespace {
 
-const char* kScenario = R"(duration = 4.0
-dt = 0.001
-vehicle = "soben-car"
-[plant]
-model = "quarter-car-nonlinear"
-[road]
-kind = "sine"
-amplitude = 0.005
-frequency = 6.0
-[pwm]
-constant = 0.25
-[fault]
-kind = "step"
-t_start = 2.0
-alpha_end = 0.8
-[estimators]
-run = ["lpv", "smo"]
-[metrics]
-window = [0.5, 4.0]
-)";
+const std::string kScenario = sineStepScenarioToml({.duration = 4.0, .duty = 0.25, .t_start = 2.0, .alpha_end = 0.8, .metrics_from = 0.5, .estimators = {"lpv", "smo"}});
 
 struct Fixture {
   TemporaryDirectory scratch;

@@ -12,26 +12,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kScenario = R"(duration = 1.0
-dt = 0.001
-vehicle = "soben-car"
-[plant]
-model = "quarter-car-nonlinear"
-[road]
-kind = "sine"
-amplitude = 0.005
-frequency = 6.0
-[pwm]
-constant = 0.2
-[fault]
-kind = "step"
-t_start = 0.5
-alpha_end = 0.7
-[estimators]
-run = ["lpv", "smo"]
-[metrics]
-window = [0.0, 1.0]
-)";
+const std::string kScenario = sineStepScenarioToml({.duration = 1.0, .duty = 0.2, .t_start = 0.5, .alpha_end = 0.7, .metrics_from = 0.0, .estimators = {"lpv", "smo"}});
 
 // A design with a coarse verification grid (fast under the sanitizers) and a run simulated with it.
 class ReportCli : public ::testing::Test {

@@ -10,24 +10,7 @@
 namespace lpvfe::testing {
 namespace {
 
-const std::string kValidScenario = R"(duration = 0.5
-dt = 0.001
-vehicle = "soben-car"
-[plant]
-model = "quarter-car-nonlinear"
-[road]
-kind = "sine"
-amplitude = 0.005
-frequency = 6.0
-[pwm]
-constant = 0.2
-[fault]
-kind = "step"
-t_start = 0.25
-alpha_end = 0.7
-[metrics]
-window = [0.0, 0.5]
-)";
+const std::string kValidScenario = sineStepScenarioToml({.duration = 0.5, .duty = 0.2, .t_start = 0.25, .alpha_end = 0.7, .metrics_from = 0.0, .estimators = {}});
 
 std::string replaceOnce(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
