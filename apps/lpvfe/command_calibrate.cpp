@@ -141,9 +141,14 @@ int runCalibrate(const CalibrateOptions& options) {
       std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
       out << text;
       out.flush();
+      out.close();
       if (!out) throw std::runtime_error(temporary + ": could not write the calibrated vehicle file");
     }
-    // What was written must read back as the calibrated damper (a failure here is a bug, exit 1).
+    // Every byte on disk (a full disk can cut a write short without the stream noticing), then the damper
+    // it reads back as (a failure there is a bug, exit 1).
+    if (readText(temporary) != text) {
+      throw std::runtime_error(temporary + ": the calibrated vehicle file was not written whole (disk full?)");
+    }
     vehicle::VehicleParameters check;
     try {
       check = io::loadVehicle(temporary);

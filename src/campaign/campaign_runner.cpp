@@ -90,19 +90,21 @@ std::vector<ThresholdStatistics> sweepThresholds(const io::TimeSeries& run, cons
     excited_count += excited[next];
     next = (next + 1) % window;
     const bool gate = filled == window && static_cast<double>(excited_count) >= a.min_excited_fraction * static_cast<double>(filled);
-    if (!gate) continue;  // counters and states hold
     const double loss = 1.0 - alpha_hat[k];
     for (std::size_t i = 0; i < thresholds.size(); ++i) {
       Counter& c = counters[i];
-      c.above = loss > thresholds[i] ? c.above + 1 : 0;
-      c.below = loss < thresholds[i] - a.hysteresis ? c.below + 1 : 0;
-      if (!c.active && c.above >= persistence) {
-        c.active = true;
-        if (t[k] < onset) ++out[i].false_alarms;
-        else if (std::isnan(out[i].detect_delay)) out[i].detect_delay = t[k] - onset;
-      } else if (c.active && c.below >= persistence) {
-        c.active = false;
+      if (gate) {  // a closed gate holds the counters and the alarm's state
+        c.above = loss > thresholds[i] ? c.above + 1 : 0;
+        c.below = loss < thresholds[i] - a.hysteresis ? c.below + 1 : 0;
+        if (!c.active && c.above >= persistence) {
+          c.active = true;
+          if (t[k] < onset) ++out[i].false_alarms;
+        } else if (c.active && c.below >= persistence) {
+          c.active = false;
+        }
       }
+      // Detection as sim/metrics.h counts it: the alarm up at or after the onset, rising or not.
+      if (c.active && t[k] >= onset && std::isnan(out[i].detect_delay)) out[i].detect_delay = t[k] - onset;
     }
   }
   return out;

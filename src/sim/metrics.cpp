@@ -28,11 +28,13 @@ EstimatorMetrics computeMetrics(const io::TimeSeries& run, const std::string& es
       }
     }
     if (t[k] >= last_change && t[k] <= window_end && std::abs(error) > 0.05) last_outside = t[k];
-    const bool rising = alarm[k] > 0.5 && (k == 0 || alarm[k - 1] <= 0.5);
-    if (rising) {
-      if (t[k] < onset) ++m.false_alarms;
-      else if (std::isnan(m.detect_delay)) m.detect_delay = t[k] - onset;
-    }
+    const bool active = alarm[k] > 0.5;
+    const bool rising = active && (k == 0 || alarm[k - 1] <= 0.5);
+    if (rising && t[k] < onset) ++m.false_alarms;
+    // Detected at the first sample at or after the onset where the alarm is up, rising or not: an alarm
+    // raised falsely before the onset and still up at it reports the fault (delay ~0) rather than hiding
+    // it, so a lower threshold never detects less (the campaign's ROC is monotone).
+    if (active && t[k] >= onset && std::isnan(m.detect_delay)) m.detect_delay = t[k] - onset;
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   m.rmse = any_in_window ? std::sqrt(squares / static_cast<double>(count)) : nan;

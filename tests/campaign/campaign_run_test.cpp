@@ -163,6 +163,12 @@ TEST(CampaignRun, RocFromStoredStatisticsEqualsADirectRerun) {
   EXPECT_TRUE(some_miss);
   EXPECT_TRUE(some_false_alarm);
   EXPECT_EQ(designs.designs(), 1u);  // every case, run and threshold shares the one design
+  // A ROC curve: a higher threshold never detects more nor alarms falsely more (an alarm raised falsely
+  // before the onset and still up at it counts as the detection, sim/metrics.h).
+  for (std::size_t t = 1; t < roc.size(); ++t) {
+    EXPECT_LE(roc[t].detection_probability, roc[t - 1].detection_probability) << "threshold " << roc[t].threshold;
+    EXPECT_LE(roc[t].false_alarms_per_hour, roc[t - 1].false_alarms_per_hour) << "threshold " << roc[t].threshold;
+  }
 }
 
 TEST(CampaignRun, AFailingCaseIsRecordedAndTheOthersComplete) {

@@ -5,7 +5,8 @@
 //   settle_time   from the start of the last change of alpha (a step's time, a ramp's start) until
 //                 |alpha_hat - alpha| <= 0.05 for good (to the end of the window); NaN if it never settles,
 //                 and NaN for a fault-free run
-//   detect_delay  fault onset to the first alarm at or after it, s; NaN if none (or no fault)
+//   detect_delay  fault onset to the first sample at or after it with the alarm up (0 if a false alarm is
+//                 still up at the onset), s; NaN if none (or no fault)
 //   false_alarms  alarms raised (rising edges) before the onset, or anywhere in a fault-free run
 #include <limits>
 #include <string>
