@@ -155,7 +155,7 @@ int runDesign(const DesignOptions& options) {
   }
   if (options.output == DesignOptions{}.output) std::filesystem::create_directories("out");
   io::writeGainsFile(gains, options.output);
-  std::cerr << "design: wrote " << options.output << " (ZOH table of " << gains.rho_grid.size()
+  std::cerr << "design: wrote " << options.output << " (FOH table of " << gains.rho_grid.size()
             << " rho points, interpolation error " << gains.interpolation_error << ") in " << seconds(start) << " s\n";
   if (options.json) {
     io::Json j;

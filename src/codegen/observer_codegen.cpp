@@ -273,7 +273,9 @@ std::string dataSource(const Design& d, const Target& t, const FlopCount& flops,
     << "    .output_decay = " << lit(lpv.output_decay, "output low-pass") << ", /* e^{-T/" << d.options.observer.output_time_constant
     << " s} */\n"
     << "    .output_gain = " << lit(lpv.output_gain, "output low-pass") << ",\n"
-    << "    .alpha_initial = " << lit(lpv.alpha_initial, "alpha_initial") << "\n  },\n"
+    << "    .alpha_initial = " << lit(lpv.alpha_initial, "alpha_initial") << ",\n"
+    << "    .alpha_min = " << lit(lpv.alpha_min, "alpha bounds") << ",\n"
+    << "    .alpha_max = " << lit(lpv.alpha_max, "alpha bounds") << " /* alpha projected onto [alpha_min, alpha_max] */\n  },\n"
     << "  .verdict = { /* fault alarm: loss 1 - alpha_hat > " << d.options.alarm.threshold << " for " << d.options.alarm.persistence
     << " s, gate " << d.options.alarm.min_excited_fraction << " of " << d.options.alarm.excitation_window << " s */\n"
     << "    .gate = {" << verdict.gate.window << "u, " << verdict.gate.min_excited << "u}, /* samples: window, least excited */\n"

@@ -98,6 +98,8 @@ LpvObserver::LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& o
   d.output_decay = options.output_time_constant > 0.0 ? std::exp(-gains.sample_time / options.output_time_constant) : 0.0;
   d.output_gain = 1.0 - d.output_decay;
   d.alpha_initial = options.alpha_initial;
+  d.alpha_min = options.alpha_min;
+  d.alpha_max = options.alpha_max;
   tables_ = std::move(tables);
   reset();
 }

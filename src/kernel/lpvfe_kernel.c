@@ -259,6 +259,11 @@ void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real 
     for (row = 0; row < n; ++row) {
       s->x[row] = row != a ? next[row] : (out->alpha_updating ? next[a] / scale : alpha_before);
     }
+    /* The projection onto [alpha_min, alpha_max] bounds alpha_hat where the data cannot (a damper that sticks
+     * and slips feeds the update a wrong model force). With the banded design's P block-diagonal in (rest,
+     * alpha), clamping alpha is the projection in P's metric: V(e) = e'Pe never grows by it while the true
+     * alpha is inside the interval, so the decay guarantee stands (docs/estimation.md). */
+    if (d->alpha_min <= d->alpha_max) s->x[a] = lpvfe_clamp(s->x[a], d->alpha_min, d->alpha_max);
   }
   s->started = 1;
   s->previous_input[0] = input[0];

@@ -151,6 +151,8 @@ typedef struct {
   lpvfe_real rate_freeze;       /* m/s: alpha held while |z_def_dot| < this (banded) */
   lpvfe_real output_decay, output_gain; /* e^{-T/time_constant} and 1 - it: the alpha_hat low-pass */
   lpvfe_real alpha_initial;
+  /* alpha projected onto [alpha_min, alpha_max] after each update (alpha_min > alpha_max: off) */
+  lpvfe_real alpha_min, alpha_max;
 } lpvfe_lpv_design;
 typedef struct {
   lpvfe_damper_state damper;

@@ -55,6 +55,14 @@ struct LpvObserverOptions {
   // gain and |F(jw)| <= 1 in cascade keeps every bound of the design (||F T|| <= ||T|| for both norms), and
   // its pole 1/time_constant (10 1/s) stays faster than the decay rate beta.
   double output_time_constant = 0.1;
+  // The bounds alpha is projected onto after every update (alpha_min > alpha_max: off). A damper that sticks
+  // and slips (a slow or small road) feeds the few updates it allows a model force of the wrong size, and
+  // alpha_hat then wanders (to 2.0 on a 4 Hz, 5.6 mm road, verdict not_excited). The true alpha is in
+  // [0, 1]; 1.2 leaves room for the model_mismatch test (alpha_hat persistently above 1 + its threshold).
+  // With the banded design's block-diagonal P the clamp is the projection in the Lyapunov metric, so it never
+  // increases V(e) and the guarantee stands; for the paper-vertex design (no guarantee) it is only a bound.
+  double alpha_min = 0.0;
+  double alpha_max = 1.2;
 };
 
 class LpvObserver final : public FaultEstimator {
