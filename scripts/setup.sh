@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libpng-dev coinor-csdp
   libopenmpi-dev openmpi-bin
   gcc-arm-none-eabi libnewlib-arm-none-eabi
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

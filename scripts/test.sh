@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds lpvfe with warnings as errors under AddressSanitizer and UndefinedBehaviorSanitizer and runs every
-# test. Does all set-up on a fresh Debian machine (scripts/setup.sh installs the packages).
+# test, then fuzzes every reader for 30 s each (scripts/fuzz.sh, docs/fuzzing.md). Does all set-up on a
+# fresh Debian machine (scripts/setup.sh installs the packages).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -14,3 +15,4 @@ cmake --build "$build" -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
+bash scripts/fuzz.sh 30

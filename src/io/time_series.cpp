@@ -295,10 +295,13 @@ TimeSeries readTimeSeriesMat(const std::string& path) {
   const std::unique_ptr<mat_t, decltype(close_file)> file_guard(file, close_file);
   const auto free_variable = [](matvar_t* variable) { Mat_VarFree(variable); };
 
+  // The header first, the data only once its declared size is possible for this file: a corrupt header can
+  // declare terabytes, and matio would try to allocate them. zlib cannot expand more than 1032:1.
+  const std::uintmax_t file_bytes = fs::file_size(path);
   TimeSeries series;
   series.source = path;
   while (true) {
-    const std::unique_ptr<matvar_t, decltype(free_variable)> variable(Mat_VarReadNext(file), free_variable);
+    const std::unique_ptr<matvar_t, decltype(free_variable)> variable(Mat_VarReadNextInfo(file), free_variable);
     if (!variable) break;
     const std::string name = variable->name != nullptr ? variable->name : "";
     const std::string label = path + ": variable " + inQuotes(name);
@@ -311,16 +314,28 @@ TimeSeries readTimeSeriesMat(const std::string& path) {
       for (int d = 0; d < variable->rank; ++d) shape += (d > 0 ? " x " : "") + std::to_string(variable->dims[d]);
       throw InputError(label + " is a " + shape + " array; expected a vector (1 x N or N x 1)");
     }
-    const std::size_t length = variable->rank == 2 ? variable->dims[0] * variable->dims[1] : 0;
-    if (length > 0 && (variable->data == nullptr || variable->data_type != MAT_T_DOUBLE)) {
-      throw InputError(label + " could not be read as doubles" + matioDetail());
+    const std::size_t length = variable->dims[0] * variable->dims[1];
+    const std::uintmax_t expansion = variable->compression == MAT_COMPRESSION_NONE ? 1 : 1032;
+    if (variable->dims[0] > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
+        variable->dims[1] > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
+        length / expansion > file_bytes) {  // each element takes at least one byte of the file
+      throw InputError(label + " declares " + std::to_string(variable->dims[0]) + " x " +
+                       std::to_string(variable->dims[1]) + " elements, more than a file of " +
+                       std::to_string(file_bytes) + " bytes can hold: the file is corrupt");
     }
     if (!series.columns.empty() && length != series.rows()) {
       throw InputError(label + " has " + std::to_string(length) + " elements, but " + inQuotes(series.names[0]) +
                        " has " + std::to_string(series.rows()));
     }
-    const double* data = static_cast<const double*>(variable->data);
-    series.add(name, length > 0 ? std::vector<double>(data, data + length) : std::vector<double>{});
+    std::vector<double> values(length);
+    if (length > 0) {
+      int start[2] = {0, 0}, stride[2] = {1, 1};
+      int edge[2] = {static_cast<int>(variable->dims[0]), static_cast<int>(variable->dims[1])};
+      if (Mat_VarReadData(file, variable.get(), values.data(), start, stride, edge) != 0) {
+        throw InputError(label + " could not be read as doubles" + matioDetail());
+      }
+    }
+    series.add(name, std::move(values));
   }
   if (series.names.empty()) throw InputError(path + ": the MAT file holds no variables" + matioDetail());
   return series;

@@ -1,0 +1,73 @@
+#pragma once
+// Shared by the libFuzzer harnesses (docs/fuzzing.md): the readers under test take paths, so each input is
+// written to a file of this process, in a directory laid out like the source tree where a reader resolves
+// other files relative to the one it reads (a campaign names ../scenarios/...), and the reader is called.
+//
+// The contract a harness checks: a reader either returns or throws lpvfe::InputError (the CLI's exit 2 with
+// a message naming the file and key). Any other exception, a crash or a sanitizer report is a finding.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "lpvfe/error.h"
+#include "lpvfe/io/vehicle_file.h"
+
+namespace lpvfe::fuzz {
+
+// A private directory mirroring `subdirectories` of the source tree by symlinks, so that relative references
+// in the fuzzed file resolve as they would beside the shipped files.
+inline const std::filesystem::path& workDirectory() {
+  static const std::filesystem::path dir = [] {
+    namespace fs = std::filesystem;
+    const fs::path d = fs::temp_directory_path() / ("lpvfe-fuzz-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    for (const char* sub : {"scenarios", "vehicles", "designs", "campaigns"}) {
+      const fs::path source = fs::path(LPVFE_SOURCE_DIR) / sub;
+      fs::create_directories(d / sub);
+      for (const auto& entry : fs::recursive_directory_iterator(source)) {
+        const fs::path target = d / sub / fs::relative(entry.path(), source);
+        if (entry.is_directory()) {
+          fs::create_directories(target);
+        } else if (!fs::exists(fs::symlink_status(target))) {
+          fs::create_symlink(entry.path(), target);
+        }
+      }
+    }
+    io::setDataDirectory(LPVFE_SOURCE_DIR);  // built-in vehicle names resolve to the shipped files
+    std::atexit([] { std::error_code ignored; fs::remove_all(workDirectory(), ignored); });
+    return d;
+  }();
+  return dir;
+}
+
+// Writes the input to `relative` under the work directory and returns its path.
+inline std::string writeInput(const std::uint8_t* data, std::size_t size, const std::string& relative) {
+  const std::filesystem::path path = workDirectory() / relative;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) {
+    std::fprintf(stderr, "fuzz: cannot write %s\n", path.c_str());
+    std::abort();
+  }
+  return path.string();
+}
+
+// Runs `read` on the input: returns normally on success or InputError, aborts (a finding) on anything else.
+template <typename Read>
+void expectReadOrInputError(Read&& read) {
+  try {
+    read();
+  } catch (const InputError&) {
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fuzz: a reader threw something other than lpvfe::InputError: %s\n", e.what());
+    std::abort();
+  }
+}
+
+}  // namespace lpvfe::fuzz
