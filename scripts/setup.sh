@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libpng-dev coinor-csdp
   libopenmpi-dev openmpi-bin
   gcc-arm-none-eabi libnewlib-arm-none-eabi
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev qemu-system-arm
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -218,7 +218,10 @@ inline Outputs runDriver(const Scratch& scratch, const std::string& name, const 
   const auto dir = scratch.path() / name;
   const auto in = dir / "sensors.txt", out = dir / "outputs.txt";
   std::ofstream(in) << sensors;
-  const ShellResult r = shell("'" + (dir / "driver").string() + "' '" + in.string() + "' '" + out.string() + "' " + std::to_string(passes), scratch);
+  // A stream, not operator+ chains: GCC 12 reports a false -Wrestrict in those once inlined (its PR 105329).
+  std::ostringstream command;
+  command << "'" << (dir / "driver").string() << "' '" << in.string() << "' '" << out.string() << "' " << passes;
+  const ShellResult r = shell(command.str(), scratch);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   Outputs o;
   std::ifstream lines(out);
