@@ -160,7 +160,7 @@ io::GainsFile DesignCache::get(const vehicle::VehicleParameters& vehicle, const 
     std::optional<io::GainsFile> gains;
     std::string error;
     try {
-      gains = lpv::defaultGains(vehicle, vehicle_file, road, sample_time, s);
+      gains = lpv::defaultGains(vehicle, vehicle_file, road, sample_time, s, verification_threads_);
     } catch (const std::exception& e) {
       error = e.what();
     }
@@ -345,6 +345,7 @@ io::Json summarize(const Campaign& c, const std::vector<std::optional<io::Json>>
   s["campaign"] = c.source;
   s["out"] = options.out;
   s["cases"] = c.cases.size();
+  s["detection_window"] = c.detection_window;
   std::size_t done = 0, failed = 0;
   io::Json failures = io::Json::array();
   for (const auto& r : records) {
@@ -523,6 +524,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
     jobs = world.size;
   } else {
     jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    designs.setVerificationThreads(jobs);
     std::atomic<std::size_t> next{0};
     std::vector<std::thread> workers;
     std::exception_ptr failure;

@@ -10,11 +10,12 @@
 namespace lpvfe::lpv {
 
 io::GainsFile defaultGains(const vehicle::VehicleParameters& vehicle, const std::string& vehicle_file,
-                           const RoadModel& road, double sample_time, const SynthesisSettings& settings) {
+                           const RoadModel& road, double sample_time, const SynthesisSettings& settings,
+                           int verification_threads) {
   const AugmentedModel model = buildAugmentedModel(vehicle.corner, road);
   const ObserverDesign design = synthesizeObserver(model, vehicle::forceRange(vehicle.damper), settings);
   if (!design.ok()) throw std::runtime_error("the default observer design failed: " + design.failure);
-  const VerificationReport report = verifyDesign(design, kDefaultVerificationPoints);
+  const VerificationReport report = verifyDesign(design, kDefaultVerificationPoints, verification_threads);
   if (!report.guaranteeHolds()) {
     throw std::runtime_error("the default observer design fails its verification at " +
                              std::to_string(report.failures_in_scope) + " points");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include "lpvfe/lti/norms.h"
 #include "lpvfe/lti/state_space.h"
@@ -85,47 +86,69 @@ std::vector<double> verificationGrid(const ObserverDesign& design, int points) {
   return grid;
 }
 
-VerificationReport verifyDesign(const ObserverDesign& design, int points) {
-  if (design.vertex_gain.empty()) throw std::invalid_argument("verifyDesign: the design has no gains (its solve failed)");
+namespace {
+
+// One frozen point's checks: independent of every other point (what lets the points run on threads).
+FrozenRhoCheck checkPoint(const ObserverDesign& design, double rho) {
   const int alpha = design.model.alpha_index;
   const double beta = design.settings.decay_rate;
-  VerificationReport report;
-  report.worst_abscissa_in_scope = -kInfinity;
-  for (double rho : verificationGrid(design, points)) {
-    FrozenRhoCheck check;
-    check.rho = rho;
-    check.in_scope = inGuaranteeScope(design, rho);
-    check.alpha_frozen = design.alphaFrozen(rho);
-    const FrozenErrorSystem s = frozenErrorSystem(design, rho);
-    // Tolerance for "abscissa <= -beta": the eigenvalues' accuracy, on the scale of the eigenvalues.
-    const double tolerance = eigenvalueTolerance(check.alpha_frozen ? withoutRowAndColumn(s.A, alpha) : s.A);
-    if (check.alpha_frozen) {
-      // alpha row of A_a - L C_a is zero: eigenvalues are {0 (held)} and those of the remaining block.
-      check.spectral_abscissa = spectralAbscissa(withoutRowAndColumn(s.A, alpha));
-      check.h2 = 0.0;    // e_alpha' = 0 and e_alpha(0) = 0: neither input reaches it
-      check.hinf = 0.0;
-    } else {
-      check.alpha_unobservable = s.A.col(alpha).norm() == 0.0;
-      check.spectral_abscissa = spectralAbscissa(s.A);
-      check.h2 = kInfinity;
-      check.hinf = kInfinity;
-      // Norms only of clearly stable systems; an abscissa within rounding of 0 (rho next to 0 in the
-      // paper's design) counts as not stable. A SLICOT failure leaves the norms infinite: the point fails
-      // its check, it is never passed on a guess.
-      if (check.spectral_abscissa < -tolerance) {
-        try {
-          check.h2 = lti::h2Norm(lti::StateSpace::strictlyProper(s.A, s.B_nu, s.E));
-          check.hinf = lti::hinfNorm(lti::StateSpace::strictlyProper(s.A, s.B_w, s.E)).norm;
-        } catch (const std::exception&) {
-          check.h2 = kInfinity;
-          check.hinf = kInfinity;
-        }
+  FrozenRhoCheck check;
+  check.rho = rho;
+  check.in_scope = inGuaranteeScope(design, rho);
+  check.alpha_frozen = design.alphaFrozen(rho);
+  const FrozenErrorSystem s = frozenErrorSystem(design, rho);
+  // Tolerance for "abscissa <= -beta": the eigenvalues' accuracy, on the scale of the eigenvalues.
+  const double tolerance = eigenvalueTolerance(check.alpha_frozen ? withoutRowAndColumn(s.A, alpha) : s.A);
+  if (check.alpha_frozen) {
+    // alpha row of A_a - L C_a is zero: eigenvalues are {0 (held)} and those of the remaining block.
+    check.spectral_abscissa = spectralAbscissa(withoutRowAndColumn(s.A, alpha));
+    check.h2 = 0.0;    // e_alpha' = 0 and e_alpha(0) = 0: neither input reaches it
+    check.hinf = 0.0;
+  } else {
+    check.alpha_unobservable = s.A.col(alpha).norm() == 0.0;
+    check.spectral_abscissa = spectralAbscissa(s.A);
+    check.h2 = kInfinity;
+    check.hinf = kInfinity;
+    // Norms only of clearly stable systems; an abscissa within rounding of 0 (rho next to 0 in the
+    // paper's design) counts as not stable. A SLICOT failure leaves the norms infinite: the point fails
+    // its check, it is never passed on a guess.
+    if (check.spectral_abscissa < -tolerance) {
+      try {
+        check.h2 = lti::h2Norm(lti::StateSpace::strictlyProper(s.A, s.B_nu, s.E));
+        check.hinf = lti::hinfNorm(lti::StateSpace::strictlyProper(s.A, s.B_w, s.E)).norm;
+      } catch (const std::exception&) {
+        check.h2 = kInfinity;
+        check.hinf = kInfinity;
       }
     }
-    check.decay_ok = check.spectral_abscissa <= -beta + tolerance && !check.alpha_unobservable;
-    // Norm bounds: 1e-6 relative slack for the norms' own computational accuracy.
-    check.h2_ok = check.h2 <= design.gammaH2() * (1.0 + 1e-6);
-    check.hinf_ok = check.hinf <= design.gamma_inf * (1.0 + 1e-6);
+  }
+  check.decay_ok = check.spectral_abscissa <= -beta + tolerance && !check.alpha_unobservable;
+  // Norm bounds: 1e-6 relative slack for the norms' own computational accuracy.
+  check.h2_ok = check.h2 <= design.gammaH2() * (1.0 + 1e-6);
+  check.hinf_ok = check.hinf <= design.gamma_inf * (1.0 + 1e-6);
+  return check;
+}
+
+}  // namespace
+
+VerificationReport verifyDesign(const ObserverDesign& design, int points, int threads) {
+  if (design.vertex_gain.empty()) throw std::invalid_argument("verifyDesign: the design has no gains (its solve failed)");
+  const std::vector<double> grid = verificationGrid(design, points);
+  std::vector<FrozenRhoCheck> checks(grid.size());
+  // Interleaved points per thread (the norms cost more where alpha is updated, which is a band of rho);
+  // every point lands in its own slot, so the report is the same for any thread count.
+  const std::size_t workers = std::clamp<std::size_t>(threads > 0 ? static_cast<std::size_t>(threads) : 1, 1, std::max<std::size_t>(1, grid.size()));
+  const auto work = [&](std::size_t first) {
+    for (std::size_t i = first; i < grid.size(); i += workers) checks[i] = checkPoint(design, grid[i]);
+  };
+  std::vector<std::thread> helpers;
+  for (std::size_t w = 1; w < workers; ++w) helpers.emplace_back(work, w);
+  work(0);
+  for (std::thread& h : helpers) h.join();
+
+  VerificationReport report;
+  report.worst_abscissa_in_scope = -kInfinity;
+  for (const FrozenRhoCheck& check : checks) {
     if (check.in_scope) {
       if (!check.ok()) ++report.failures_in_scope;
       report.worst_abscissa_in_scope = std::max(report.worst_abscissa_in_scope, check.spectral_abscissa);

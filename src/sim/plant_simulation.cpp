@@ -15,6 +15,7 @@
 #include "lpvfe/vehicle/quarter_car.h"
 #include "lpvfe/vehicle/road.h"
 #include "lpvfe/vehicle/sensors.h"
+#include "sim/memo_road.h"
 
 namespace lpvfe::sim {
 namespace {
@@ -50,25 +51,26 @@ class ForceSensorNoise {
 struct CornerRecord {
   std::vector<double> z_def, zs_ddot, d_c, f_er, f_er_healthy, alpha, z_def_true, z_def_dot_true, zs_ddot_true, z_r;
 
-  // The run's length is known: growing ten columns by doubling cost a third of a short run's plant time.
-  void reserve(std::size_t n) {
+  // The run's length is known: the columns are sized once and written by index (growing ten columns by
+  // doubling cost a third of a short run's plant time, and push_back's capacity checks another 5 %).
+  explicit CornerRecord(std::size_t n) {
     for (std::vector<double>* c : {&z_def, &zs_ddot, &d_c, &f_er, &f_er_healthy, &alpha, &z_def_true, &z_def_dot_true, &zs_ddot_true, &z_r}) {
-      c->reserve(n);
+      c->resize(n);
     }
   }
 
-  void append(const vehicle::CornerOutputs& truth, const vehicle::Measurement& measured, double measured_force,
-              double duty, double fault, double road) {
-    z_def.push_back(measured.z_def);
-    zs_ddot.push_back(measured.zs_ddot);
-    d_c.push_back(duty);
-    f_er.push_back(measured_force);
-    f_er_healthy.push_back(truth.f_er);
-    alpha.push_back(fault);
-    z_def_true.push_back(truth.z_def);
-    z_def_dot_true.push_back(truth.z_def_dot);
-    zs_ddot_true.push_back(truth.zs_ddot);
-    z_r.push_back(road);
+  void set(std::size_t k, const vehicle::CornerOutputs& truth, const vehicle::Measurement& measured, double measured_force,
+           double duty, double fault, double road) {
+    z_def[k] = measured.z_def;
+    zs_ddot[k] = measured.zs_ddot;
+    d_c[k] = duty;
+    f_er[k] = measured_force;
+    f_er_healthy[k] = truth.f_er;
+    alpha[k] = fault;
+    z_def_true[k] = truth.z_def;
+    z_def_dot_true[k] = truth.z_def_dot;
+    zs_ddot_true[k] = truth.zs_ddot;
+    z_r[k] = road;
   }
 
   void moveInto(io::TimeSeries& series, const std::string& suffix) {
@@ -97,25 +99,23 @@ void reportProgress(const SimulationOptions& options, std::size_t k, double t) {
 template <class Model>
 io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOptions& options, const Model& model) {
   using State = typename Model::State;
-  const auto road = vehicle::makeRoad(scenario.road, scenario.duration);
+  const auto road = std::make_unique<detail::MemoRoad>(vehicle::makeRoad(scenario.road, scenario.duration));
   const vehicle::DutyCycleSignal pwm(scenario.pwm, scenario.duration);
   const vehicle::FaultProfile fault(scenario.fault);
   vehicle::SensorModel sensors(scenario.sensors);
   ForceSensorNoise force_sensor(scenario.sensors, 0);
 
   const std::size_t n = sampleCount(scenario);
-  std::vector<double> time;
-  time.reserve(n);
-  CornerRecord record;
-  record.reserve(n);
+  std::vector<double> time(n);
+  CornerRecord record(n);
   State x = State::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * scenario.dt;
     const vehicle::CornerInputs held{road->height(t), pwm.at(t), fault.alpha(t)};
     const vehicle::CornerOutputs truth = model.outputs(x, held);
-    record.append(truth, sensors.measure(truth.z_def, truth.zs_ddot), force_sensor.measure(truth.u_f), held.d_c,
-                  held.alpha, held.z_r);
-    time.push_back(t);
+    record.set(k, truth, sensors.measure(truth.z_def, truth.zs_ddot), force_sensor.measure(truth.u_f), held.d_c,
+               held.alpha, held.z_r);
+    time[k] = t;
     auto rhs = [&](const State& s, State& ds, double tau) {
       ds = model.derivative(s, vehicle::CornerInputs{road->height(tau), held.d_c, held.alpha});
     };
@@ -147,7 +147,7 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
                                    double wheelbase) {
   using State = typename Model::State;
   const double span = scenario.duration + vehicle::largestCornerDelay(scenario.road, wheelbase);
-  const auto road = vehicle::makeRoad(scenario.road, span);
+  const auto road = std::make_unique<detail::MemoRoad>(vehicle::makeRoad(scenario.road, span));
   const std::array<vehicle::TrackInput, 4> tracks = vehicle::cornerInputs(*road, scenario.road, wheelbase);
 
   std::vector<vehicle::DutyCycleSignal> pwm;
@@ -162,10 +162,8 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
   }
 
   const std::size_t n = sampleCount(scenario);
-  std::vector<double> time;
-  time.reserve(n);
-  std::array<CornerRecord, 4> records;
-  for (CornerRecord& r : records) r.reserve(n);
+  std::vector<double> time(n);
+  std::array<CornerRecord, 4> records{CornerRecord(n), CornerRecord(n), CornerRecord(n), CornerRecord(n)};
   State x = State::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * scenario.dt;
@@ -177,10 +175,10 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
     }
     const auto truth = model.outputs(x, held);
     for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) {
-      records[i].append(truth[i], sensors[i].measure(truth[i].z_def, truth[i].zs_ddot),
-                        force_sensors[i].measure(truth[i].u_f), held.d_c[i], held.alpha[i], held.z_r[i]);
+      records[i].set(k, truth[i], sensors[i].measure(truth[i].z_def, truth[i].zs_ddot),
+                     force_sensors[i].measure(truth[i].u_f), held.d_c[i], held.alpha[i], held.z_r[i]);
     }
-    time.push_back(t);
+    time[k] = t;
     auto rhs = [&](const State& s, State& ds, double tau) {
       vehicle::FullVehicleInputs now = held;
       for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) now.z_r[i] = tracks[i].heightAt(tau);

@@ -24,32 +24,10 @@ ErDamper::ErDamper(const DamperParameters& parameters) : parameters_(parameters)
   }
 }
 
-double ErDamper::sign(double z_def_dot) const {
-  if (parameters_.smooth_sign_velocity > 0.0) return std::tanh(z_def_dot / parameters_.smooth_sign_velocity);
-  return static_cast<double>((z_def_dot > 0.0) - (z_def_dot < 0.0));
-}
-
-double ErDamper::controlledForce(double d_c) const {
-  if (!(d_c >= 0.0 && d_c <= 1.0)) {
-    std::ostringstream message;
-    message << "PWM duty cycle d_c = " << d_c << " is outside [0, 1] (it is a fraction, not a percentage)";
-    throw std::invalid_argument(message.str());
-  }
-  // pow(d_c, 1) is d_c exactly; skipping the call for the usual beta2 = 1 changes no result and saves
-  // most of the damper model's time.
-  return parameters_.beta1 * (parameters_.beta2 == 1.0 ? d_c : std::pow(d_c, parameters_.beta2));
-}
-
-double ErDamper::staticForce(double z_def, double z_def_dot, double d_c) const {
-  return parameters_.k_nom * z_def + parameters_.c_nom * z_def_dot + controlledForce(d_c) * sign(z_def_dot);
-}
-
-double ErDamper::saturatedStaticForce(double z_def, double z_def_dot, double d_c) const {
-  return std::clamp(staticForce(z_def, z_def_dot, d_c), -parameters_.force_max, parameters_.force_max);
-}
-
-double ErDamper::forceRate(double force, double z_def, double z_def_dot, double d_c) const {
-  return (saturatedStaticForce(z_def, z_def_dot, d_c) - force) / parameters_.tau;
+void ErDamper::rejectDuty(double d_c) {
+  std::ostringstream message;
+  message << "PWM duty cycle d_c = " << d_c << " is outside [0, 1] (it is a fraction, not a percentage)";
+  throw std::invalid_argument(message.str());
 }
 
 DutyForForce ErDamper::dutyForForce(double force, double z_def, double z_def_dot) const {

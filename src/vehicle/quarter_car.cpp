@@ -43,21 +43,6 @@ QuarterCar::QuarterCar(const VehicleParameters& vehicle, bool nonlinear_terms)
   }
 }
 
-QuarterCar::State QuarterCar::derivative(const State& x, const CornerInputs& input) const {
-  const double z_def = x(0) - x(2);
-  const double z_def_dot = x(1) - x(3);
-  const double spring = springForce(vehicle_, z_def);
-  const double tyre = tyreForce(vehicle_, x(2), input.z_r, static_tyre_load_);
-  const double u_f = input.alpha * x(4);
-  State dx;
-  dx(0) = x(1);
-  dx(1) = (-spring - u_f) / vehicle_.corner.m_s;
-  dx(2) = x(3);
-  dx(3) = (spring + u_f + tyre) / vehicle_.corner.m_us;
-  dx(4) = damper_.forceRate(x(4), z_def, z_def_dot, input.d_c);
-  return dx;
-}
-
 CornerOutputs QuarterCar::outputs(const State& x, const CornerInputs& input) const {
   CornerOutputs out;
   out.z_def = x(0) - x(2);

@@ -79,3 +79,27 @@ TEST(Verification, DesignPointStableByOneMicroPassesTheVerification) {
 
 }  // namespace
 }  // namespace lpvfe::lpv
+
+// The points checked on several threads give the report of one thread, point for point and bit for bit
+// (each point is independent; the campaign lends its idle workers to a design's verification).
+TEST(Verification, ThreadedVerificationEqualsSerial) {
+  const ObserverDesign design =
+      synthesizeObserver(buildAugmentedModel(vehicle::CornerParameters{}, sineRoadModel(2 * M_PI * 6.9)), 21.0, SynthesisSettings{});
+  ASSERT_TRUE(design.ok()) << design.failure;
+  const VerificationReport serial = verifyDesign(design, 101, 1);
+  for (const int threads : {2, 3}) {
+    const VerificationReport threaded = verifyDesign(design, 101, threads);
+    ASSERT_EQ(threaded.points.size(), serial.points.size());
+    for (std::size_t i = 0; i < serial.points.size(); ++i) {
+      EXPECT_EQ(threaded.points[i].rho, serial.points[i].rho) << i;
+      EXPECT_EQ(threaded.points[i].spectral_abscissa, serial.points[i].spectral_abscissa) << i;
+      EXPECT_EQ(threaded.points[i].h2, serial.points[i].h2) << i;
+      EXPECT_EQ(threaded.points[i].hinf, serial.points[i].hinf) << i;
+      EXPECT_EQ(threaded.points[i].ok(), serial.points[i].ok()) << i;
+    }
+    EXPECT_EQ(threaded.failures_in_scope, serial.failures_in_scope);
+    EXPECT_EQ(threaded.worst_hinf_in_scope, serial.worst_hinf_in_scope);
+    EXPECT_EQ(threaded.worst_abscissa_in_scope, serial.worst_abscissa_in_scope);
+  }
+  EXPECT_GT(serial.worst_hinf_in_scope, 0.0);  // the norms were computed, not skipped
+}

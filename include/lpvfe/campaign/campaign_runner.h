@@ -11,6 +11,7 @@
 // Determinism: a case's result depends only on its spec (its draws depend only on the seed and its index),
 // so every file but the timing is bit-identical whatever the number of threads or MPI ranks and the order
 // in which cases finish; the tables are always built from the stored per-case JSON.
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <map>
@@ -38,11 +39,16 @@ class DesignCache {
   io::GainsFile get(const vehicle::VehicleParameters& vehicle, const std::string& vehicle_file, const lpv::RoadModel& road,
                     double sample_time, const lpv::SynthesisSettings& settings);
   std::size_t designs() const;  // distinct designs made (or failed)
+  // Threads of each design's verification (lpv::verifyDesign): the run's worker count, since a campaign's
+  // first cases all wait for their design (the quick campaign's one design was half of its 1-worker time,
+  // and serial). The designs are the same for any count.
+  void setVerificationThreads(int threads) { verification_threads_ = std::max(1, threads); }
 
  private:
   struct Entry;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Entry>> entries_;
+  int verification_threads_ = 1;
 };
 
 // A case's alarm statistics at one threshold (the fault alarm's other settings as in `verdict`).

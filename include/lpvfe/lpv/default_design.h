@@ -16,8 +16,10 @@ inline constexpr int kDefaultVerificationPoints = 1001;
 
 // `vehicle_file` is recorded as the provenance and in the gains file's `source`. Throws std::runtime_error
 // if the synthesis fails or the design fails its verification anywhere in its scope.
-// `settings`: the synthesis settings (default: the built-in ones).
+// `settings`: the synthesis settings (default: the built-in ones). `verification_threads`: threads of the
+// verification (verifyDesign); the result is the same for any count.
 io::GainsFile defaultGains(const vehicle::VehicleParameters& vehicle, const std::string& vehicle_file,
-                           const RoadModel& road, double sample_time, const SynthesisSettings& settings = {});
+                           const RoadModel& road, double sample_time, const SynthesisSettings& settings = {},
+                           int verification_threads = 1);
 
 }  // namespace lpvfe::lpv

@@ -46,7 +46,9 @@ bool inGuaranteeScope(const ObserverDesign& design, double rho);
 // A grid of `points` rho values over [-rho_max, rho_max] that always contains 0, +-rho_eps and +-rho_max.
 std::vector<double> verificationGrid(const ObserverDesign& design, int points);
 
-VerificationReport verifyDesign(const ObserverDesign& design, int points = 1001);
+// `threads`: the points are checked on that many threads (each point is independent, and the report is
+// the same for any count); a campaign whose workers would wait for the design lends them to it.
+VerificationReport verifyDesign(const ObserverDesign& design, int points = 1001, int threads = 1);
 
 // The spectral abscissa max Re(lambda) of A (1/s), computed on A balanced by a diagonal similarity, and
 // the accuracy to which it is known: 1000 eps ||balanced A||_F, on the scale of the eigenvalues and not of

@@ -5,6 +5,9 @@
 // where the tyre lift-off test needs the static tyre load.
 //   spring:  F_s = k_s z_def + k_s3 z_def^3 + bump stop  (acts on the sprung mass as -F_s)
 //   tyre:    F_t = k_t (z_r - z_us), clipped at -static load when lift-off is modelled (acts on the wheel)
+#include <algorithm>
+#include <cmath>
+
 #include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::vehicle {
@@ -12,10 +15,23 @@ namespace lpvfe::vehicle {
 inline constexpr double kGravity = 9.81;  // m/s^2
 
 // Suspension spring force for deflection z_def = z_s - z_us, N.
-double springForce(const VehicleParameters& vehicle, double z_def);
+// Inline, as tyreForce: both are evaluated in every derivative of the plant (16 times per sample and corner).
+inline double springForce(const VehicleParameters& vehicle, double z_def) {
+  const SpringNonlinearity& spring = vehicle.spring;
+  double force = vehicle.corner.k_s * z_def + spring.k_s3 * z_def * z_def * z_def;
+  if (spring.bump_stop_gap > 0.0 && spring.bump_stop_k > 0.0) {
+    const double excess = std::abs(z_def) - spring.bump_stop_gap;
+    if (excess > 0.0) force += std::copysign(spring.bump_stop_k * excess, z_def);
+  }
+  return force;
+}
 
 // Tyre force on the wheel, N. `static_tyre_load` is the weight the tyre carries at rest (N); with lift-off
 // the total tyre force static_tyre_load + F_t cannot become negative (the tyre cannot pull the road).
-double tyreForce(const VehicleParameters& vehicle, double z_us, double z_r, double static_tyre_load);
+inline double tyreForce(const VehicleParameters& vehicle, double z_us, double z_r, double static_tyre_load) {
+  const double force = vehicle.corner.k_t * (z_r - z_us);
+  if (vehicle.tyre_lift_off) return std::max(force, -static_tyre_load);
+  return force;
+}
 
 }  // namespace lpvfe::vehicle

@@ -8,6 +8,9 @@
 // sign() is the exact sign, or tanh(v / v0) when smooth_sign_velocity = v0 > 0 (docs/paper-notes.md 4.4: the sign of
 // a noisy differentiated z_def_dot chatters).
 // Units: m, m/s, N, s; d_c is a fraction in [0, 1].
+#include <algorithm>
+#include <cmath>
+
 #include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::vehicle {
@@ -31,16 +34,32 @@ class ErDamper {
 
   const DamperParameters& parameters() const { return parameters_; }
 
+  // Defined here, inline: the plant's RK4 calls forceRate 16 times per sample and the calls across
+  // translation units were a fifth of the plant's time (the arithmetic is unchanged, so are the results).
   // sign(v), or its smooth version tanh(v / v0).
-  double sign(double z_def_dot) const;
+  double sign(double z_def_dot) const {
+    if (parameters_.smooth_sign_velocity > 0.0) return std::tanh(z_def_dot / parameters_.smooth_sign_velocity);
+    return static_cast<double>((z_def_dot > 0.0) - (z_def_dot < 0.0));
+  }
   // beta1 d_c^beta2, N. Throws std::invalid_argument if d_c is outside [0, 1].
-  double controlledForce(double d_c) const;
+  double controlledForce(double d_c) const {
+    if (!(d_c >= 0.0 && d_c <= 1.0)) rejectDuty(d_c);
+    // pow(d_c, 1) is d_c exactly; skipping the call for the usual beta2 = 1 changes no result and saves
+    // most of the damper model's time.
+    return parameters_.beta1 * (parameters_.beta2 == 1.0 ? d_c : std::pow(d_c, parameters_.beta2));
+  }
   // The unsaturated static force of eq (13), N.
-  double staticForce(double z_def, double z_def_dot, double d_c) const;
+  double staticForce(double z_def, double z_def_dot, double d_c) const {
+    return parameters_.k_nom * z_def + parameters_.c_nom * z_def_dot + controlledForce(d_c) * sign(z_def_dot);
+  }
   // The static force clipped to [-force_max, force_max], N.
-  double saturatedStaticForce(double z_def, double z_def_dot, double d_c) const;
+  double saturatedStaticForce(double z_def, double z_def_dot, double d_c) const {
+    return std::clamp(staticForce(z_def, z_def_dot, d_c), -parameters_.force_max, parameters_.force_max);
+  }
   // dF_ER/dt of eq (12), N/s.
-  double forceRate(double force, double z_def, double z_def_dot, double d_c) const;
+  double forceRate(double force, double z_def, double z_def_dot, double d_c) const {
+    return (saturatedStaticForce(z_def, z_def_dot, d_c) - force) / parameters_.tau;
+  }
 
   // Inverse of the static map in d_c: the duty that makes staticForce(z_def, z_def_dot, d_c) equal
   // `force`. Infeasible when the controlled part would need the wrong sign, more than beta1, or when
@@ -48,6 +67,7 @@ class ErDamper {
   DutyForForce dutyForForce(double force, double z_def, double z_def_dot) const;
 
  private:
+  [[noreturn]] static void rejectDuty(double d_c);  // the std::invalid_argument of controlledForce
   DamperParameters parameters_;
 };
 

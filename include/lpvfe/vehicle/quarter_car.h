@@ -11,6 +11,7 @@
 // State of the simulation model: [z_s, z_s', z_us, z_us', F_ER]; units m, m/s, N.
 #include <Eigen/Dense>
 
+#include "lpvfe/vehicle/corner_forces.h"
 #include "lpvfe/vehicle/er_damper.h"
 #include "lpvfe/vehicle/parameters.h"
 
@@ -59,6 +60,7 @@ class QuarterCar {
   // parameters say; the damper keeps its own model (its sign term is the point of the paper).
   QuarterCar(const VehicleParameters& vehicle, bool nonlinear_terms);
 
+  // Inline (below): the integrator calls it 16 times per sample.
   State derivative(const State& x, const CornerInputs& input) const;
   CornerOutputs outputs(const State& x, const CornerInputs& input) const;
   const VehicleParameters& parameters() const { return vehicle_; }
@@ -76,5 +78,20 @@ class QuarterCar {
   ErDamper damper_;
   double static_tyre_load_;
 };
+
+inline QuarterCar::State QuarterCar::derivative(const State& x, const CornerInputs& input) const {
+  const double z_def = x(0) - x(2);
+  const double z_def_dot = x(1) - x(3);
+  const double spring = springForce(vehicle_, z_def);
+  const double tyre = tyreForce(vehicle_, x(2), input.z_r, static_tyre_load_);
+  const double u_f = input.alpha * x(4);
+  State dx;
+  dx(0) = x(1);
+  dx(1) = (-spring - u_f) / vehicle_.corner.m_s;
+  dx(2) = x(3);
+  dx(3) = (spring + u_f + tyre) / vehicle_.corner.m_us;
+  dx(4) = damper_.forceRate(x(4), z_def, z_def_dot, input.d_c);
+  return dx;
+}
 
 }  // namespace lpvfe::vehicle
