@@ -29,7 +29,7 @@ lpvfe_module_tests(sim lpvfe_sim lpvfe_lpv)  # lpv: the tests design observers f
 lpvfe_module_tests(codegen lpvfe_codegen lpvfe_sim lpvfe_lpv)
 lpvfe_module_tests(report lpvfe_report PNG::PNG)
 lpvfe_module_tests(stress lpvfe_stress)
-lpvfe_module_tests(campaign lpvfe_campaign nlohmann_json::nlohmann_json)
+lpvfe_module_tests(campaign lpvfe_campaign lpvfe_report nlohmann_json::nlohmann_json)
 if(TARGET campaign_tests)
   add_dependencies(campaign_tests lpvfe)  # the bad-file and MPI tests run the built executable
   find_program(LPVFE_MPIRUN NAMES mpirun mpiexec)

@@ -1,7 +1,8 @@
 // lpvfe campaign CAMPAIGN.toml [--out DIR] [--jobs N] [--resume] [--only I,J] [--limit N] [--json]: runs a
 // campaign (campaign/campaign_file.h: base scenarios, a grid and random factors, the stress cases) on
 // every core, or over MPI ranks under mpirun, and writes DIR/cases.csv, DIR/roc.csv, DIR/cases/*.json and
-// DIR/summary.json (campaign/campaign_runner.h; docs/campaigns.md).
+// DIR/summary.json (campaign/campaign_runner.h; docs/campaigns.md), then the HTML page DIR/index.html
+// (report/campaign_page.h; --no-page skips it, and a machine without gnuplot gets a warning instead).
 #include <iostream>
 
 #include "commands.h"
@@ -10,6 +11,8 @@
 #include "lpvfe/error.h"
 #include "lpvfe/io/json.h"
 #include "lpvfe/number_text.h"
+#include "lpvfe/report/campaign_page.h"
+#include "lpvfe/report/gnuplot.h"
 
 namespace lpvfe::cli {
 namespace {
@@ -23,6 +26,7 @@ struct CampaignCommandOptions {
   long long limit = -1;
   bool json = false;
   bool quiet = false;
+  bool no_page = false;
 };
 
 int runCampaignCommand(const CampaignCommandOptions& options) {
@@ -53,7 +57,17 @@ int runCampaignCommand(const CampaignCommandOptions& options) {
             << summary["ran"].get<std::size_t>() << " run now, " << summary["resumed"].get<std::size_t>() << " resumed, "
             << summary["failed"].get<std::size_t>() << " failed, " << summary["designs"].get<std::size_t>() << " designs) in "
             << numberText(summary["wall_seconds"].get<double>(), 3) << " s; wrote " << options.out << "/{cases.csv,roc.csv,summary.json}\n";
-  if (options.json) std::cout << io::toJsonLine(summary) << "\n";
+  io::Json out = summary;
+  if (!options.no_page) {
+    try {
+      const report::CampaignPage page = report::writeCampaignPage(options.out, report::findGnuplot());
+      out["page"] = page.index;
+      std::cerr << "campaign: wrote " << page.index << " (" << page.figures.size() << " figures)\n";
+    } catch (const std::runtime_error& e) {  // no gnuplot, or it failed: the tables stand without the page
+      std::cerr << "campaign: warning: no HTML page: " << e.what() << "\n";
+    }
+  }
+  if (options.json) std::cout << io::toJsonLine(out) << "\n";
   return 0;
 }
 
@@ -69,6 +83,7 @@ void registerCampaign(CLI::App& app) {
   sub->add_option("--only", options.only, "comma-separated case indices to run (e.g. to rerun a worst case alone)");
   sub->add_option("--limit", options.limit, "run at most this many new cases, then write the tables and stop");
   sub->add_flag("--quiet", options.quiet, "no progress line on stderr");
+  sub->add_flag("--no-page", options.no_page, "do not draw the HTML page DIR/index.html");
   sub->add_flag("--json", options.json, "print the summary as one JSON object on stdout");
   addCommand(sub, [] { return guarded("campaign", &options.json, [] { return runCampaignCommand(options); }); });
 }

@@ -4,6 +4,7 @@
 // self-contained DIR/index.html (images embedded). DIR appears complete or not at all
 // (report/staged_directory.h). The frozen band is the gains file's rho_eps with --gains, else read off the
 // run (the smallest |rho_lpv| at which the LPV observer updated alpha).
+// lpvfe report DIR on a campaign's output directory draws its page instead (report/campaign_page.h).
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -17,6 +18,7 @@
 #include "lpvfe/io/json.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/report/gnuplot.h"
+#include "lpvfe/report/campaign_page.h"
 #include "lpvfe/report/html.h"
 #include "lpvfe/report/run_figures.h"
 #include "lpvfe/report/staged_directory.h"
@@ -34,6 +36,13 @@ struct ReportOptions {
 };
 
 int runReport(const ReportOptions& options) {
+  if (report::isCampaignDirectory(options.run)) {
+    if (!options.out.empty() || !options.gains.empty()) throw InputError(options.run + ": a campaign's page is written into its directory; --out and --gains do not apply");
+    const report::CampaignPage page = report::writeCampaignPage(options.run, report::findGnuplot());
+    std::cerr << "report: wrote " << page.figures.size() << " figures and " << page.index << "\n";
+    if (options.json) std::cout << io::toJsonLine(io::Json{{"run", options.run}, {"index", page.index}, {"figures", page.figures}}) << "\n";
+    return 0;
+  }
   const io::TimeSeries run = io::readTimeSeries(options.run);
   if (!run.has("t")) throw InputError(options.run + ": no column 't'");
   double rho_eps = std::nan("");
@@ -90,7 +99,7 @@ int runReport(const ReportOptions& options) {
 void registerReport(CLI::App& app) {
   static ReportOptions options;
   auto* sub = app.add_subcommand("report", "Plot a simulate or estimate run (PNG, SVG, CSV) with an HTML page");
-  sub->add_option("RUN", options.run, "time series written by lpvfe simulate or lpvfe estimate (.csv or .mat)")->required();
+  sub->add_option("RUN", options.run, "time series written by lpvfe simulate or lpvfe estimate (.csv or .mat), or a campaign's output directory")->required();
   sub->add_option("--out", options.out, "output directory (default out/<run>-report)");
   sub->add_option("--gains", options.gains, "gains file: draw its frozen band rho_eps (default: read off the run)");
   addAllowEditedGainsFlag(sub, options.allow_edited_gains);

@@ -136,6 +136,7 @@ std::string plotBody(const Figure& figure, const io::TimeSeries& data, const std
         case Curve::Style::kThin: item << " with lines ls " << 11 + colour++ % kPalette.size(); break;
         case Curve::Style::kSteps: item << " with steps ls " << 1 + colour++ % kPalette.size(); break;
         case Curve::Style::kSignal: item << " with lines ls " << 1 + colour++ % kPalette.size(); break;
+        case Curve::Style::kPoints: item << " with linespoints ls " << 1 + colour++ % kPalette.size() << " pt 7 ps 0.8"; break;
       }
       item << " title " << quoted(curve.title);
       (curve.style == Curve::Style::kTruth ? truths : items).push_back(item.str());

@@ -1,18 +1,24 @@
 // Running a campaign (campaign/campaign_runner.h) on the tiny campaign of tests/campaign/data: the
 // results are bit-identical with 1 and 2 threads, after an interrupted run is resumed, and under
 // `mpirun -n 2`; the ROC from the stored per-threshold statistics equals a direct rerun at that threshold;
-// a failing case is recorded with its error and the others complete.
+// a failing case is recorded with its error and the others complete; the HTML page draws every figure from
+// the tables.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 
 #include "lpvfe/campaign/campaign_file.h"
 #include "lpvfe/campaign/campaign_runner.h"
 #include "lpvfe/io/vehicle_file.h"
+#include "lpvfe/report/campaign_page.h"
+#include "lpvfe/report/gnuplot.h"
+#include "lpvfe/report/html.h"
 
 namespace lpvfe::campaign {
 namespace {
@@ -210,9 +216,88 @@ TEST(CampaignRun, MpiTwoRanksEqualTheLocalRun) {
   ASSERT_EQ(std::system(run_mpi.c_str()), 0) << run_mpi;
   const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));  // exactly one object: rank 0's
   EXPECT_EQ(summary["mpi_ranks"], 2);
+  EXPECT_TRUE(fs::is_regular_file(mpi / "index.html")) << "the campaign command draws its page";
   EXPECT_EQ(text(mpi / "cases.csv"), text(reference() / "cases.csv"));
   EXPECT_EQ(text(mpi / "roc.csv"), text(reference() / "roc.csv"));
   EXPECT_EQ(records(mpi), records(reference()));
+}
+
+// The page (report/campaign_page.h) of the reference run: every figure embedded, the ROC table's numbers
+// those of roc.csv, the delay figure's data the delays of cases.csv, the worst cases with their rerun command.
+TEST(CampaignRun, HtmlPageShowsTheTablesNumbers) {
+  const fs::path dir = scratch("page");
+  fs::create_directories(dir);
+  for (const char* f : {"cases.csv", "roc.csv", "summary.json"}) fs::copy_file(reference() / f, dir / f);
+  ASSERT_TRUE(report::isCampaignDirectory(dir.string()));
+  const report::CampaignPage page = report::writeCampaignPage(dir.string(), report::findGnuplot());
+  const std::string html = text(page.index);
+  EXPECT_EQ(page.figures, (std::vector<std::string>{"roc-lpv", "delay-lpv", "bias-lpv"}));
+  std::size_t embedded = 0;
+  for (std::size_t at = 0; (at = html.find("<img src=\"data:image/png;base64,", at)) != std::string::npos; ++at) ++embedded;
+  EXPECT_EQ(embedded, page.figures.size());
+  EXPECT_EQ(html.find("<img src=\"report/"), std::string::npos) << "every image is embedded, none linked";
+
+  // Every ROC cell against its row of roc.csv.
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream roc(text(dir / "roc.csv"));
+  std::string line, header;
+  std::getline(roc, header);
+  while (std::getline(roc, line)) {
+    std::vector<std::string> cells;
+    std::stringstream split(line);
+    for (std::string cell; std::getline(split, cell, ',');) cells.push_back(cell);
+    cells.resize(6);
+    rows.push_back(cells);
+  }
+  const std::vector<std::string> columns = {"estimator", "threshold", "detection_probability", "false_alarms_per_hour", "faulty_cases", "healthy_hours"};
+  const std::regex cell("data-roc=\"lpv@([0-9]+)\" data-col=\"([a-z_]+)\">([^<]*)<");
+  std::size_t checked = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), cell); it != std::sregex_iterator(); ++it) {
+    const std::size_t row = std::stoul((*it)[1]);
+    const std::size_t col = static_cast<std::size_t>(std::find(columns.begin(), columns.end(), (*it)[2].str()) - columns.begin());
+    ASSERT_LT(row, rows.size());
+    ASSERT_LT(col, columns.size());
+    const std::string& source = rows[row][col];
+    EXPECT_EQ((*it)[3].str(), report::formatNumber(source.empty() ? NAN : std::stod(source))) << "row " << row << " " << columns[col];
+    ++checked;
+  }
+  EXPECT_EQ(checked, rows.size() * 5) << "every ROC point, five numbers each";
+
+  // The delay figure's data: per loss, the median of the detected cases' delays in cases.csv.
+  std::map<long, std::vector<double>> delays;
+  std::istringstream cases(text(dir / "cases.csv"));
+  std::getline(cases, header);
+  std::vector<std::string> names;
+  std::stringstream split_header(header);
+  for (std::string n; std::getline(split_header, n, ',');) names.push_back(n);
+  const auto at = [&](const std::string& n) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin()); };
+  while (std::getline(cases, line)) {
+    std::vector<std::string> cells;
+    std::stringstream split(line);
+    for (std::string c; std::getline(split, c, ',');) cells.push_back(c);
+    cells.resize(names.size());
+    if (cells[at("faulty")] != "1" || cells[at("detect_delay")].empty()) continue;
+    const double delay = std::stod(cells[at("detect_delay")]);
+    if (delay <= 2.0) delays[std::lround(std::stod(cells[at("loss")]) * 100.0)].push_back(delay);
+  }
+  ASSERT_GE(delays.size(), 2u) << "the tiny campaign detects both losses";
+  std::istringstream figure(text(dir / "report" / "delay-lpv.csv"));
+  std::getline(figure, header);
+  for (const auto& [loss, d] : delays) {
+    ASSERT_TRUE(std::getline(figure, line)) << "no row for loss " << loss;
+    std::vector<double> sorted = d;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted.size() % 2 ? sorted[sorted.size() / 2] : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
+    std::stringstream split(line);
+    std::string x, m;
+    std::getline(split, x, ',');
+    std::getline(split, m, ',');
+    EXPECT_DOUBLE_EQ(std::stod(x), static_cast<double>(loss));
+    EXPECT_NEAR(std::stod(m), median, 1e-9 * std::abs(median) + 1e-12) << "loss " << loss;
+  }
+  // The worst cases with the command that reruns each alone.
+  EXPECT_NE(html.find("Worst cases: lpv"), std::string::npos);
+  EXPECT_NE(html.find("--only "), std::string::npos);
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ namespace lpvfe::report {
 struct Curve {
   std::string column;  // the data column drawn against the figure's x column
   std::string title;   // legend entry (gnuplot enhanced text is off: the text is shown as it is)
-  enum class Style { kSignal, kTruth, kThin, kSteps } style = Style::kSignal;
+  enum class Style { kSignal, kTruth, kThin, kSteps, kPoints } style = Style::kSignal;  // kPoints: lines through marked points
 };
 
 struct HorizontalLine {
