@@ -14,6 +14,8 @@
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/fault_alarm.h"
 #include "lpvfe/io/scenario_file.h"
+#include "lpvfe/vehicle/pwm.h"
+#include "lpvfe/vehicle/road.h"
 
 namespace lpvfe::campaign {
 namespace {
@@ -22,7 +24,8 @@ namespace fs = std::filesystem;
 using io::detail::NumberRule;
 using io::detail::TomlTable;
 
-enum class Rule { kPositive, kNonNegative, kFraction, kText };
+// kFinite: any finite number (an offset); kPath: a file, relative to the campaign file (grid only, like kText).
+enum class Rule { kPositive, kNonNegative, kFraction, kText, kFinite, kPath };
 
 struct FactorInfo {
   std::string_view group, key;
@@ -49,6 +52,13 @@ const std::vector<FactorInfo>& factorTable() {
       {"fault", "size", Rule::kFraction, {}},
       {"fault", "onset", Rule::kNonNegative, {}},
       {"sensors", "noise_scale", Rule::kPositive, {}},
+      // Added after the first campaigns: at the end, so that no earlier factor's stream of draws moves.
+      {"sensors", "z_def_offset", Rule::kFinite, {}},       // m, added to every z_def sample
+      {"sensors", "zs_ddot_offset", Rule::kFinite, {}},     // m/s^2, added to every z_s'' sample
+      {"sensors", "sample_rate_scale", Rule::kPositive, {}},  // a factor on the base's sample rate 1/dt
+      {"road", "file", Rule::kPath, {}},                    // a road file (t, z_r): a file road
+      {"duty", "constant", Rule::kFraction, {}},            // a constant duty cycle
+      {"duty", "file", Rule::kPath, {}},                    // a duty profile file (t, d_c)
   };
   return table;
 }
@@ -67,10 +77,33 @@ std::string relativeTo(const TomlTable& table, const std::string& name, std::str
 }
 
 void checkNumber(const TomlTable& table, std::string_view key, Rule rule, double value, const std::string& what) {
-  const bool ok = rule == Rule::kPositive ? value > 0.0 : rule == Rule::kNonNegative ? value >= 0.0 : value >= 0.0 && value <= 1.0;
+  const bool ok = !std::isfinite(value)        ? false
+                  : rule == Rule::kPositive    ? value > 0.0
+                  : rule == Rule::kNonNegative ? value >= 0.0
+                  : rule == Rule::kFinite      ? true
+                                               : value >= 0.0 && value <= 1.0;
   if (!ok) {
-    const char* need = rule == Rule::kPositive ? "> 0" : rule == Rule::kNonNegative ? ">= 0" : "in [0, 1]";
+    const char* need = rule == Rule::kPositive ? "> 0" : rule == Rule::kNonNegative ? ">= 0" : rule == Rule::kFinite ? "finite" : "in [0, 1]";
     table.fail(key, what + " must be " + std::string(need) + ", got " + io::detail::formatNumber(value));
+  }
+}
+
+// A road or duty file of the grid, read once now: a bad file stops the campaign before any case runs.
+void checkSignalFile(const TomlTable& table, const FactorInfo& f, const std::string& path) {
+  try {
+    if (f.group == "road") {
+      vehicle::RoadSpec road;
+      road.kind = vehicle::RoadSpec::Kind::kFile;
+      road.file = path;
+      vehicle::makeRoad(road);
+    } else {
+      vehicle::PwmSpec pwm;
+      pwm.kind = vehicle::PwmSpec::Kind::kFile;
+      pwm.file = path;
+      const vehicle::DutyCycleSignal check(pwm, 1.0);
+    }
+  } catch (const InputError& e) {
+    table.fail(f.key, "names a file that cannot be used: " + std::string(e.what()));
   }
 }
 
@@ -100,7 +133,14 @@ std::vector<GridFactor> readGrid(const TomlTable& grid) {
     if (!group || !group->contains(f.key)) continue;
     GridFactor factor;
     factor.name = fullName(f);
-    if (f.rule == Rule::kText) {
+    if (f.rule == Rule::kPath) {
+      const std::vector<std::string> paths = *group->optionalStringArray(f.key);
+      for (const std::string& text : paths) {
+        checkSignalFile(*group, f, relativeTo(*group, text, f.key));  // readable now, before any case runs
+        if (text.find_first_of(",\"\n\r") != std::string::npos) group->fail(f.key, "has '" + text + "': a file name for the tables may not hold a comma, a quote or a line break");
+        factor.values.push_back(FactorValue{true, 0.0, text});
+      }
+    } else if (f.rule == Rule::kText) {
       const std::vector<std::string> texts = *group->optionalStringArray(f.key);
       for (const std::string& text : texts) {
         if (std::find(f.choices.begin(), f.choices.end(), text) == f.choices.end()) {
@@ -140,11 +180,11 @@ std::vector<RandomFactor> readRandom(const TomlTable& random) {
     const FactorInfo& f = factorTable()[index];
     const auto group = random.optionalTable(f.group);
     if (!group || !group->contains(f.key)) continue;
-    if (f.rule == Rule::kText) group->fail(f.key, "takes a list of values: give it in [grid], not [random]");
+    if (f.rule == Rule::kText || f.rule == Rule::kPath) group->fail(f.key, "takes a list of values: give it in [grid], not [random]");
     const TomlTable spec = group->table(f.key);
     spec.rejectUnknownKeys({"distribution", "min", "max", "mean", "sd", "median", "sigma", "per_corner"});
     if (spec.boolean("per_corner", false)) {
-      spec.fail("per_corner", "is not supported yet: the campaign runs quarter-car plants (one corner), so every draw is shared");
+      spec.fail("per_corner", "is not supported yet: the campaign runs quarter-car plants (one corner, stress/stress_case.h), so there is no other corner to draw for");
     }
     RandomFactor factor;
     factor.name = fullName(f);
@@ -182,7 +222,8 @@ std::vector<RandomFactor> readRandom(const TomlTable& random) {
 }
 
 // Lays one factor's value over a case's drive.
-void applyFactor(sim::Scenario& s, const std::string& name, const FactorValue& v, double ramp_length) {
+// `dir`: the campaign file's directory, which file factors are relative to.
+void applyFactor(sim::Scenario& s, const std::string& name, const FactorValue& v, double ramp_length, const fs::path& dir) {
   sim::PlantDamperSpec& d = s.plant_damper;
   if (name == "damper.k_nom_scale") d.k_nom_scale = v.number;
   else if (name == "damper.c_nom_scale") d.c_nom_scale = v.number;
@@ -211,6 +252,18 @@ void applyFactor(sim::Scenario& s, const std::string& name, const FactorValue& v
   else if (name == "sensors.noise_scale") {
     s.sensors.z_def_noise *= v.number;
     s.sensors.zs_ddot_noise *= v.number;
+  } else if (name == "sensors.z_def_offset") s.sensors.z_def_offset = v.number;
+  else if (name == "sensors.zs_ddot_offset") s.sensors.zs_ddot_offset = v.number;
+  else if (name == "sensors.sample_rate_scale") s.dt /= v.number;
+  else if (name == "road.file") {
+    s.road.kind = vehicle::RoadSpec::Kind::kFile;
+    s.road.file = (dir / v.text).lexically_normal().string();
+  } else if (name == "duty.constant") {
+    s.pwm.kind = vehicle::PwmSpec::Kind::kConstant;
+    s.pwm.constant = v.number;
+  } else if (name == "duty.file") {
+    s.pwm.kind = vehicle::PwmSpec::Kind::kFile;
+    s.pwm.file = (dir / v.text).lexically_normal().string();
   }
   if (s.fault.kind == vehicle::FaultSpec::Kind::kRamp) s.fault.t_end = s.fault.t_start + ramp_length;
 }
@@ -300,6 +353,12 @@ Campaign loadCampaign(const std::string& path) {
   if (has("road.class") && has("road.frequency")) {
     root.failFile("varies both road.class (an ISO 8608 road) and road.frequency (a sine road): a road is one or the other");
   }
+  if (has("road.file") && (has("road.class") || has("road.frequency"))) {
+    root.failFile("varies road.file together with road.class or road.frequency: a road file is a road of its own");
+  }
+  if (has("duty.file") && has("duty.constant")) {
+    root.failFile("varies both duty.file and duty.constant: a duty profile is one or the other");
+  }
 
   std::optional<sim::Scenario> calibration;
   if (c.calibrate && root.contains("scenarios")) {
@@ -361,7 +420,7 @@ Campaign loadCampaign(const std::string& path) {
         for (const RandomFactor& r : c.random) values[r.name] = FactorValue{false, drawFactor(r, c.seed, k.index), {}};
         for (const std::string& name : factorNames()) {
           const auto it = values.find(name);
-          if (it != values.end()) applyFactor(drive, name, it->second, ramp_length);
+          if (it != values.end()) applyFactor(drive, name, it->second, ramp_length, fs::path(path).parent_path());
         }
         for (const std::string& name : c.factor_names) k.factors.emplace_back(name, values.at(name));
         if (drive.fault.kind != vehicle::FaultSpec::Kind::kNone && !(drive.fault.t_start < drive.duration)) {

@@ -70,9 +70,12 @@ void SensorModel::reset() {
 Measurement SensorModel::measure(double z_def_true, double zs_ddot_true) {
   const double e_def = z_def_noise_.next();
   const double e_acc = zs_ddot_noise_.next();
+  // A zero offset is skipped rather than added: -0.0 + 0.0 is +0.0, and the measurements stay bit-identical.
+  const double z_def = spec_.z_def_offset != 0.0 ? z_def_true + spec_.z_def_offset : z_def_true;
+  const double zs_ddot = spec_.zs_ddot_offset != 0.0 ? zs_ddot_true + spec_.zs_ddot_offset : zs_ddot_true;
   Measurement m;
-  m.z_def = quantise(z_def_true + spec_.z_def_noise * e_def, spec_.z_def_quantum);
-  m.zs_ddot = quantise(zs_ddot_true + spec_.zs_ddot_noise * e_acc, spec_.zs_ddot_quantum);
+  m.z_def = quantise(z_def + spec_.z_def_noise * e_def, spec_.z_def_quantum);
+  m.zs_ddot = quantise(zs_ddot + spec_.zs_ddot_noise * e_acc, spec_.zs_ddot_quantum);
   return m;
 }
 

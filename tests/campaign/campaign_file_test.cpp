@@ -14,6 +14,7 @@
 #include "lpvfe/campaign/campaign_file.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/vehicle_file.h"
+#include "lpvfe/sim/plant_simulation.h"
 
 namespace lpvfe::campaign {
 namespace {
@@ -28,6 +29,19 @@ std::string writeCampaign(const std::string& name, const std::string& body) {
   const fs::path path = dir / name;
   std::ofstream(path) << "scenarios = [\"" << LPVFE_SOURCE_DIR << "/scenarios/stress/step.toml\"]\n" << body;
   return path.string();
+}
+
+// A data file beside the campaign files.
+std::string writeFile(const std::string& name, const std::string& body) {
+  const fs::path path = fs::path(writeCampaign("unused.toml", "")).parent_path() / name;
+  std::ofstream(path) << body;
+  return path.string();
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (const double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
 }
 
 const FactorValue& factor(const CampaignCase& k, const std::string& name) {
@@ -146,9 +160,18 @@ TEST(CampaignFile, BadFilesNameTheFileAndTheKey) {
       {"[grid]\nfault.size = [1.5]\n", "grid.fault.size", "[0, 1]"},
       {"[grid]\nroad.class = [\"Z\"]\n", "grid.road.class", "expected one of"},
       {"[random]\nroad.speed = { distribution = \"uniform\", min = 1.0, max = 2.0, per_corner = true }\n", "per_corner", "not supported"},
+      {"[grid]\nroad.file = [\"no-such-road.csv\"]\n", "grid.road.file", "does not exist"},
+      {"[grid]\nduty.file = [\"bad-duty.csv\"]\n", "grid.duty.file", "cannot be used"},
+      {"[random]\nroad.file = { distribution = \"uniform\", min = 1.0, max = 2.0 }\n", "random.road.file", "[grid]"},
+      {"[grid]\nduty.constant = [1.5]\n", "grid.duty.constant", "[0, 1]"},
+      {"[grid]\nsensors.sample_rate_scale = [0.0]\n", "grid.sensors.sample_rate_scale", "> 0"},
+      {"[random]\nsensors.z_def_offset = { distribution = \"normal\", mean = 0.0, sd = -1e-3 }\n", "random.sensors.z_def_offset.sd", ">= 0"},
+      {"[grid]\nroad.file = [\"road.csv\"]\nroad.frequency = [3.0]\n", "road.file", "a road of its own"},
       {"samplez = 3\n", "samplez", "unknown key"},
       {"duration = 8.0\n[grid]\nfault.onset = [4.0, 9.0]\nfault.size = [0.2]\n", "fault.onset", "not before the end"},
   };
+  writeFile("road.csv", "t,z_r\n0,0\n100,0.1\n");
+  writeFile("bad-duty.csv", "t,d_c\n0,0.2\n1,1.7\n");  // a duty cycle above 1
   for (std::size_t i = 0; i < bad.size(); ++i) {
     const std::string path = writeCampaign("bad" + std::to_string(i) + ".toml", bad[i].body);
     const std::string message = loadError(path);
@@ -197,6 +220,49 @@ TEST(CampaignFile, CliExitsTwoBeforeAnyCase) {
   EXPECT_NE(text.find("random.damper.c_nom_scale.sd"), std::string::npos) << text;
   EXPECT_NE(text.find(path), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(out / "cases")) << "no case may run";
+}
+
+// The factors added for the robustness issue reach the plant: the simulated drive of the case has the road
+// of the file, the duty of the factor, the offsets on its measurements and the scaled sample rate.
+TEST(CampaignFile, FileRoadOffsetsAndSampleRateReachThePlant) {
+  writeFile("ramp-road.csv", "t,z_r\n0,0\n10,0.01\n");  // z_r = 1 mm/s x t
+  const Campaign c = loadCampaign(writeCampaign("factors.toml",
+                                                "duration = 2.0\n[grid]\nfault.size = [0.0]\nsensors.z_def_offset = [0.002]\n"
+                                                "sensors.zs_ddot_offset = [-0.3]\nsensors.sample_rate_scale = [2.0]\n"
+                                                "road.file = [\"ramp-road.csv\"]\nduty.constant = [0.35]\n"));
+  ASSERT_EQ(c.cases.size(), 1u);
+  const sim::Scenario& drive = c.cases[0].spec.drive;
+  EXPECT_EQ(factor(c.cases[0], "road.file").text, "ramp-road.csv");  // the tables show the name as given
+  EXPECT_EQ(drive.dt, 0.0005);  // the base's 1 ms at twice the rate
+  const io::TimeSeries run = sim::simulatePlant(drive);
+  const auto& t = run.column("t");
+  ASSERT_EQ(run.rows(), 4001u);
+  EXPECT_DOUBLE_EQ(t[1] - t[0], 0.0005);
+  for (std::size_t k = 0; k < run.rows(); k += 500) {
+    EXPECT_NEAR(run.column("z_r")[k], 0.001 * t[k], 1e-15) << "the road of the file at t = " << t[k];
+    EXPECT_EQ(run.column("d_c")[k], 0.35);
+  }
+  std::vector<double> z_error, a_error;
+  for (std::size_t k = 0; k < run.rows(); ++k) {
+    z_error.push_back(run.column("z_def")[k] - run.column("z_def_true")[k]);
+    a_error.push_back(run.column("zs_ddot")[k] - run.column("zs_ddot_true")[k]);
+  }
+  // The offsets, within 4 standard errors of the noise (sd 1e-4 m and 0.05 m/s^2 over 4001 samples).
+  EXPECT_NEAR(mean(z_error), 0.002, 4 * 1e-4 / std::sqrt(4001.0));
+  EXPECT_NEAR(mean(a_error), -0.3, 4 * 0.05 / std::sqrt(4001.0));
+
+  // A duty profile from a file, and offsets drawn per case from their distribution.
+  writeFile("duty-steps.csv", "t,d_c\n0,0.1\n1,0.1\n1.001,0.35\n10,0.35\n");
+  const Campaign d = loadCampaign(writeCampaign("duty.toml", "duration = 2.0\nsamples = 1000\n[grid]\nfault.size = [0.0]\nduty.file = [\"duty-steps.csv\"]\n"
+                                                             "[random]\nsensors.z_def_offset = { distribution = \"normal\", mean = 0.001, sd = 0.0005 }\n"));
+  ASSERT_EQ(d.cases.size(), 1000u);
+  const io::TimeSeries duty_run = sim::simulatePlant(d.cases[0].spec.drive);
+  EXPECT_EQ(duty_run.column("d_c")[500], 0.1);   // t = 0.5 s
+  EXPECT_EQ(duty_run.column("d_c")[1500], 0.35);  // t = 1.5 s
+  std::vector<double> offsets;
+  for (const CampaignCase& k : d.cases) offsets.push_back(k.spec.drive.sensors.z_def_offset);
+  const auto phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  EXPECT_LT(ksDistance(offsets, [&](double x) { return phi((x - 0.001) / 0.0005); }), 1.95 / std::sqrt(1000.0));
 }
 
 }  // namespace

@@ -30,7 +30,12 @@
 // as factors on the vehicle file's), damper.force_max (N, or "none" in a grid), damper.model ("er",
 // "bouc-wen"), road.class (ISO 8608 "A".."H": an ISO road), road.speed (m/s), road.frequency (Hz: a sine
 // road), road.amplitude (m), fault.kind ("none", "step", "ramp", "intermittent"), fault.size (the loss
-// 1 - alpha, in [0, 1]), fault.onset (s), sensors.noise_scale (a factor on both sensors' noise).
+// 1 - alpha, in [0, 1]), fault.onset (s), sensors.noise_scale (a factor on both sensors' noise),
+// sensors.z_def_offset (m) and sensors.zs_ddot_offset (m/s^2) (constant sensor offsets, any sign),
+// sensors.sample_rate_scale (a factor on the base's sample rate: dt / scale; a design per rate),
+// road.file (a road file t, z_r, relative to this file; grid only), duty.constant (a constant duty cycle, in
+// [0, 1]) and duty.file (a duty profile t, d_c; grid only). Road and duty files are read when the campaign
+// is loaded, so a bad one stops it before any case runs. per_corner = true is refused (quarter-car plants).
 // Cases are numbered base-major, then grid point (last factor fastest), then sample; the stress set follows.
 // Every error is an lpvfe::InputError naming the file and the dotted key, raised before any case runs.
 #include <cstdint>

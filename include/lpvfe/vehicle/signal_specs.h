@@ -82,6 +82,10 @@ struct SensorSpec {
   // noise sequences unchanged.
   double force_noise = 0.0;
   unsigned seed = 1;
+  // Constant offsets added to the true z_def (m) and z_s'' (m/s^2) before the noise: a mounted sensor's
+  // bias (campaign factors sensors.z_def_offset / zs_ddot_offset). Zero adds nothing (bit for bit).
+  double z_def_offset = 0.0;
+  double zs_ddot_offset = 0.0;
 };
 
 }  // namespace lpvfe::vehicle
