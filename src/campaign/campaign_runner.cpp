@@ -16,10 +16,12 @@
 #include <thread>
 
 #include "campaign/mpi_execution.h"
+#include "campaign/plant_prefetch.h"
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/fault_alarm.h"
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/lpv/default_design.h"
+#include "lpvfe/sim/plant_simulation.h"
 #include "lpvfe/stress/stress_case.h"
 
 namespace lpvfe::campaign {
@@ -171,6 +173,12 @@ io::GainsFile DesignCache::get(const vehicle::VehicleParameters& vehicle, const 
     entry->ready_signal.notify_all();
   }
   std::unique_lock<std::mutex> lock(entry->mutex);
+  while (!entry->ready && idle_work_) {
+    lock.unlock();
+    const bool did = idle_work_();
+    lock.lock();
+    if (!did) break;
+  }
   entry->ready_signal.wait(lock, [&] { return entry->ready; });
   if (!entry->gains) throw std::runtime_error(entry->error);  // every case of a failed design fails alike
   return *entry->gains;
@@ -182,8 +190,18 @@ std::size_t DesignCache::designs() const {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-io::Json runCase(const Campaign& c, const CampaignCase& k, DesignCache& designs, const estimation::VerdictOptions& verdict) {
+namespace {
+
+// runCase with the plant run taken from `plants` when an idle worker simulated it ahead (null: none).
+io::Json runCaseWith(const Campaign& c, const CampaignCase& k, DesignCache& designs, const estimation::VerdictOptions& verdict,
+                     detail::PlantPrefetch* plants) {
   stress::StressOptions options;
+  if (plants) {
+    options.simulate = [plants, &k](const sim::Scenario& drive) {
+      if (std::optional<io::TimeSeries> run = plants->take(k.index)) return std::move(*run);
+      return sim::simulatePlant(drive);
+    };
+  }
   options.calibrate = c.calibrate;
   options.verdict = verdict;
   options.design = [&designs](const vehicle::VehicleParameters& v, const std::string& file, const lpv::RoadModel& road, double dt,
@@ -241,6 +259,12 @@ io::Json runCase(const Campaign& c, const CampaignCase& k, DesignCache& designs,
   }
   j["wall_seconds"] = r.wall_seconds;  // the only field that differs between runs
   return j;
+}
+
+}  // namespace
+
+io::Json runCase(const Campaign& c, const CampaignCase& k, DesignCache& designs, const estimation::VerdictOptions& verdict) {
+  return runCaseWith(c, k, designs, verdict, nullptr);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -483,7 +507,8 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   const detail::MpiWorld world = mpi.world();
   DesignCache own_designs;
   DesignCache& designs = options.designs ? *options.designs : own_designs;
-  const detail::RunCase run = [&](std::size_t index) { return runCase(c, c.cases[index], designs).dump(); };
+  detail::PlantPrefetch* plants = nullptr;  // set for the local threads below
+  const detail::RunCase run = [&](std::size_t index) { return runCaseWith(c, c.cases[index], designs, {}, plants).dump(); };
   if (mpi.active() && world.rank != 0) {
     detail::mpiWorker(run);
     return io::Json::object();
@@ -526,6 +551,13 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
     jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     designs.setVerificationThreads(jobs);
     std::atomic<std::size_t> next{0};
+    detail::PlantPrefetch prefetch(c, todo, next, 32);
+    plants = &prefetch;
+    designs.setIdleWork([&prefetch] { return prefetch.prefetchOne(); });
+    struct ClearIdleWork {  // the cache may outlive this run (RunOptions::designs)
+      DesignCache& d;
+      ~ClearIdleWork() { d.setIdleWork({}); }
+    } clear_idle_work{designs};
     std::vector<std::thread> workers;
     std::exception_ptr failure;
     std::mutex failure_mutex;

@@ -72,7 +72,7 @@ StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector
     const io::GainsFile gains = options.design ? options.design(vehicle, label, observerRoadModel(spec.drive), spec.drive.dt, synthesis)
                                                : lpv::defaultGains(vehicle, label, observerRoadModel(spec.drive), spec.drive.dt, synthesis);
 
-    io::TimeSeries run = sim::simulatePlant(spec.drive);
+    io::TimeSeries run = options.simulate ? options.simulate(spec.drive) : sim::simulatePlant(spec.drive);
     const bool sine = gains.road_model == "sine";
     std::vector<std::string> names;
     for (const std::string& name : estimators) {

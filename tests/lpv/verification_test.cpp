@@ -77,9 +77,6 @@ TEST(Verification, DesignPointStableByOneMicroPassesTheVerification) {
   EXPECT_TRUE(seen);
 }
 
-}  // namespace
-}  // namespace lpvfe::lpv
-
 // The points checked on several threads give the report of one thread, point for point and bit for bit
 // (each point is independent; the campaign lends its idle workers to a design's verification).
 TEST(Verification, ThreadedVerificationEqualsSerial) {
@@ -103,3 +100,7 @@ TEST(Verification, ThreadedVerificationEqualsSerial) {
   }
   EXPECT_GT(serial.worst_hinf_in_scope, 0.0);  // the norms were computed, not skipped
 }
+
+}  // namespace
+}  // namespace lpvfe::lpv
+

@@ -43,12 +43,17 @@ class DesignCache {
   // first cases all wait for their design (the quick campaign's one design was half of its 1-worker time,
   // and serial). The designs are the same for any count.
   void setVerificationThreads(int threads) { verification_threads_ = std::max(1, threads); }
+  // Work for a caller that would wait for a design another thread is making: called (outside every lock)
+  // while the design is not ready, as long as it returns true (it did something); then the caller waits.
+  // Empty: wait at once. Set before the workers start, cleared after they end.
+  void setIdleWork(std::function<bool()> work) { idle_work_ = std::move(work); }
 
  private:
   struct Entry;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Entry>> entries_;
   int verification_threads_ = 1;
+  std::function<bool()> idle_work_;
 };
 
 // A case's alarm statistics at one threshold (the fault alarm's other settings as in `verdict`).

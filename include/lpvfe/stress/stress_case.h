@@ -52,6 +52,10 @@ struct StressOptions {
   // Called once per estimator after its metrics, with the whole run (the estimators' columns included), so
   // that a campaign can derive more statistics from the traces without storing them. Empty: not called.
   std::function<void(const io::TimeSeries& run, const std::string& estimator, const StressCaseResultView& view)> inspect;
+  // The drive's plant run (sim::simulatePlant of the spec's drive). Empty: simulatePlant itself. A campaign
+  // passes the runs its idle workers simulated ahead while a design was being made (the same pure function
+  // of the drive, so the results do not change).
+  std::function<io::TimeSeries(const sim::Scenario& drive)> simulate;
 };
 
 struct EstimatorOutcome {
