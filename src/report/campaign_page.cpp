@@ -100,6 +100,17 @@ struct Drawn {
   std::string name, html;
 };
 
+// A figure of one panel over `x_column` (every figure of the page is one).
+Figure onePanel(const std::string& name, const std::string& title, const std::string& x_column, const std::string& x_label, Panel panel) {
+  Figure f;
+  f.name = name;
+  f.title = title;
+  f.x_column = x_column;
+  f.x_label = x_label;
+  f.panels.push_back(std::move(panel));
+  return f;
+}
+
 Drawn draw(const Figure& figure, const io::TimeSeries& data, const std::string& dir, const std::string& gnuplot,
            const std::string& caption) {
   const RenderedFigure files = renderFigure(figure, data, dir, gnuplot);
@@ -138,14 +149,11 @@ std::string rocSection(const TextTable& roc, const std::string& estimator, const
     io::TimeSeries data;
     data.add("false_alarms_per_hour", x);
     data.add("detection_probability", y);
-    Figure f;
-    f.name = "roc-" + estimator;
-    f.title = "ROC of " + estimator + ": detection probability against false alarms per hour (one point per threshold)";
-    f.x_column = "false_alarms_per_hour";
-    f.x_label = "false alarms per hour";
     Panel panel = makePanel("detection probability", {{"detection_probability", estimator, Curve::Style::kPoints}});
     panel.y_range = std::make_pair(0.0, 1.0);
-    f.panels.push_back(panel);
+    const Figure f = onePanel("roc-" + estimator,
+                              "ROC of " + estimator + ": detection probability against false alarms per hour (one point per threshold)",
+                              "false_alarms_per_hour", "false alarms per hour", panel);
     const Drawn d = draw(f, data, dir, gnuplot, "From roc.csv: every alarm threshold of the campaign, counted over the stored alarm statistics.");
     figures.push_back(d.name);
     html += d.html;
@@ -198,13 +206,10 @@ std::string casesSection(const TextTable& cases, const std::string& estimator, d
     delay_data.add("loss_percent", x);
     delay_data.add("median_delay", median);
     delay_data.add("p95_delay", p95);
-    Figure f;
-    f.name = "delay-" + estimator;
-    f.title = "Detection delay of " + estimator + " against the fault's loss (detected cases)";
-    f.x_column = "loss_percent";
-    f.x_label = "loss 1 - alpha (%)";
-    f.panels.push_back(makePanel("detection delay (s)", {{"median_delay", "median", Curve::Style::kPoints},
-                                                          {"p95_delay", "95th percentile", Curve::Style::kPoints}}));
+    const Figure f = onePanel("delay-" + estimator, "Detection delay of " + estimator + " against the fault's loss (detected cases)",
+                              "loss_percent", "loss 1 - alpha (%)",
+                              makePanel("detection delay (s)", {{"median_delay", "median", Curve::Style::kPoints},
+                                                                {"p95_delay", "95th percentile", Curve::Style::kPoints}}));
     const Drawn d = draw(f, delay_data, dir, gnuplot, "From cases.csv: the delays of the faulty cases detected within the detection window.");
     figures.push_back(d.name);
     html += d.html;
@@ -220,12 +225,8 @@ std::string casesSection(const TextTable& cases, const std::string& estimator, d
     io::TimeSeries data;
     data.add("bias_end", centre);
     data.add("cases", count);
-    Figure f;
-    f.name = "bias-" + estimator;
-    f.title = "End-of-run bias of " + estimator + " (alpha_hat - alpha), over every case";
-    f.x_column = "bias_end";
-    f.x_label = "bias at the end of the run (alpha_hat - alpha)";
-    f.panels.push_back(makePanel("cases", {{"cases", "cases per bin", Curve::Style::kSteps}}));
+    const Figure f = onePanel("bias-" + estimator, "End-of-run bias of " + estimator + " (alpha_hat - alpha), over every case", "bias_end",
+                              "bias at the end of the run (alpha_hat - alpha)", makePanel("cases", {{"cases", "cases per bin", Curve::Style::kSteps}}));
     const Drawn d = draw(f, data, dir, gnuplot, "From cases.csv: " + std::to_string(biases.size()) + " cases in " +
                                                     std::to_string(kBins) + " bins; median " + formatNumber(quantile(biases, 0.5)) +
                                                     ", 5-95 % " + formatNumber(quantile(biases, 0.05)) + " to " +
