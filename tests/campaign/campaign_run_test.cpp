@@ -298,6 +298,12 @@ TEST(CampaignRun, HtmlPageShowsTheTablesNumbers) {
   // The worst cases with the command that reruns each alone.
   EXPECT_NE(html.find("Worst cases: lpv"), std::string::npos);
   EXPECT_NE(html.find("--only "), std::string::npos);
+
+  // `lpvfe report DIR` on a campaign directory draws the same page.
+  fs::remove(dir / "index.html");
+  const std::string command = std::string(LPVFE_CLI) + " report " + dir.string() + " > " + (dir.string() + ".out") + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << text(dir.string() + ".out");
+  EXPECT_EQ(text(dir / "index.html"), html);
 }
 
 }  // namespace
