@@ -1,12 +1,11 @@
 find_package(benchmark REQUIRED)
 # One benchmark executable per bench/*_bench.cpp; each names the libraries it needs in LPVFE_BENCH_LIBS_<name>.
-set(LPVFE_BENCH_LIBS_simulation_bench lpvfe_sim)
+set(LPVFE_BENCH_LIBS_simulation_bench lpvfe_sim lpvfe_estimation lpvfe_lpv)
 set(LPVFE_BENCH_LIBS_synthesis_bench lpvfe_lpv)
 set(LPVFE_BENCH_LIBS_estimator_bench lpvfe_estimation lpvfe_lpv)
 set(LPVFE_BENCH_LIBS_lmi_bench lpvfe_lmi lpvfe_lti)
 set(LPVFE_BENCH_LIBS_lti_bench lpvfe_lti)
 set(LPVFE_BENCH_LIBS_baselines_bench lpvfe_estimation)
-set(LPVFE_BENCH_LIBS_pipeline_bench lpvfe_sim lpvfe_estimation lpvfe_lpv)
 set(LPVFE_BENCH_LIBS_campaign_bench lpvfe_campaign nlohmann_json::nlohmann_json)
 set(LPVFE_BENCH_LIBS_codegen_bench lpvfe_codegen lpvfe_lpv ${CMAKE_DL_LIBS})
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
