@@ -539,6 +539,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   };
 
   int jobs = 1;
+  std::size_t plants_ahead = 0;
   if (mpi.active() && world.size > 1) {
     try {
       detail::mpiMaster(world, todo, run, store);
@@ -576,6 +577,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
     for (int w = 1; w < threads; ++w) workers.emplace_back(work);
     work();
     for (std::thread& w : workers) w.join();
+    plants_ahead = prefetch.used();
     if (failure) std::rethrow_exception(failure);
   }
   progress.finish();
@@ -585,6 +587,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   summary["ran"] = todo.size();
   summary["resumed"] = already;
   summary["designs"] = designs.designs();
+  summary["plants_ahead"] = plants_ahead;  // cases whose plant an idle worker simulated while a design was made
   summary["workers"] = jobs;
   summary["mpi_ranks"] = mpi.active() ? world.size : 0;
   summary["wall_seconds"] = wall;

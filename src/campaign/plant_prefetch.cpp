@@ -37,6 +37,7 @@ std::optional<io::TimeSeries> PlantPrefetch::take(std::size_t index) {
   if (it == runs_.end()) return std::nullopt;
   io::TimeSeries run = std::move(it->second);
   runs_.erase(it);
+  ++used_;
   return run;
 }
 

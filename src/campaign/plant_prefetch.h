@@ -28,13 +28,19 @@ class PlantPrefetch {
   bool prefetchOne();
   // The run simulated ahead for case `index`, if any (once: the case owns it then).
   std::optional<io::TimeSeries> take(std::size_t index);
+  // How many cases ran on a plant run simulated ahead (the summary's plants_ahead).
+  std::size_t used() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return used_;
+  }
 
  private:
   const Campaign& campaign_;
   const std::vector<std::size_t>& todo_;
   const std::atomic<std::size_t>& next_;
   const std::size_t capacity_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
+  std::size_t used_ = 0;
   std::size_t cursor_ = 0;           // the next slot of todo to simulate ahead
   std::size_t in_flight_ = 0;        // runs being simulated now (they count against the capacity)
   std::map<std::size_t, io::TimeSeries> runs_;

@@ -118,6 +118,23 @@ TEST(CampaignRun, IdenticalWithOneAndTwoThreadsAndAfterResume) {
   EXPECT_EQ(records(resumed), records(one));
 }
 
+// With its own design cache, the second worker waits for the design and simulates the next cases' plants
+// meanwhile (campaign/plant_prefetch.h): the results are still the reference run's, byte for byte.
+TEST(CampaignRun, PlantsSimulatedWhileWaitingForTheDesignChangeNothing) {
+  const fs::path out = scratch("prefetch");
+  DesignCache fresh;
+  RunOptions options;
+  options.out = out.string();
+  options.jobs = 2;
+  options.progress = false;
+  options.designs = &fresh;
+  const io::Json summary = runCampaign(tiny(), options);
+  EXPECT_GE(summary["plants_ahead"].get<std::size_t>(), 1u) << "the waiting worker simulated ahead";
+  EXPECT_EQ(text(out / "cases.csv"), text(reference() / "cases.csv"));
+  EXPECT_EQ(text(out / "roc.csv"), text(reference() / "roc.csv"));
+  EXPECT_EQ(records(out), records(reference()));
+}
+
 TEST(CampaignRun, RocFromStoredStatisticsEqualsADirectRerun) {
   const Campaign& c = tiny();
   const fs::path out = reference();
