@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 # One benchmark executable per bench/*_bench.cpp; each names the libraries it needs in LPVFE_BENCH_LIBS_<name>.
-set(LPVFE_BENCH_LIBS_simulation_bench lpvfe_sim)
+set(LPVFE_BENCH_LIBS_simulation_bench lpvfe_sim lpvfe_estimation lpvfe_lpv)
 set(LPVFE_BENCH_LIBS_synthesis_bench lpvfe_lpv)
 set(LPVFE_BENCH_LIBS_estimator_bench lpvfe_estimation lpvfe_lpv)
 set(LPVFE_BENCH_LIBS_lmi_bench lpvfe_lmi lpvfe_lti)
