@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "commands.h"
@@ -20,19 +21,17 @@
 #include "gains_loading.h"
 #include "log_columns.h"
 #include "lpvfe/error.h"
+#include "lpvfe/io/csv_reader.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/json.h"
 #include "lpvfe/io/output_guard.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/io/vehicle_file.h"
-#include "lpvfe/sim/estimation_run.h"
-#include "lpvfe/sim/log_checks.h"
-#include "lpvfe/sim/log_limits.h"
-#include "lpvfe/sim/log_sanity.h"
-#include "lpvfe/sim/verdict_summary.h"
+#include "lpvfe/io/row_source.h"
 #include "lpvfe/number_text.h"
-#include "lpvfe/sim/metrics.h"
+#include "lpvfe/sim/log_limits.h"
 #include "lpvfe/sim/plant_simulation.h"
+#include "lpvfe/sim/streaming_estimate.h"
 
 namespace lpvfe::cli {
 namespace {
@@ -53,38 +52,72 @@ struct EstimateOptions {
   bool json = false;
 };
 
+// The log as rows: a CSV file is streamed from disk in blocks (constant memory); a MAT file (matio reads
+// variables whole) and a CSV that is not a regular file (a pipe: it cannot be read from its end first,
+// sim/streaming_estimate.h) are loaded into memory first.
+struct LogRows {
+  explicit LogRows(const std::string& path) {
+    std::error_code error;
+    const bool csv = std::filesystem::path(path).extension() == ".csv" || std::filesystem::path(path).extension() == ".CSV";
+    if (csv && std::filesystem::is_regular_file(path, error)) {
+      rows = std::make_unique<io::CsvReader>(path);
+    } else {
+      loaded = io::readTimeSeries(path);
+      rows = std::make_unique<io::TimeSeriesRows>(loaded);
+    }
+  }
+  io::TimeSeries loaded;
+  std::unique_ptr<io::RowSource> rows;
+};
+
 int runEstimate(const EstimateOptions& options) {
   std::vector<std::string> warnings;
   const io::GainsFile gains = loadGains(options.gains, options.allow_edited_gains, "estimate", &warnings);
   // Before any work: `-o LOG` would replace the user's log with the run.
   io::refuseOverwritingInputs(options.output, "-o", {{"--data", options.data}, {"--gains", options.gains}},
                               options.overwrite_input);
-  io::TimeSeries log = io::readTimeSeries(options.data);
-  applyMaps(log, options.maps);
-  applyScales(log, options.scales);
-  estimation::VerdictOptions verdict = defaultVerdict();
-  verdict.alarm.threshold = options.alarm_threshold;
-  verdict.alarm.persistence = options.alarm_persistence;
-  if (!(verdict.alarm.threshold > verdict.alarm.hysteresis && verdict.alarm.threshold < 1.0)) {
+  LogRows log(options.data);
+  io::RowSource& source = *log.rows;
+  applyMaps(source.names(), source.source(), options.maps);
+  sim::StreamingEstimateSetup setup;
+  setup.scales = parseScales(source.names(), source.source(), options.scales);
+  setup.verdict = defaultVerdict();
+  setup.verdict.alarm.threshold = options.alarm_threshold;
+  setup.verdict.alarm.persistence = options.alarm_persistence;
+  if (!(setup.verdict.alarm.threshold > setup.verdict.alarm.hysteresis && setup.verdict.alarm.threshold < 1.0)) {
     throw InputError("--alarm-threshold " + numberText(options.alarm_threshold) + " must lie in (" +
-                     numberText(verdict.alarm.hysteresis) + ", 1): the loss 1 - alpha_hat that counts as a fault");
+                     numberText(setup.verdict.alarm.hysteresis) + ", 1): the loss 1 - alpha_hat that counts as a fault");
   }
-  if (!(verdict.alarm.persistence > 0.0) || !std::isfinite(verdict.alarm.persistence)) {
+  if (!(setup.verdict.alarm.persistence > 0.0) || !std::isfinite(setup.verdict.alarm.persistence)) {
     throw InputError("--alarm-persistence " + numberText(options.alarm_persistence) + " must be a positive time in s");
   }
   const bool full = !options.full_vehicle.empty();
-  const std::vector<std::string> suffixes =
-      full ? std::vector<std::string>(sim::kCornerSuffixes.begin(), sim::kCornerSuffixes.end())
-           : std::vector<std::string>{options.corner.empty() ? "" : "_" + options.corner};
-  sim::LogReport report;
-  const sim::LogLimits limits = sim::plausibilityLimits(gains.vehicle);
-  for (const std::string& suffix : suffixes) {
-    const sim::LogReport corner = sim::checkLog(log, gains.sample_time, suffix, limits);
-    report.rows = corner.rows;
-    report.sample_time = corner.sample_time;
-    report.filled.insert(report.filled.end(), corner.filled.begin(), corner.filled.end());
+  setup.gains = &gains;
+  setup.suffixes = full ? std::vector<std::string>(sim::kCornerSuffixes.begin(), sim::kCornerSuffixes.end())
+                        : std::vector<std::string>{options.corner.empty() ? "" : "_" + options.corner};
+  setup.limits = sim::plausibilityLimits(gains.vehicle);
+  const std::vector<std::string> names = commaSeparated(options.estimators);
+  if (names.empty()) throw InputError("--estimators is empty; known: lpv, smo, ekf, lti");
+  makeEstimators(names, gains);  // checks the names before any work
+  std::vector<std::string> per_corner = names;
+  if (full && std::erase(per_corner, std::string("lpv")) > 0) {
+    setup.coupled_body = io::loadFullVehicle(io::resolveVehicle(options.full_vehicle, ""));
   }
-  for (const auto& filled : report.filled) {
+  for (std::size_t c = 0; c < setup.suffixes.size(); ++c) setup.estimators.push_back(makeEstimators(per_corner, gains));
+
+  std::string output = options.output;
+  if (output.empty()) {
+    std::filesystem::create_directories("out");
+    output = "out/" + std::filesystem::path(options.data).stem().string() + "-estimate.csv";
+  }
+  // Read, checked, estimated and written row by row into the output's temporary file: a refusal found late
+  // in the log (sim/streaming_estimate.h) leaves no output.
+  sim::StreamedEstimate run;
+  io::writeTimeSeriesStream(output, [&](io::RowSink& out) { run = sim::estimateStream(source, setup, &out); });
+  for (const std::string& column : run.replaced) {
+    std::cerr << "estimate: replacing the log's column '" << column << "' with this run's\n";
+  }
+  for (const auto& filled : run.report.filled) {
     std::string what = options.data + ": column '" + filled.column + "': " + std::to_string(filled.count) +
                        " samples held at their previous value (first at row " + std::to_string(filled.first_row) + "): " +
                        std::to_string(filled.non_finite) + " not a number (NaN or +-Inf), " + std::to_string(filled.outside) +
@@ -92,83 +125,43 @@ int runEstimate(const EstimateOptions& options) {
     std::cerr << "estimate: " << what << "\n";
     warnings.push_back(what);
   }
-  // Units by the sensors' consistency with the vehicle (InputError if wrong), noise against the design's.
+  // Units by the sensors' consistency with the vehicle (refused in the run if wrong), noise against the design's.
   io::Json noise = io::Json::object();
-  for (const std::string& suffix : suffixes) {
-    if (!sim::checkUnits(log, gains, suffix).decided) {
+  for (const auto& corner : run.corners) {
+    if (!corner.units_decided) {
       warnings.push_back(options.data + ": too few excited samples in the first " + numberText(sim::kUnitCheckSpan) +
-                         " s to check the units of z_def" + suffix + " and zs_ddot" + suffix + " against the vehicle");
+                         " s to check the units of z_def" + corner.suffix + " and zs_ddot" + corner.suffix + " against the vehicle");
     }
-    const sim::SensorNoise measured = sim::estimateSensorNoise(log, suffix);
-    noise["z_def" + suffix] = measured.z_def;
-    noise["zs_ddot" + suffix] = measured.zs_ddot;
-    for (const std::string& w : sim::noiseWarnings(measured, gains, suffix)) warnings.push_back(options.data + ": " + w);
+    noise["z_def" + corner.suffix] = corner.noise.z_def;
+    noise["zs_ddot" + corner.suffix] = corner.noise.zs_ddot;
+    for (const std::string& w : sim::noiseWarnings(corner.noise, gains, corner.suffix)) warnings.push_back(options.data + ": " + w);
   }
-  const std::vector<std::string> names = commaSeparated(options.estimators);
-  if (names.empty()) throw InputError("--estimators is empty; known: lpv, smo, ekf, lti");
-  makeEstimators(names, gains);  // checks the names before any work
-  // A run written by simulate (or an earlier estimate) already holds these outputs: replace them.
-  for (const std::string& suffix : suffixes) {
-    for (const std::string& name : names) {
-      for (const char* prefix : {"alpha_hat_", "alarm_", "rho_", "updating_", "verdict_"}) {
-        const std::string column = prefix + name + suffix;
-        const auto it = std::find(log.names.begin(), log.names.end(), column);
-        if (it == log.names.end()) continue;
-        std::cerr << "estimate: replacing the log's column '" << column << "' with this run's\n";
-        log.columns.erase(log.columns.begin() + (it - log.names.begin()));
-        log.names.erase(it);
-      }
-    }
-  }
-  std::vector<std::string> per_corner = names;
-  if (full && std::erase(per_corner, std::string("lpv")) > 0) {
-    sim::runCoupledLpv(log, gains, io::loadFullVehicle(io::resolveVehicle(options.full_vehicle, "")), verdict,
-                       gains.sample_time);
-  }
-  for (const std::string& suffix : suffixes) {
-    auto estimators = makeEstimators(per_corner, gains);
-    sim::runEstimators(log, estimators, verdict, gains.sample_time, suffix);
-  }
-
-  std::string output = options.output;
-  if (output.empty()) {
-    std::filesystem::create_directories("out");
-    output = "out/" + std::filesystem::path(options.data).stem().string() + "-estimate.csv";
-  }
-  io::writeTimeSeries(log, output);
-  std::cerr << "estimate: " << report.rows << " samples at " << report.sample_time << " s; wrote " << output << "\n";
+  std::cerr << "estimate: " << run.report.rows << " samples at " << run.report.sample_time << " s; wrote " << output << "\n";
 
   io::Json summary;
   summary["data"] = options.data;
   summary["output"] = output;
-  summary["samples"] = report.rows;
+  summary["samples"] = run.report.rows;
   io::Json held = io::Json::object();
-  for (const auto& filled : report.filled) {
+  for (const auto& filled : run.report.filled) {
     held[filled.column] = {{"count", filled.count}, {"first_row", filled.first_row}, {"non_finite", filled.non_finite},
                            {"outside_limit", filled.outside}};
   }
   summary["held_samples"] = held;
-  summary["plausibility_limits"] = {{"z_def", limits.z_def}, {"zs_ddot", limits.zs_ddot}, {"z_def_dot", limits.z_def_dot}};
+  summary["plausibility_limits"] = {
+      {"z_def", setup.limits.z_def}, {"zs_ddot", setup.limits.zs_ddot}, {"z_def_dot", setup.limits.z_def_dot}};
   io::Json metrics = io::Json::object();
-  const auto& t = log.column("t");
-  for (const std::string& suffix : suffixes) {
-    const bool truth = log.has("alpha" + suffix);
-    const sim::FaultTiming timing = truth ? sim::faultTiming(t, log.column("alpha" + suffix)) : sim::FaultTiming{};
-    for (const std::string& name : names) {
-      const auto& alpha_hat = log.column("alpha_hat_" + name + suffix);
-      io::Json entry = {{"alpha_hat_end", alpha_hat.back()}};
-      const sim::VerdictSummary verdicts = sim::summarizeVerdicts(log, name, gains.rho_max, suffix);
-      entry.update(sim::toJson(verdicts));
-      for (const std::string& w : sim::verdictWarnings(verdicts, name + suffix, gains.rho_max)) warnings.push_back(w);
-      if (truth) {
-        const sim::EstimatorMetrics m = sim::computeMetrics(log, name, t.front() + 0.0625 * (t.back() - t.front()),
-                                                            t.back(), timing.onset, timing.last_change, suffix);
-        entry.update({{"rmse", m.rmse}, {"bias_end", m.bias_end}, {"settle_time", m.settle_time},
-                      {"detect_delay", m.detect_delay}, {"false_alarms", m.false_alarms}});
-      }
-      std::cerr << "estimate: " << name << suffix << ": " << entry.dump() << "\n";
-      metrics[name + suffix] = entry;
+  for (const auto& estimator : run.estimators) {
+    io::Json entry = {{"alpha_hat_end", estimator.alpha_hat_end}};
+    entry.update(sim::toJson(estimator.verdicts));
+    for (const std::string& w : sim::verdictWarnings(estimator.verdicts, estimator.label, gains.rho_max)) warnings.push_back(w);
+    if (estimator.metrics) {
+      const sim::EstimatorMetrics& m = *estimator.metrics;
+      entry.update({{"rmse", m.rmse}, {"bias_end", m.bias_end}, {"settle_time", m.settle_time},
+                    {"detect_delay", m.detect_delay}, {"false_alarms", m.false_alarms}});
     }
+    std::cerr << "estimate: " << estimator.label << ": " << entry.dump() << "\n";
+    metrics[estimator.label] = entry;
   }
   summary["estimators"] = metrics;
   summary["sensor_noise"] = noise;

@@ -8,21 +8,27 @@
 
 namespace lpvfe::cli {
 
-void applyMaps(io::TimeSeries& log, const std::vector<std::string>& maps) {
+void applyMaps(io::TimeSeries& log, const std::vector<std::string>& maps) { applyMaps(log.names, log.source, maps); }
+
+void applyMaps(std::vector<std::string>& names, const std::string& source, const std::vector<std::string>& maps) {
   for (const std::string& map : maps) {
     const auto equals = map.find('=');
     if (equals == std::string::npos || equals == 0 || equals + 1 == map.size()) {
       throw InputError("--map '" + map + "' must read NAME=COLUMN, e.g. --map z_def=deflection");
     }
     const std::string name = map.substr(0, equals), column = map.substr(equals + 1);
-    const auto it = std::find(log.names.begin(), log.names.end(), column);
-    if (it == log.names.end()) throw InputError(log.source + ": --map " + map + ": no column '" + column + "'");
-    if (log.has(name)) throw InputError(log.source + ": --map " + map + ": the log already has a column '" + name + "'");
+    const auto it = std::find(names.begin(), names.end(), column);
+    if (it == names.end()) throw InputError(source + ": --map " + map + ": no column '" + column + "'");
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      throw InputError(source + ": --map " + map + ": the log already has a column '" + name + "'");
+    }
     *it = name;
   }
 }
 
-void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales) {
+std::vector<std::pair<std::string, double>> parseScales(const std::vector<std::string>& names, const std::string& source,
+                                                        const std::vector<std::string>& scales) {
+  std::vector<std::pair<std::string, double>> parsed_scales;
   for (const std::string& scale : scales) {
     const auto equals = scale.find('=');
     double factor = 0.0;
@@ -33,7 +39,16 @@ void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales) {
         factor == 0.0) {
       throw InputError("--scale '" + scale + "' must read COLUMN=FACTOR with a finite, nonzero factor, e.g. --scale zs_ddot=9.80665");
     }
-    if (!log.has(column)) throw InputError(log.source + ": --scale " + scale + ": no column '" + column + "'");
+    if (std::find(names.begin(), names.end(), column) == names.end()) {
+      throw InputError(source + ": --scale " + scale + ": no column '" + column + "'");
+    }
+    parsed_scales.emplace_back(column, factor);
+  }
+  return parsed_scales;
+}
+
+void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales) {
+  for (const auto& [column, factor] : parseScales(log.names, log.source, scales)) {
     auto& values = log.columns[static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), column) - log.names.begin())];
     for (double& v : values) v *= factor;
   }

@@ -2,14 +2,21 @@
 // The column options shared by the commands that read a user's log (estimate, calibrate): --map renames a
 // column, --scale converts one into SI units. lpvfe::InputError naming the option and the column.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lpvfe/io/time_series.h"
 
 namespace lpvfe::cli {
 
-// --map NAME=COLUMN: the log's COLUMN is renamed NAME (e.g. --map z_def=deflection_m).
+// --map NAME=COLUMN: the log's COLUMN is renamed NAME (e.g. --map z_def=deflection_m); on the column names
+// alone for a streamed log (`source` names it in messages).
+void applyMaps(std::vector<std::string>& names, const std::string& source, const std::vector<std::string>& maps);
 void applyMaps(io::TimeSeries& log, const std::vector<std::string>& maps);
+
+// --scale COLUMN=FACTOR parsed, checked against the column names: (column, factor) pairs.
+std::vector<std::pair<std::string, double>> parseScales(const std::vector<std::string>& names, const std::string& source,
+                                                        const std::vector<std::string>& scales);
 
 // --scale COLUMN=FACTOR: the column is multiplied by FACTOR (finite, nonzero), e.g. zs_ddot=9.80665 for g.
 void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales);

@@ -21,6 +21,8 @@
 
 #include "lpvfe/error.h"
 #include "lpvfe/io/atomic_file.h"
+#include "lpvfe/io/csv_reader.h"
+#include "lpvfe/io/csv_writer.h"
 
 namespace lpvfe::io {
 namespace {
@@ -37,23 +39,6 @@ std::string lowercaseExtension(const std::string& path) {
   std::string extension = fs::path(path).extension().string();
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return extension;
-}
-
-std::string_view trim(std::string_view text) {
-  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-  while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
-  while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
-  return text;
-}
-
-std::vector<std::string_view> splitCells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  while (true) {
-    const std::size_t comma = line.find(',');
-    cells.push_back(trim(line.substr(0, comma)));
-    if (comma == std::string_view::npos) return cells;
-    line.remove_prefix(comma + 1);
-  }
 }
 
 std::string inQuotes(std::string_view text) {
@@ -180,109 +165,48 @@ void writeTimeSeries(const TimeSeries& series, const std::string& path) {
 }
 
 TimeSeries readTimeSeriesCsv(const std::string& path) {
-  // An ifstream opens a directory and reads it as empty: the message would be "the file is empty".
-  std::error_code error;
-  if (fs::is_directory(path, error)) throw InputError(path + ": is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read the file");
-  const std::string text = buffer.str();
-  std::string_view rest(text);
-  if (rest.starts_with("\xEF\xBB\xBF")) rest.remove_prefix(3);  // UTF-8 byte-order mark (Excel)
-
+  CsvReader reader(path);
   TimeSeries series;
   series.source = path;
-  std::size_t row = 0;  // 1-based line number of the current line
-  bool have_header = false;
-  while (!rest.empty()) {
-    const std::size_t newline = rest.find('\n');
-    const std::string_view line = rest.substr(0, newline);
-    rest.remove_prefix(newline == std::string_view::npos ? rest.size() : newline + 1);
-    ++row;
-    if (!have_header) {
-      if (trim(line).empty()) throw InputError(path + ": row 1 must be the header (column names), but it is empty");
-      for (std::string_view name : splitCells(line)) {
-        if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = trim(name.substr(1, name.size() - 2));
-        if (name.empty()) {
-          throw InputError(path + ": row 1 (the header): column " + std::to_string(series.names.size() + 1) +
-                           " has an empty name");
-        }
-        if (series.has(std::string(name))) {
-          throw InputError(path + ": row 1 (the header): column name " + inQuotes(name) + " appears twice");
-        }
-        series.names.emplace_back(name);
-      }
-      series.columns.resize(series.names.size());
-      have_header = true;
-      continue;
-    }
-    if (trim(line).empty()) continue;  // a trailing blank line is common and harmless
-    const std::vector<std::string_view> cells = splitCells(line);
-    if (cells.size() != series.names.size()) {
-      throw InputError(path + ": row " + std::to_string(row) + " has " + std::to_string(cells.size()) +
-                       " cells, but the header has " + std::to_string(series.names.size()) + " columns");
-    }
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      std::string_view cell = cells[c];
-      double value = std::numeric_limits<double>::quiet_NaN();
-      if (!cell.empty()) {
-        std::string_view number = cell;
-        if (number.front() == '+') number.remove_prefix(1);  // from_chars refuses a leading '+'
-        // Built only on failure: this loop runs for every cell of a long log.
-        const auto where = [&] {
-          return path + ": row " + std::to_string(row) + ", column " + std::to_string(c + 1) + " (" +
-                 inQuotes(series.names[c]) + "): ";
-        };
-        const auto result = std::from_chars(number.data(), number.data() + number.size(), value);
-        const bool whole = !number.empty() && result.ptr == number.data() + number.size();
-        const bool two_signs = number.size() != cell.size() && (number.starts_with('-') || number.starts_with('+'));
-        if (result.ec == std::errc::result_out_of_range && whole) {
-          throw InputError(where() + inQuotes(cell) + " is out of the range of a double");
-        }
-        if (result.ec != std::errc() || !whole || two_signs) {
-          throw InputError(where() + inQuotes(cell) + " is not a number");
-        }
-      }
-      series.columns[c].push_back(value);
-    }
+  series.names = reader.names();
+  series.columns.resize(series.names.size());
+  std::vector<double> row(series.names.size());
+  while (reader.next(row.data())) {
+    for (std::size_t c = 0; c < row.size(); ++c) series.columns[c].push_back(row[c]);
   }
-  if (!have_header) throw InputError(path + ": the file is empty; expected a header row of column names");
   return series;
 }
 
 void writeTimeSeriesCsv(const TimeSeries& series, const std::string& path) {
   checkShape(series, path);
-  for (const auto& name : series.names) {
-    if (name.empty() || name.find_first_of(",\"\r\n") != std::string::npos) {
-      throw InputError("cannot write '" + path + "': column name " + inQuotes(name) +
-                       " is empty or contains a comma, a quote or a line break");
-    }
-  }
+  // A bad column name throws from the writer's constructor, before any row; the temporary is removed.
   writeFileAtomically(path, [&](std::ostream& out) {
-    std::string line;
-    for (std::size_t c = 0; c < series.names.size(); ++c) line += (c > 0 ? "," : "") + series.names[c];
-    line += '\n';
-    out << line;
-    std::array<char, 32> buffer{};
+    CsvWriter writer(out, path);
+    writer.begin(series.names);
+    std::vector<double> row(series.columns.size());
     for (std::size_t r = 0; r < series.rows(); ++r) {
-      line.clear();
-      for (std::size_t c = 0; c < series.columns.size(); ++c) {
-        if (c > 0) line += ',';
-        const double value = series.columns[c][r];
-        if (std::isnan(value)) {
-          line += "nan";  // canonical: to_chars would write "-nan" for a negative NaN
-          continue;
-        }
-        // Shortest round-trip representation: reading it back gives exactly `value`.
-        const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-        line.append(buffer.data(), result.ptr);
-      }
-      line += '\n';
-      out << line;
+      for (std::size_t c = 0; c < row.size(); ++c) row[c] = series.columns[c][r];
+      writer.row(row.data());
     }
   });
+}
+
+void writeTimeSeriesStream(const std::string& path, const std::function<void(RowSink&)>& produce) {
+  const std::string extension = lowercaseExtension(path);
+  if (extension == ".csv") {
+    writeFileAtomically(path, [&](std::ostream& out) {
+      CsvWriter writer(out, path);
+      produce(writer);
+    });
+    return;
+  }
+  if (extension == ".mat") {
+    TimeSeriesSink sink;
+    produce(sink);
+    sink.series.source = path;
+    return writeTimeSeriesMat(sink.series, path);
+  }
+  throw InputError(path + ": unsupported time-series file extension '" + extension + "'; expected .csv or .mat");
 }
 
 TimeSeries readTimeSeriesMat(const std::string& path) {

@@ -6,29 +6,35 @@
 
 namespace lpvfe::sim {
 
+void VerdictAccumulator::add(double verdict, bool updating, double rho) {
+  const auto code = static_cast<std::size_t>(verdict);
+  if (code < counts_.size()) ++counts_[code];
+  if (updating) ++updated_;
+  if (std::abs(rho) > rho_max_) ++outside_;
+  last_verdict_ = verdict;
+  ++samples_;
+}
+
+VerdictSummary VerdictAccumulator::finish() const {
+  VerdictSummary summary;
+  if (samples_ == 0) return summary;
+  const double total = static_cast<double>(samples_);
+  for (std::size_t v = 0; v < counts_.size(); ++v) summary.fraction[v] = static_cast<double>(counts_[v]) / total;
+  summary.final_verdict = static_cast<estimation::Verdict>(static_cast<int>(last_verdict_));
+  summary.excitation = static_cast<double>(updated_) / total;
+  summary.outside_design_range = static_cast<double>(outside_) / total;
+  return summary;
+}
+
 VerdictSummary summarizeVerdicts(const io::TimeSeries& run, const std::string& estimator, double rho_max,
                                  const std::string& suffix) {
   const std::string name = estimator + suffix;
   const auto& verdict = run.column("verdict_" + name);
   const auto& updating = run.column("updating_" + name);
   const auto& rho = run.column("rho_" + name);
-  VerdictSummary summary;
-  const std::size_t n = verdict.size();
-  if (n == 0) return summary;
-  std::array<std::size_t, estimation::kVerdictCount> counts{};
-  std::size_t updated = 0, outside = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto code = static_cast<std::size_t>(verdict[k]);
-    if (code < counts.size()) ++counts[code];
-    if (updating[k] > 0.5) ++updated;
-    if (std::abs(rho[k]) > rho_max) ++outside;
-  }
-  const double total = static_cast<double>(n);
-  for (std::size_t v = 0; v < counts.size(); ++v) summary.fraction[v] = static_cast<double>(counts[v]) / total;
-  summary.final_verdict = static_cast<estimation::Verdict>(static_cast<int>(verdict.back()));
-  summary.excitation = static_cast<double>(updated) / total;
-  summary.outside_design_range = static_cast<double>(outside) / total;
-  return summary;
+  VerdictAccumulator summary(rho_max);
+  for (std::size_t k = 0; k < verdict.size(); ++k) summary.add(verdict[k], updating[k] > 0.5, rho[k]);
+  return summary.finish();
 }
 
 io::Json toJson(const VerdictSummary& summary) {

@@ -20,6 +20,7 @@
 // Every write is atomic (io/atomic_file.h). Errors in the user's data or paths throw lpvfe::InputError
 // naming the file and the column / row.
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,5 +49,11 @@ TimeSeries readTimeSeriesMat(const std::string& path);
 void writeTimeSeries(const TimeSeries& series, const std::string& path);
 void writeTimeSeriesCsv(const TimeSeries& series, const std::string& path);
 void writeTimeSeriesMat(const TimeSeries& series, const std::string& path);
+
+class RowSink;
+// A series produced row by row by `produce` (io/row_sink.h), written atomically: a CSV streamed to its
+// temporary file as the rows come (constant memory), a MAT file collected in memory and written whole
+// (matio writes variables whole). An exception from `produce` leaves nothing.
+void writeTimeSeriesStream(const std::string& path, const std::function<void(RowSink&)>& produce);
 
 }  // namespace lpvfe::io

@@ -11,6 +11,7 @@
 //     outside the limit) and the first row per column are reported. A column whose first sample is bad is
 //     refused (nothing to hold), and so is one with more than kMaxOutsideFraction of its samples (and more
 //     than kMaxOutsideSamples) outside the limit: that is a unit (millimetres, mm/s^2), not a spike.
+#include <cstddef>
 #include <limits>
 #include <string>
 #include <vector>
@@ -35,6 +36,39 @@ struct LogReport {
     double limit = std::numeric_limits<double>::infinity();  // the column's plausibility bound (SI)
   };
   std::vector<Filled> filled;  // columns where values were held
+};
+
+// The same checks one row at a time, for a log streamed in constant memory (sim/streaming_estimate.h):
+// every check but two is per row; the refusal of a column with too many samples outside its limit and
+// of a log of fewer than 2 rows come at finish(), after the last row.
+class LogChecker {
+ public:
+  // `names`: the log's columns. InputError naming a missing required column.
+  LogChecker(std::string source, const std::vector<std::string>& names, double expected_sample_time,
+             const std::string& suffix = "", const LogLimits& limits = LogLimits{});
+  // One row (names.size() values), checked; held sensor values are written into it.
+  void row(double* values);
+  LogReport finish() const;
+  std::size_t rows() const { return rows_; }
+
+ private:
+  struct Sensor {
+    std::size_t index;
+    LogReport::Filled filled;
+    const char* unit;
+    const char* wrong_unit;  // what a column beyond its limit throughout usually is
+    std::size_t first_outside = 0;
+    double previous = 0.0;
+  };
+  [[noreturn]] void fail(const std::string& column, std::size_t k, const std::string& what) const;
+  std::string source_;
+  double expected_sample_time_;
+  std::size_t t_, d_c_;
+  std::ptrdiff_t alpha_ = -1;
+  std::string d_c_name_, alpha_name_;
+  std::vector<Sensor> sensors_;
+  std::size_t rows_ = 0;
+  double t_first_ = 0.0, t_previous_ = 0.0;
 };
 
 // `suffix` selects a corner's columns ("" or "_fl", ...). Modifies `log` in place (held values).

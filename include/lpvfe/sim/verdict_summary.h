@@ -5,6 +5,7 @@
 // for a varying rho: estimation/lpv_observer.h). Both `simulate` and `estimate` report it in their JSON
 // summaries (docs/interfaces.md's keys, extended) and warn on stderr.
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,21 @@ struct VerdictSummary {
   std::array<double, estimation::kVerdictCount> fraction{};  // share of the samples in each verdict, by code
   double excitation = 0.0;            // share of the samples in which alpha was updated
   double outside_design_range = 0.0;  // share of the samples with |rho| > rho_max
+};
+
+// The same summary one sample at a time (a streamed log: sim/streaming_estimate.h), from the estimator's
+// per-sample outputs: the verdict code, whether alpha was updated, rho (N).
+class VerdictAccumulator {
+ public:
+  explicit VerdictAccumulator(double rho_max) : rho_max_(rho_max) {}
+  void add(double verdict, bool updating, double rho);
+  VerdictSummary finish() const;
+
+ private:
+  double rho_max_;
+  std::array<std::size_t, estimation::kVerdictCount> counts_{};
+  std::size_t samples_ = 0, updated_ = 0, outside_ = 0;
+  double last_verdict_ = 0.0;
 };
 
 // `estimator` is the name ("lpv"), `suffix` the corner ("" or "_fl"); rho_max (N) the design's range.
