@@ -13,9 +13,11 @@
 
 #include "command_api.h"
 #include "commands.h"
+#include "gains_loading.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/json.h"
+#include "lpvfe/io/output_transaction.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/lpv/frequency_analysis.h"
 #include "lpvfe/lpv/gains_export.h"
@@ -54,10 +56,12 @@ io::Json curvesJson(const std::vector<lpv::SigmaCurve>& curves) {
 
 int runAnalyze(const AnalyzeOptions& options) {
   if (options.points < 3) throw InputError("--points must be at least 3, got " + std::to_string(options.points));
-  const io::GainsFile gains = io::readGainsFile(options.gains);
+  const io::GainsFile gains = loadGains(options.gains, options.allow_edited_gains, "analyze");
   const lpv::ObserverDesign design = lpv::designFromGainsFile(gains);
   const lpv::VerificationReport report = lpv::verifyDesign(design, options.points);
-  std::filesystem::create_directories(options.out);
+  // The three CSVs appear together or not at all, and a directory made for them is removed on failure.
+  io::OutputTransaction outputs;
+  outputs.createDirectories(options.out);
 
   io::TimeSeries table;
   table.source = options.out + "/verification.csv";
@@ -88,6 +92,7 @@ int runAnalyze(const AnalyzeOptions& options) {
   const auto noise_curves = lpv::sigmaCurves(design, figure_rhos, omegas, lpv::ErrorInput::kNoise);
   writeSigma(road_curves, omegas, options.out + "/sigma_road_error.csv");
   writeSigma(noise_curves, omegas, options.out + "/sigma_noise.csv");
+  outputs.commit();
 
   std::ostream& text = options.json ? std::cerr : std::cout;
   text << "gains " << options.gains << ": " << gains.scheduling << " design for " << gains.vehicle.name << ", made by lpvfe "
@@ -144,8 +149,9 @@ void registerAnalyze(CLI::App& app) {
   sub->add_option("GAINS", options.gains, "gains file written by lpvfe design")->required();
   sub->add_option("--out", options.out, "directory for the CSV data")->capture_default_str();
   sub->add_option("--points", options.points, "number of frozen rho values to check")->capture_default_str();
+  addAllowEditedGainsFlag(sub, options.allow_edited_gains);
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout (the table goes to stderr)");
-  addCommand(sub, [] { return guarded("analyze", [] { return runAnalyze(options); }); });
+  addCommand(sub, [] { return guarded("analyze", &options.json, [] { return runAnalyze(options); }); });
 }
 
 }  // namespace lpvfe::cli

@@ -21,6 +21,7 @@ struct AnalyzeOptions {
   std::string out = "out/analysis";
   int points = 1001;
   bool json = false;
+  bool allow_edited_gains = false;  // after json: `lpvfe reproduce` fills the fields above positionally
 };
 int runAnalyze(const AnalyzeOptions& options);
 

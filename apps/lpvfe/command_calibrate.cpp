@@ -220,7 +220,7 @@ void registerCalibrate(CLI::App& app) {
   sub->add_option("--force-limit", options.force_limit,
                   "identify (default: no limit or a limit value, from the data) or prior (the file's force_max, held)");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("calibrate", [] { return runCalibrate(options); }); });
+  addCommand(sub, [] { return guarded("calibrate", &options.json, [] { return runCalibrate(options); }); });
 }
 
 }  // namespace lpvfe::cli

@@ -15,6 +15,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/json.h"
+#include "lpvfe/io/output_transaction.h"
 
 namespace lpvfe::cli {
 namespace {
@@ -33,27 +34,11 @@ int runCodegen(const CodegenCommandOptions& options) {
   settings.precision = options.single ? codegen::Precision::kFloat : codegen::Precision::kDouble;
   settings.alarm = defaultAlarm();
   const codegen::GeneratedObserver generated = codegen::generateObserver(gains, settings);
-  // A directory this run creates is removed again if the files cannot be written: no empty directory left.
-  std::filesystem::path created;
-  if (!std::filesystem::is_directory(options.output)) {
-    if (std::filesystem::exists(options.output)) throw InputError("-o " + options.output + " exists and is not a directory");
-    std::error_code error;
-    std::filesystem::path existing = std::filesystem::absolute(options.output);
-    while (!existing.empty() && !std::filesystem::exists(existing)) {
-      created = existing;
-      existing = existing.parent_path();
-    }
-    if (!std::filesystem::create_directories(options.output, error) && error) {
-      throw InputError("-o " + options.output + ": cannot create the directory: " + error.message());
-    }
-  }
-  try {
-    codegen::writeObserver(generated, options.output);
-  } catch (...) {
-    std::error_code ignored;
-    if (!created.empty()) std::filesystem::remove_all(created, ignored);
-    throw;
-  }
+  // The five files appear together or not at all; a directory made for them is removed on failure.
+  io::OutputTransaction outputs;
+  outputs.createDirectories(options.output);
+  codegen::writeObserver(generated, options.output);
+  outputs.commit();
   std::cerr << "codegen: wrote " << (std::filesystem::path(options.output) / codegen::kHeaderName).string() << ", "
             << codegen::kSourceName << ", " << codegen::kConfigName << ", " << codegen::kKernelHeaderName << " and "
             << codegen::kKernelSourceName << " (" << (options.single ? "float" : "double") << ", " << generated.flops.total()

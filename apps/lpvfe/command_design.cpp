@@ -205,7 +205,7 @@ void registerDesign(CLI::App& app) {
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
   sub->add_option("--export-sdp", exportSdpFile(),
                   "write every SDP solved as FILE-<k>-<what>.dat-s (as solved) and .original.dat-s (SDPA sparse format)");
-  addCommand(sub, [] { return guarded("design", [] { return runDesign(options); }); });
+  addCommand(sub, [] { return guarded("design", &options.json, [] { return runDesign(options); }); });
 }
 
 }  // namespace lpvfe::cli

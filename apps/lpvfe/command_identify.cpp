@@ -15,6 +15,7 @@
 #include "lpvfe/ident/damper_identification.h"
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/io/json.h"
+#include "lpvfe/io/output_transaction.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/version.h"
@@ -94,18 +95,12 @@ int runIdentify(const IdentifyOptions& options) {
   io::refuseOverwritingInputs(output, "-o", {{"--data", options.data}, {"--prior", prior_path}}, false);
   io::refuseOverwritingInputs(options.fit_csv, "--fit-csv", {{"--data", options.data}, {"--prior", prior_path}, {"-o", output}}, false);
   const std::string text = vehicleText(result, prior, prior_path, options.data);
-  // The fit series first: a bad --fit-csv path is then refused before the damper file exists, and a new
-  // fit series is removed again if the damper file cannot be written (both outputs or neither; an old fit
-  // file replaced by then stays replaced: full staging is still to do, issue 17).
-  const bool fit_existed = !options.fit_csv.empty() && std::filesystem::exists(options.fit_csv);
+  // The damper file and the fit series appear together or not at all (a bad --fit-csv path leaves no
+  // damper file, and an old one of either is kept).
+  io::OutputTransaction outputs;
   if (!options.fit_csv.empty()) writeFitSeries(result, options.fit_csv, "F_measured");
-  try {
-    io::writeFileAtomically(output, [&](std::ostream& out) { out << text; });
-  } catch (...) {
-    std::error_code ignored;
-    if (!options.fit_csv.empty() && !fit_existed) std::filesystem::remove(options.fit_csv, ignored);
-    throw;
-  }
+  io::writeFileAtomically(output, [&](std::ostream& out) { out << text; });
+  outputs.commit();
   std::cerr << "identify: wrote " << output << "\n";
   if (!options.fit_csv.empty()) std::cerr << "identify: wrote the model-versus-measurement series to " << options.fit_csv << "\n";
   if (options.json) std::cout << io::toJsonLine(jsonSummary(result, options, output, prior_path)) << "\n";
@@ -134,7 +129,7 @@ void registerIdentify(CLI::App& app) {
                   "identify (default: decide between no limit and a limit value from the data) or prior "
                   "(force_max from the prior, held)");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("identify", [] { return runIdentify(options); }); });
+  addCommand(sub, [] { return guarded("identify", &options.json, [] { return runIdentify(options); }); });
 }
 
 }  // namespace lpvfe::cli

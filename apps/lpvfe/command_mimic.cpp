@@ -168,7 +168,7 @@ void registerMimic(CLI::App& app) {
   sub->add_option("--vehicle", options.vehicle, "vehicle file or built-in name giving the damper (default soben-car)");
   sub->add_flag("--causal", options.causal, "derive z_def_dot with the causal (real-time) filter, not zero-phase");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("mimic", [] { return runMimic(options); }); });
+  addCommand(sub, [] { return guarded("mimic", &options.json, [] { return runMimic(options); }); });
 }
 
 }  // namespace lpvfe::cli

@@ -823,7 +823,7 @@ void registerReproduce(CLI::App& app) {
   sub->add_option("--out", options.out, "output directory (replaced as a whole at the end)")->capture_default_str();
   sub->add_flag("--quick", options.quick, "shortened scenarios and a coarse verification grid: a fast look");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("reproduce", [] { return runReproduce(options); }); });
+  addCommand(sub, [] { return guarded("reproduce", &options.json, [] { return runReproduce(options); }); });
 }
 
 }  // namespace lpvfe::cli

@@ -157,7 +157,7 @@ void registerStress(CLI::App& app) {
   sub->add_option("--decay-rate", options.decay_rate,
                   "every design's guaranteed decay rate beta, 1/s, replacing the campaign's (what the guarantee costs)");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
-  addCommand(sub, [] { return guarded("stress", [] { return runStress(options); }); });
+  addCommand(sub, [] { return guarded("stress", &options.json, [] { return runStress(options); }); });
 }
 
 }  // namespace lpvfe::cli

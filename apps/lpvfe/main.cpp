@@ -3,8 +3,11 @@
 
 #include <exception>
 #include <iostream>
+#include <string_view>
 
 #include "commands.h"
+#include "error_json.h"
+#include "lpvfe/io/temporary_registry.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/version.h"
 
@@ -14,13 +17,23 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // Built-in vehicles (vehicles/*.toml) are found in the source tree; $LPVFE_DATA_DIR comes first.
   lpvfe::io::setDataDirectory(LPVFE_SOURCE_DIR);
+  // SIGINT/SIGTERM remove the temporaries of the outputs being written (io/temporary_registry.h).
+  lpvfe::io::installSignalCleanup();
   lpvfe::cli::registerCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    // CLI11 returns 0 for --help/--version; every other parse error is bad input: exit 2.
+    // CLI11 returns 0 for --help/--version; every other parse error is bad input: exit 2, and under --json
+    // the one error object on stdout like any other failure (docs/interfaces.md).
     const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
+    if (code == 0) return 0;
+    for (int i = 1; i < argc; ++i) {
+      if (std::string_view(argv[i]) == "--json") {
+        std::cout << lpvfe::io::toJsonLine(lpvfe::cli::errorJson(error.what())) << "\n";
+        break;
+      }
+    }
+    return 2;
   }
   return lpvfe::cli::runSelected(app);
 }

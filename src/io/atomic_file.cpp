@@ -19,6 +19,8 @@
 #include <system_error>
 
 #include "lpvfe/error.h"
+#include "lpvfe/io/output_transaction.h"
+#include "lpvfe/io/temporary_registry.h"
 
 namespace lpvfe::io {
 namespace {
@@ -141,7 +143,9 @@ class TemporaryFile {
   TemporaryFile(const TemporaryFile&) = delete;
   TemporaryFile& operator=(const TemporaryFile&) = delete;
   ~TemporaryFile() {
-    if (!committed_) ::unlink(path_.c_str());
+    if (committed_) return;
+    ::unlink(path_.c_str());
+    unregisterTemporary(path_);
   }
   const std::string& path() const { return path_; }
 
@@ -158,11 +162,17 @@ class TemporaryFile {
       throw std::runtime_error("cannot write '" + target_ + "': fsync failed: " + osMessage(error_number));
     }
     ::close(fd);
+    if (OutputTransaction* transaction = OutputTransaction::current()) {
+      transaction->adopt(path_, target_);  // renamed with the others at its commit, or removed
+      committed_ = true;
+      return;
+    }
     if (std::rename(path_.c_str(), target_.c_str()) != 0) {
       throw std::runtime_error("cannot write '" + target_ + "': renaming the temporary file '" + path_ +
                                "' onto it failed: " + osMessage(errno));
     }
     committed_ = true;
+    unregisterTemporary(path_);
     // Make the rename itself durable. Best effort: some file systems refuse fsync on a directory.
     const int directory_fd = ::open(directoryOf(target_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (directory_fd >= 0) {
@@ -178,6 +188,7 @@ class TemporaryFile {
     static std::atomic<unsigned long> counter{0};
     const fs::path target(target_);
     const fs::path directory = directoryOf(target_);
+    removeStaleTemporaries(directory, target.filename().string(), "tmp");  // a killed earlier run's
     for (int attempt = 0; attempt < 100; ++attempt) {
       // Appended piece by piece: GCC 12 gives a false -Wrestrict on a chain of `"." + std::string`.
       std::string leaf = ".";
@@ -191,6 +202,7 @@ class TemporaryFile {
       if (fd >= 0) {
         ::close(fd);
         path_ = name;
+        registerTemporary(path_);  // removed on SIGINT/SIGTERM
         return;
       }
       const int error_number = errno;

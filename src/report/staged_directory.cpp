@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "lpvfe/error.h"
+#include "lpvfe/io/temporary_registry.h"
 
 namespace lpvfe::report {
 namespace {
@@ -49,6 +50,10 @@ StagedDirectory::StagedDirectory(const fs::path& target) {
     throw InputError("cannot write the output directory '" + name + "': cannot create " +
                      target_.parent_path().string() + ": " + error.message());
   }
+  // What a killed earlier run left beside the target (io/temporary_registry.h); an old output renamed aside
+  // is removed only when the target exists again (else it is the only copy).
+  io::removeStaleTemporaries(target_.parent_path(), target_.filename().string(), "partial");
+  if (fs::exists(target_, error)) io::removeStaleTemporaries(target_.parent_path(), target_.filename().string(), "previous");
   staging_ = sibling(target_, "partial");
   if (!fs::create_directory(staging_, error) || error) {
     throw InputError("cannot write the output directory '" + name + "': cannot create a directory in " +
