@@ -23,7 +23,9 @@
 namespace lpvfe::bench {
 namespace {
 
-constexpr std::size_t kRows = 1000000;  // 1000 s at 1 kHz per iteration
+// One hour at 1 kHz per iteration: the fixed costs (the unit check on the first 60 s, the median of the
+// noise prefix) weigh as little as in a long log, which is what streaming is for.
+constexpr std::size_t kRows = 3600000;
 
 // 60 s of a simulated drive (sine road, a fault step at 30 s): t, z_def, zs_ddot, d_c, alpha.
 const io::TimeSeries& drive() {
