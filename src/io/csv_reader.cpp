@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "lpvfe/error.h"
+#include "quoted_text.h"
 
 namespace lpvfe::io {
 namespace {
@@ -20,13 +21,6 @@ std::string_view trim(std::string_view text) {
   while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
   while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
   return text;
-}
-
-std::string inQuotes(std::string_view text) {
-  std::string quoted_text = "'";  // not "'" + std::string(text): GCC 12 gives a false -Wrestrict on that
-  quoted_text += text;
-  quoted_text += '\'';
-  return quoted_text;
 }
 
 // The next comma-separated cell of `line` (trimmed); `line` keeps what follows the comma. `more` is false
@@ -41,7 +35,7 @@ std::string_view nextCell(std::string_view& line, bool& more) {
 
 std::size_t countCells(std::string_view line) { return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1; }
 
-// A cell as a double: empty is NaN, a leading '+' allowed; nullopt-like failure reported by `error`.
+// A cell as a double: empty is NaN, a leading '+' allowed; what is wrong with it in `error`.
 enum class CellError { kNone, kNotANumber, kOutOfRange };
 double parseCell(std::string_view cell, CellError& error) {
   error = CellError::kNone;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "lpvfe/error.h"
+#include "quoted_text.h"
 
 namespace lpvfe::io {
 
@@ -13,10 +14,7 @@ void CsvWriter::begin(const std::vector<std::string>& names) {
   columns_ = names.size();
   for (const auto& name : names) {
     if (name.empty() || name.find_first_of(",\"\r\n") != std::string::npos) {
-      std::string quoted = "'";  // piece by piece: GCC 12 gives a false -Wrestrict on "'" + name
-      quoted += name;
-      quoted += '\'';
-      throw InputError("cannot write '" + path_ + "': column name " + quoted +
+      throw InputError("cannot write '" + path_ + "': column name " + inQuotes(name) +
                        " is empty or contains a comma, a quote or a line break");
     }
   }

@@ -20,6 +20,7 @@
 #include <system_error>
 
 #include "lpvfe/error.h"
+#include "quoted_text.h"
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/io/csv_reader.h"
 #include "lpvfe/io/csv_writer.h"
@@ -41,12 +42,6 @@ std::string lowercaseExtension(const std::string& path) {
   return extension;
 }
 
-std::string inQuotes(std::string_view text) {
-  std::string quoted_text = "'";  // not "'" + std::string(text): GCC 12 gives a false -Wrestrict on that
-  quoted_text += text;
-  quoted_text += '\'';
-  return quoted_text;
-}
 
 // A series handed to a writer must be well formed; a malformed one is a bug in the caller, not bad input.
 void checkShape(const TimeSeries& series, const std::string& path) {

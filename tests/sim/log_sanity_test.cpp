@@ -12,6 +12,7 @@
 #include "lpvfe/lpv/gains_export.h"
 #include "lpvfe/sim/log_sanity.h"
 #include "lpvfe/sim/plant_simulation.h"
+#include "sim_test_support.h"
 
 namespace lpvfe::sim {
 namespace {
@@ -25,17 +26,7 @@ Scenario shortAppendixA(double duration = 12.0) {
   return s;
 }
 
-const io::GainsFile& sobenGains() {
-  static const io::GainsFile gains = [] {
-    const vehicle::VehicleParameters car = io::loadVehicle(std::string(LPVFE_SOURCE_DIR) + "/vehicles/soben-car.toml");
-    const lpv::AugmentedModel model = lpv::buildAugmentedModel(car.corner, lpv::sineRoadModel(2 * M_PI * 6.9));
-    const lpv::ObserverDesign design = lpv::synthesizeObserver(model, car.damper.force_max, lpv::SynthesisSettings{});
-    io::GainsFile g = lpv::toGainsFile(design, lpv::verifyDesign(design, 101), car, lpv::GainsExportOptions{});
-    g.source = "soben-gains.toml";
-    return g;
-  }();
-  return gains;
-}
+using testing::sobenGains;
 
 void scaleColumn(io::TimeSeries& log, const std::string& name, double factor) {
   for (std::size_t c = 0; c < log.names.size(); ++c) {

@@ -14,22 +14,13 @@
 #include "lpvfe/lpv/gains_export.h"
 #include "lpvfe/sim/estimation_run.h"
 #include "lpvfe/sim/plant_simulation.h"
+#include "sim_test_support.h"
 #include "lpvfe/sim/streaming_estimate.h"
 
 namespace lpvfe::sim {
 namespace {
 
-const io::GainsFile& sobenGains() {
-  static const io::GainsFile gains = [] {
-    const vehicle::VehicleParameters car = io::loadVehicle(std::string(LPVFE_SOURCE_DIR) + "/vehicles/soben-car.toml");
-    const lpv::AugmentedModel model = lpv::buildAugmentedModel(car.corner, lpv::sineRoadModel(2 * M_PI * 6.9));
-    const lpv::ObserverDesign design = lpv::synthesizeObserver(model, car.damper.force_max, lpv::SynthesisSettings{});
-    io::GainsFile g = lpv::toGainsFile(design, lpv::verifyDesign(design, 101), car, lpv::GainsExportOptions{});
-    g.source = "soben-gains.toml";
-    return g;
-  }();
-  return gains;
-}
+using testing::sobenGains;
 
 io::TimeSeries faultyLog() {
   io::setDataDirectory(LPVFE_SOURCE_DIR);
