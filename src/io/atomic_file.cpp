@@ -198,14 +198,16 @@ class TemporaryFile {
       leaf += '-';
       leaf += std::to_string(counter++);
       const std::string name = (directory / leaf).string();
+      // Registered before it exists, so that a signal between the two cannot leave it behind.
+      registerTemporary(name);
       const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
       if (fd >= 0) {
         ::close(fd);
         path_ = name;
-        registerTemporary(path_);  // removed on SIGINT/SIGTERM
         return;
       }
       const int error_number = errno;
+      unregisterTemporary(name);
       if (error_number == EEXIST) continue;
       if (error_number == EACCES || error_number == EPERM || error_number == EROFS || error_number == ENOENT ||
           error_number == ENOTDIR) {

@@ -9,6 +9,10 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <map>
+#include <mutex>
+#include <utility>
+#include <vector>
 #include <system_error>
 
 namespace lpvfe::io {
@@ -66,27 +70,45 @@ void unregisterTemporary(const std::string& path) {
 
 std::size_t removeStaleTemporaries(const std::filesystem::path& directory, const std::string& name, const std::string& kind) {
   namespace fs = std::filesystem;
-  const std::string prefix = "." + name + "." + kind + "-";
-  std::size_t removed = 0;
-  std::error_code error;
-  for (fs::directory_iterator it(directory.empty() ? fs::path(".") : directory, error), end; !error && it != end; it.increment(error)) {
-    const std::string leaf = it->path().filename().string();
-    if (!leaf.starts_with(prefix)) continue;
-    // <pid>-<n>, digits only: nothing else is ours.
-    const char* first = leaf.data() + prefix.size();
-    const char* last = leaf.data() + leaf.size();
-    long pid = 0;
-    unsigned long counter = 0;
-    const auto pid_end = std::from_chars(first, last, pid);
-    if (pid_end.ec != std::errc() || pid_end.ptr == last || *pid_end.ptr != '-') continue;
-    const auto counter_end = std::from_chars(pid_end.ptr + 1, last, counter);
-    if (counter_end.ec != std::errc() || counter_end.ptr != last || processExists(pid)) continue;
-    std::error_code ignored;
-    const bool directory_kind = kind != "tmp";
-    if (directory_kind ? fs::is_directory(it->symlink_status(ignored)) : fs::is_regular_file(it->symlink_status(ignored))) {
-      if (directory_kind ? fs::remove_all(it->path(), ignored) > 0 : fs::remove(it->path(), ignored)) ++removed;
+  // Each directory is scanned once per process and kind, its stale entries filed by output name: a command
+  // that writes thousands of files into one directory (a campaign's cases/) must not scan it per file.
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, std::string>, std::map<std::string, std::vector<fs::path>>> scanned;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const fs::path where = directory.empty() ? fs::path(".") : directory;
+  const auto key = std::make_pair(where.string(), kind);
+  auto found = scanned.find(key);
+  if (found == scanned.end()) {
+    found = scanned.emplace(key, std::map<std::string, std::vector<fs::path>>{}).first;
+    const std::string marker = "." + kind + "-";
+    std::error_code error;
+    for (fs::directory_iterator it(where, error), end; !error && it != end; it.increment(error)) {
+      // ".<name>.<kind>-<pid>-<n>", digits only in <pid> and <n>: nothing else is ours.
+      const std::string leaf = it->path().filename().string();
+      const std::size_t at = leaf.rfind(marker);
+      if (leaf.size() < 2 || leaf[0] != '.' || at == std::string::npos || at < 2) continue;
+      const char* first = leaf.data() + at + marker.size();
+      const char* last = leaf.data() + leaf.size();
+      long pid = 0;
+      unsigned long counter = 0;
+      const auto pid_end = std::from_chars(first, last, pid);
+      if (pid_end.ec != std::errc() || pid_end.ptr == last || *pid_end.ptr != '-') continue;
+      const auto counter_end = std::from_chars(pid_end.ptr + 1, last, counter);
+      if (counter_end.ec != std::errc() || counter_end.ptr != last || processExists(pid)) continue;
+      found->second[leaf.substr(1, at - 1)].push_back(it->path());
     }
   }
+  const auto stale = found->second.find(name);
+  if (stale == found->second.end()) return 0;
+  std::size_t removed = 0;
+  const bool directory_kind = kind != "tmp";
+  for (const fs::path& path : stale->second) {
+    std::error_code ignored;
+    const fs::file_status status = fs::symlink_status(path, ignored);
+    if (directory_kind ? !fs::is_directory(status) : !fs::is_regular_file(status)) continue;
+    if (directory_kind ? fs::remove_all(path, ignored) > 0 : fs::remove(path, ignored)) ++removed;
+  }
+  found->second.erase(stale);
   return removed;
 }
 
