@@ -5,6 +5,9 @@
 
 #include <set>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "lpvfe/error.h"
 #include "report/report_test_support.h"
 
@@ -32,6 +35,29 @@ TEST(StagedDirectory, CommitMovesTheCompleteOutputIntoPlace) {
   EXPECT_EQ(slurp(target / "index.html"), "new");
   EXPECT_TRUE(fs::exists(target / report::StagedDirectory::kMarker));
   EXPECT_EQ(entries(target.parent_path()), (std::set<std::string>{"out"})) << "no staging directory left behind";
+}
+
+// What a killed run (`reproduce` under SIGKILL) left beside the target is removed by the next run into it;
+// a live process's staging directory and another output's are not touched.
+TEST(StagedDirectory, ARerunRemovesTheStagingDirectoriesOfDeadRuns) {
+  ScratchDirectory scratch;
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const fs::path stale = scratch.path() / (".out.partial-" + std::to_string(dead) + "-3");
+  const fs::path live = scratch.path() / (".out.partial-" + std::to_string(::getpid()) + "-99");
+  const fs::path other = scratch.path() / (".other.partial-" + std::to_string(dead) + "-0");
+  for (const fs::path& p : {stale, live, other}) {
+    fs::create_directories(p / "figures");
+    spit(p / "figures" / "big.png", "partial");
+  }
+  {
+    report::StagedDirectory dir(scratch.path() / "out");
+    dir.commit();
+  }
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live / "figures" / "big.png"));
+  EXPECT_TRUE(fs::exists(other / "figures" / "big.png"));
 }
 
 TEST(StagedDirectory, AFailureLeavesThePreviousOutputUntouched) {
