@@ -6,8 +6,10 @@
 // (e.g. --map z_def=deflection_m); --corner fl selects the _fl columns of a full-vehicle run, alone;
 // --full-vehicle runs all four corners (_fl, _fr, _rl, _rr), the LPV observers coupled through the body of
 // the vehicle file's [full_vehicle] table (estimation/coupled_corner_observers.h). The log is
-// checked first (sim/log_checks.h): bad time, wrong units and gaps are refused; NaN samples are held and
+// checked (sim/log_checks.h): bad time, wrong units and gaps are refused; NaN samples are held and
 // reported. Output: the log's columns plus alpha_hat_<name>, alarm_<name>, rho_<name>, updating_<name>.
+// A CSV log is streamed (sim/streaming_estimate.h): read, checked, estimated and written row by row in
+// constant memory, the JSON summary's figures accumulated on the way.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
