@@ -323,6 +323,17 @@ TEST(BadInputTable, IdentifyWritesBothOutputsOrNeither) {
   EXPECT_EQ(bad_fit.exit_code, 2) << bad_fit.err;
   EXPECT_NE(bad_fit.err.find("afile"), std::string::npos) << bad_fit.err;
   EXPECT_FALSE(fs::exists(damper));
+  // The damper file failing after the fit series is complete (its target is a directory): the fit series is
+  // not renamed into place either, so an old one stays as it was and no temporary is left.
+  const fs::path old_fit = dir.write("fit.csv", "old"), as_directory = dir.path() / "adir";
+  fs::create_directory(as_directory);
+  const CommandResult bad_damper = runCli("identify --data '" + log.string() + "' -o '" + as_directory.string() +
+                                              "' --fit-csv '" + old_fit.string() + "'", dir);
+  EXPECT_EQ(bad_damper.exit_code, 2) << bad_damper.err;
+  EXPECT_EQ(readWhole(old_fit), "old");
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+  }
   const CommandResult onto_log = runCli("identify --data '" + log.string() + "' -o '" + log.string() + "'", dir);
   EXPECT_EQ(onto_log.exit_code, 2) << onto_log.err;
   EXPECT_NE(onto_log.err.find("(--data)"), std::string::npos) << onto_log.err;
