@@ -313,7 +313,7 @@ TEST(BadInputTable, IdentifyWritesBothOutputsOrNeither) {
   const fs::path source(LPVFE_SOURCE_DIR);
   TemporaryDirectory dir;
   std::string scenario = readWhole(source / "scenarios/bench-identification.toml");
-  scenario = std::regex_replace(scenario, std::regex("\nduration = [^\n]*"), "\nduration = 6.0");
+  scenario = std::regex_replace(scenario, std::regex("\nduration = [^\n]*"), "\nduration = 3.0");
   scenario = std::regex_replace(scenario, std::regex("\nvehicle = [^\n]*"), "\nvehicle = \"" + (source / "vehicles/soben-car.toml").string() + "\"");
   const fs::path bench = dir.write("bench.toml", scenario), log = dir.path() / "bench.csv";
   ASSERT_EQ(runCli("simulate '" + bench.string() + "' -o '" + log.string() + "'", dir).exit_code, 0);
