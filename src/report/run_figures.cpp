@@ -20,6 +20,55 @@ bool endsWith(const std::string& text, const std::string& end) {
   return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
 }
 
+// An estimator's alpha_hat over the run: its range, its end, and against a true alpha column its rmse over
+// the second half of the run (after the start-up transient).
+struct AlphaSummary {
+  double lowest = 0.0, highest = 0.0, last = 1.0, truth_last = 1.0;
+  std::optional<double> rmse;
+};
+
+std::optional<AlphaSummary> summarizeAlpha(const io::TimeSeries& run, const std::string& estimator, const std::string& suffix) {
+  const auto& hat = run.column("alpha_hat_" + estimator + suffix);
+  if (hat.empty()) return std::nullopt;
+  AlphaSummary s;
+  s.lowest = std::numeric_limits<double>::infinity();
+  s.highest = -s.lowest;
+  for (const double v : hat) {
+    if (!std::isfinite(v)) continue;
+    s.lowest = std::min(s.lowest, v);
+    s.highest = std::max(s.highest, v);
+  }
+  if (!std::isfinite(s.lowest)) return std::nullopt;
+  s.last = hat.back();
+  if (run.has("alpha" + suffix)) {
+    const auto& truth = run.column("alpha" + suffix);
+    s.truth_last = truth.back();
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = hat.size() / 2; i < hat.size(); ++i) {
+      if (!std::isfinite(hat[i]) || !std::isfinite(truth[i])) continue;
+      sum += (hat[i] - truth[i]) * (hat[i] - truth[i]);
+      ++count;
+    }
+    if (count > 0) s.rmse = std::sqrt(sum / static_cast<double>(count));
+  }
+  return s;
+}
+
+// The share of samples of `flag` (0/1 at times t) that are 1 within the window of `width` seconds ending at
+// each of `at` (ascending): two pointers over the run, O(rows).
+std::vector<double> windowShare(const std::vector<double>& t, const std::vector<double>& flag, const std::vector<double>& at, double width) {
+  std::vector<double> share(at.size(), 0.0);
+  std::size_t begin = 0, end = 0;
+  double ones = 0.0;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    while (end < t.size() && t[end] <= at[k]) ones += flag[end++] > 0.5 ? 1.0 : 0.0;
+    while (begin < end && t[begin] <= at[k] - width) ones -= flag[begin++] > 0.5 ? 1.0 : 0.0;
+    share[k] = end > begin ? ones / static_cast<double>(end - begin) : 0.0;
+  }
+  return share;
+}
+
 }  // namespace
 
 std::vector<std::string> runCorners(const io::TimeSeries& run) {
@@ -69,15 +118,37 @@ PlotJob alphaFigure(const io::TimeSeries& run, const std::string& suffix, const 
   std::vector<Pick> picks{{"alpha" + suffix, "alpha", 1.0}};
   Panel panel;
   panel.y_label = "loss of effectiveness alpha (-)";
-  if (run.has("alpha" + suffix)) panel.curves.push_back({"alpha", "alpha (true)", Curve::Style::kTruth});
+  const bool has_truth = run.has("alpha" + suffix);
+  if (has_truth) panel.curves.push_back({"alpha", "alpha (true)", Curve::Style::kTruth});
   const std::vector<std::string> estimators = runEstimators(run, suffix);
+  std::string description = has_truth ? "The true alpha and each estimator's alpha_hat" : "Each estimator's alpha_hat";
+  std::string notes;
   for (const std::string& e : estimators) {
     picks.push_back({"alpha_hat_" + e + suffix, "alpha_hat_" + e, 1.0});
     panel.curves.push_back({"alpha_hat_" + e, "alpha_hat " + e, Curve::Style::kSignal});
+    const std::optional<AlphaSummary> summary = summarizeAlpha(run, e, suffix);
+    if (!summary) continue;
+    char line[200];
+    if (summary->rmse) {
+      std::snprintf(line, sizeof line, " %s: rmse %.4f, alpha_hat at the end %.4f (true %.4f).", e.c_str(), *summary->rmse,
+                    summary->last, summary->truth_last);
+    } else {
+      std::snprintf(line, sizeof line, " %s: alpha_hat at the end %.4f.", e.c_str(), summary->last);
+    }
+    notes += line;
+    if (summary->lowest < kPlausibleAlpha.first || summary->highest > kPlausibleAlpha.second) {
+      std::snprintf(line, sizeof line, " WARNING: alpha_hat %s leaves [%.1f, %.1f] (from %.3g to %.3g): not a loss of "
+                    "effectiveness; read it with its verdict.", e.c_str(), kPlausibleAlpha.first, kPlausibleAlpha.second,
+                    summary->lowest, summary->highest);
+      notes += line;
+    }
   }
+  // The LPV observer's curve last, so that it is drawn on top: the baselines must not hide the estimate users
+  // run. (The data file keeps the run's column order.)
+  std::stable_partition(panel.curves.begin(), panel.curves.end(), [](const Curve& c) { return c.column != "alpha_hat_lpv"; });
   job.data = pickColumns(run, picks, kMaxPlotRows);
   if (!estimators.empty()) job.figure.panels.push_back(panel);
-  job.description = "The true alpha and each estimator's alpha_hat.";
+  job.description = description + "." + notes;
   return job;
 }
 
@@ -124,7 +195,14 @@ PlotJob forceFigure(const io::TimeSeries& run, const std::string& suffix, const 
     job.figure.panels.push_back(duty);
   }
   if (zoom_panel) job.figure.panels.push_back(*zoom_panel);
-  job.description = "The damper force a fault-free damper would deliver and the delivered (faulty) force.";
+  if (forces.curves.empty()) {
+    // A log has no force columns: say what is drawn, not what a simulation would draw.
+    job.figure.title = cornerTitle("PWM duty cycle", suffix);
+    job.description = "The PWM duty cycle d_c the damper was commanded (the log has no damper force columns).";
+  } else {
+    job.description = "The damper force a fault-free damper would deliver and the delivered (faulty) force" +
+                      std::string(with_duty && job.data.has("d_c_percent") ? ", and the PWM duty cycle d_c." : ".");
+  }
   return job;
 }
 
@@ -154,34 +232,48 @@ PlotJob outputsFigure(const io::TimeSeries& run, const std::string& suffix, cons
 }
 
 PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title,
-                  double rho_eps) {
+                  double rho_eps, bool rho_eps_from_gains) {
   PlotJob job;
   job.figure.name = name;
   job.figure.title = cornerTitle(title, suffix);
   std::vector<Pick> picks;
   Panel rho, updating;
   rho.y_label = "scheduling rho (N)";
-  updating.y_label = "alpha updated (1) / held (0)";
-  updating.y_range = std::make_pair(-0.1, 1.1);
+  updating.y_label = "alpha updated (share per 0.5 s)";
+  updating.y_range = std::make_pair(-0.05, 1.05);
+  io::TimeSeries shares;  // the 0/1 updating columns as a share per window: a 0/1 step line is a solid block
+  std::vector<std::string> drawn_rho;  // estimators whose rho is drawn; identical rho columns are drawn once
   for (const std::string& e : runEstimators(run, suffix)) {
     if (run.has("rho_" + e + suffix)) {
-      picks.push_back({"rho_" + e + suffix, "rho_" + e, 1.0});
-      rho.curves.push_back({"rho_" + e, "rho " + e + " (online damper model)", Curve::Style::kThin});
+      const auto& column = run.column("rho_" + e + suffix);
+      const auto same = std::find_if(drawn_rho.begin(), drawn_rho.end(),
+                                     [&](const std::string& other) { return run.column("rho_" + other + suffix) == column; });
+      if (same == drawn_rho.end()) {
+        drawn_rho.push_back(e);
+        picks.push_back({"rho_" + e + suffix, "rho_" + e, 1.0});
+        rho.curves.push_back({"rho_" + e, "rho " + e + " (online damper model)", Curve::Style::kThin});
+      } else {
+        rho.curves[static_cast<std::size_t>(same - drawn_rho.begin())].title += ", the same for " + e;
+      }
     }
     if (run.has("updating_" + e + suffix)) {
       picks.push_back({"updating_" + e + suffix, "updating_" + e, 1.0});
-      updating.curves.push_back({"updating_" + e, "updating " + e, Curve::Style::kSteps});
+      updating.curves.push_back({"updated_share_" + e, "updated " + e, Curve::Style::kSteps});
     }
   }
   if (std::isfinite(rho_eps) && !rho.curves.empty()) {
-    rho.lines.push_back({rho_eps, "frozen band +-rho_eps"});
+    rho.lines.push_back({rho_eps, rho_eps_from_gains ? "frozen band +-rho_eps (gains file)"
+                                                     : "frozen band +-rho_eps (read off the run: pass --gains for the design's)"});
     rho.lines.push_back({-rho_eps, ""});
   }
   job.data = pickColumns(run, picks, kMaxPlotRows);
+  for (const std::string& e : runEstimators(run, suffix)) {
+    if (run.has("updating_" + e + suffix)) job.data.add("updated_share_" + e, windowShare(run.column("t"), run.column("updating_" + e + suffix), job.data.column("t"), 0.5));
+  }
   if (!rho.curves.empty()) job.figure.panels.push_back(rho);
   if (!updating.curves.empty()) job.figure.panels.push_back(updating);
   job.description = "The scheduling variable rho (the online damper model's force) with the frozen band, and "
-                    "whether alpha is updated or held.";
+                    "the share of samples in which alpha was updated rather than held.";
   return job;
 }
 
@@ -228,11 +320,12 @@ RunFigureSet standardRunFigures(const io::TimeSeries& run, double rho_eps) {
       tag = "-";
       tag += cornerName(suffix);
     }
-    const double eps = std::isfinite(rho_eps) ? rho_eps : inferredRhoEps(run, suffix);
+    const bool from_gains = std::isfinite(rho_eps);
+    const double eps = from_gains ? rho_eps : inferredRhoEps(run, suffix);
     PlotJob jobs[] = {alphaFigure(run, suffix, "alpha" + tag, "Fault estimate: alpha and alpha_hat"),
                       forceFigure(run, suffix, "forces" + tag, "Damper force: expected and delivered", true),
                       outputsFigure(run, suffix, "outputs" + tag, "Measured outputs"),
-                      rhoFigure(run, suffix, "rho" + tag, "Scheduling variable rho and the frozen band", eps),
+                      rhoFigure(run, suffix, "rho" + tag, "Scheduling variable rho and the frozen band", eps, from_gains),
                       alarmFigure(run, suffix, "alarms" + tag, "Fault alarms")};
     for (PlotJob& job : jobs) {
       if (job.figure.panels.empty()) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "lpvfe/error.h"
@@ -57,7 +58,12 @@ TEST(RunFigures, AQuarterCarRunGetsTheFiveStandardFigures) {
   ASSERT_EQ(alpha.figure.panels.size(), 1u);
   ASSERT_EQ(alpha.figure.panels[0].curves.size(), 3u);  // truth + two estimators
   EXPECT_EQ(alpha.figure.panels[0].curves[0].style, report::Curve::Style::kTruth);
+  // The LPV observer last, drawn on top of the baseline.
+  EXPECT_EQ(alpha.figure.panels[0].curves[2].column, "alpha_hat_lpv");
   EXPECT_EQ(alpha.data.names, (std::vector<std::string>{"t", "alpha", "alpha_hat_lpv", "alpha_hat_smo"}));
+  // The metrics are in the description: alpha_hat = 1 against alpha = 0.5 over the second half gives rmse 0.5.
+  EXPECT_NE(alpha.description.find("lpv: rmse 0.5000"), std::string::npos) << alpha.description;
+  EXPECT_EQ(alpha.description.find("WARNING"), std::string::npos);
   // Units: the outputs figure draws millimetres.
   const report::PlotJob& outputs = set.jobs[2];
   EXPECT_DOUBLE_EQ(outputs.data.column("z_def_mm")[10], 1e3 * quarterCarRun(true).column("z_def")[10]);
@@ -70,6 +76,42 @@ TEST(RunFigures, AQuarterCarRunGetsTheFiveStandardFigures) {
   EXPECT_LE(rho.figure.panels[0].lines[0].y, 2.1 + 0.8);
   EXPECT_DOUBLE_EQ(rho.figure.panels[0].lines[1].y, -rho.figure.panels[0].lines[0].y);
   EXPECT_EQ(set.jobs[4].figure.panels.size(), 2u);  // one alarm panel per estimator
+  // The updated share per 0.5 s window (the whole 0.2 s run here): a direct count of the flag.
+  const auto& share = rho.data.column("updated_share_lpv");
+  const auto& flag = quarterCarRun(true).column("updating_lpv");
+  double ones = 0.0;
+  for (const double f : flag) ones += f;
+  EXPECT_NEAR(share.back(), ones / static_cast<double>(flag.size()), 1e-12);
+  EXPECT_NE(rho.figure.panels[0].lines[0].title.find("read off the run"), std::string::npos);
+}
+
+TEST(RunFigures, IdenticalRhoColumnsAreDrawnOnceAndAnImplausibleEstimateIsFlagged) {
+  io::TimeSeries run = quarterCarRun(true);
+  run.add("rho_smo", run.column("rho_lpv"));
+  run.add("updating_smo", run.column("updating_lpv"));
+  std::vector<double> wild = run.column("alpha_hat_smo");
+  wild[120] = 3.6;
+  run.columns[static_cast<std::size_t>(std::find(run.names.begin(), run.names.end(), "alpha_hat_smo") - run.names.begin())] = wild;
+  const report::RunFigureSet set = report::standardRunFigures(run, 2.1);
+  const report::PlotJob& rho = set.jobs[3];
+  ASSERT_EQ(rho.figure.panels[0].curves.size(), 1u);
+  EXPECT_NE(rho.figure.panels[0].curves[0].title.find("the same for smo"), std::string::npos);
+  EXPECT_NE(rho.figure.panels[0].lines[0].title.find("gains file"), std::string::npos);
+  const std::string& description = set.jobs[0].description;
+  EXPECT_NE(description.find("WARNING: alpha_hat smo leaves [0.0, 1.2]"), std::string::npos) << description;
+  EXPECT_EQ(description.find("WARNING: alpha_hat lpv"), std::string::npos) << description;
+}
+
+TEST(RunFigures, ALogWithoutForcesGetsADutyFigureNamedForWhatItDraws) {
+  io::TimeSeries log;
+  log.source = "log.csv";
+  const io::TimeSeries run = quarterCarRun(true);
+  for (const char* c : {"t", "z_def", "zs_ddot", "d_c", "alpha_hat_lpv"}) log.add(c, run.column(c));
+  const report::RunFigureSet set = report::standardRunFigures(log);
+  const auto forces = std::find_if(set.jobs.begin(), set.jobs.end(), [](const auto& j) { return j.figure.name == "forces"; });
+  ASSERT_NE(forces, set.jobs.end());
+  EXPECT_EQ(forces->figure.title, "PWM duty cycle");
+  EXPECT_EQ(forces->description.find("damper force a fault-free"), std::string::npos);
 }
 
 TEST(RunFigures, AGivenBandWinsAndARunWithoutEstimatorsSkipsTheirFigures) {

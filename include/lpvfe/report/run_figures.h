@@ -8,6 +8,7 @@
 // corner.
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lpvfe/io/time_series.h"
@@ -39,17 +40,23 @@ io::TimeSeries pickColumns(const io::TimeSeries& run, const std::vector<Pick>& p
                            const std::string& x = "t");
 
 inline constexpr std::size_t kMaxPlotRows = 20000;
+// The range of alpha_hat a report draws without a warning: alpha is in [0, 1], the LPV observer projects its
+// estimate onto [0, 1.2] (estimation/lpv_observer.h); an estimate outside is flagged in the description.
+inline constexpr std::pair<double, double> kPlausibleAlpha{0.0, 1.2};
 
-// alpha (truth, black dashed) and alpha_hat per estimator. Empty figure.panels if no alpha_hat column.
+// alpha (truth, black dashed) and alpha_hat per estimator, the LPV observer's drawn last (on top); the
+// description gives each estimator's rmse (second half of the run, with a true alpha) and end value, and
+// flags an alpha_hat outside kPlausibleAlpha. Empty figure.panels if no alpha_hat column.
 PlotJob alphaFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title);
 // Healthy (expected) and delivered (faulty) damper force; the duty cycle below when `with_duty`.
 PlotJob forceFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title,
                     bool with_duty);
 // Measured z_def and z_s'', and the deflection velocity (the simulation's true z_def_dot when present).
 PlotJob outputsFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title);
-// rho_<estimator> with the frozen band +-rho_eps (NaN: no band drawn) and the updating flag.
+// rho_<estimator> (identical columns drawn once) with the frozen band +-rho_eps (NaN: no band drawn; its
+// legend says whether it came from the gains file), and the share of samples alpha was updated per 0.5 s.
 PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title,
-                  double rho_eps);
+                  double rho_eps, bool rho_eps_from_gains);
 // alarm_<estimator>, one panel each.
 PlotJob alarmFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title);
 
