@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,15 @@
 #include "lpvfe/io/vehicle_file.h"
 
 namespace lpvfe::fuzz {
+
+// The work directory's path for the exit handler, in storage that is never destroyed: a function registered
+// with atexit while a static is being initialised runs after that static's destructor.
+inline char work_directory_for_exit[4096] = {};
+
+inline void removeWorkDirectory() {
+  std::error_code ignored;
+  std::filesystem::remove_all(work_directory_for_exit, ignored);
+}
 
 // A private directory mirroring `subdirectories` of the source tree by symlinks, so that relative references
 // in the fuzzed file resolve as they would beside the shipped files.
@@ -39,7 +49,11 @@ inline const std::filesystem::path& workDirectory() {
       }
     }
     io::setDataDirectory(LPVFE_SOURCE_DIR);  // built-in vehicle names resolve to the shipped files
-    std::atexit([] { std::error_code ignored; fs::remove_all(workDirectory(), ignored); });
+    const std::string text = d.string();
+    if (text.size() < sizeof work_directory_for_exit) {
+      std::memcpy(work_directory_for_exit, text.c_str(), text.size() + 1);
+      std::atexit(removeWorkDirectory);
+    }
     return d;
   }();
   return dir;
