@@ -78,7 +78,8 @@ TEST(RunFigures, AQuarterCarRunGetsTheFiveStandardFigures) {
   EXPECT_EQ(set.jobs[4].figure.panels.size(), 2u);  // one alarm panel per estimator
   // The updated share per 0.5 s window (the whole 0.2 s run here): a direct count of the flag.
   const auto& share = rho.data.column("updated_share_lpv");
-  const auto& flag = quarterCarRun(true).column("updating_lpv");
+  const io::TimeSeries run = quarterCarRun(true);  // owned here: column() returns a reference into it
+  const auto& flag = run.column("updating_lpv");
   double ones = 0.0;
   for (const double f : flag) ones += f;
   EXPECT_NEAR(share.back(), ones / static_cast<double>(flag.size()), 1e-12);
