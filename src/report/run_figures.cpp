@@ -241,7 +241,7 @@ PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const st
   rho.y_label = "scheduling rho (N)";
   updating.y_label = "alpha updated (share per 0.5 s)";
   updating.y_range = std::make_pair(-0.05, 1.05);
-  io::TimeSeries shares;  // the 0/1 updating columns as a share per window: a 0/1 step line is a solid block
+  std::vector<std::string> shared_estimators;  // with an updating column, drawn as its share per window
   std::vector<std::string> drawn_rho;  // estimators whose rho is drawn; identical rho columns are drawn once
   for (const std::string& e : runEstimators(run, suffix)) {
     if (run.has("rho_" + e + suffix)) {
@@ -257,7 +257,8 @@ PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const st
       }
     }
     if (run.has("updating_" + e + suffix)) {
-      picks.push_back({"updating_" + e + suffix, "updating_" + e, 1.0});
+      // As a share per 0.5 s window, not the 0/1 flag: a 0/1 step line is a solid block at this size.
+      shared_estimators.push_back(e);
       updating.curves.push_back({"updated_share_" + e, "updated " + e, Curve::Style::kSteps});
     }
   }
@@ -267,8 +268,8 @@ PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const st
     rho.lines.push_back({-rho_eps, ""});
   }
   job.data = pickColumns(run, picks, kMaxPlotRows);
-  for (const std::string& e : runEstimators(run, suffix)) {
-    if (run.has("updating_" + e + suffix)) job.data.add("updated_share_" + e, windowShare(run.column("t"), run.column("updating_" + e + suffix), job.data.column("t"), 0.5));
+  for (const std::string& e : shared_estimators) {
+    job.data.add("updated_share_" + e, windowShare(run.column("t"), run.column("updating_" + e + suffix), job.data.column("t"), 0.5));
   }
   if (!rho.curves.empty()) job.figure.panels.push_back(rho);
   if (!updating.curves.empty()) job.figure.panels.push_back(updating);
