@@ -9,7 +9,10 @@ packages=(
   libopenmpi-dev openmpi-bin
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   clang-14 libclang-rt-14-dev qemu-system-arm
+  chromium
 )
+# gcc-arm-none-eabi, qemu-system-arm: the generated estimator on an emulated Cortex-M4 (docs/embedded.md);
+# clang-14: the fuzzers (docs/fuzzing.md); chromium: the test that renders the report page (docs/report.md).
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -45,13 +45,15 @@ int runReport(const ReportOptions& options) {
   }
   const io::TimeSeries run = io::readTimeSeries(options.run);
   if (!run.has("t")) throw InputError(options.run + ": no column 't'");
-  double rho_eps = std::nan("");
+  double rho_eps = std::nan(""), rho_max = std::nan("");
   std::string band_source = "read off the run (smallest |rho_lpv| at which alpha was updated)";
   if (!options.gains.empty()) {
-    rho_eps = loadGains(options.gains, options.allow_edited_gains, "report").rho_eps;
+    const io::GainsFile gains = loadGains(options.gains, options.allow_edited_gains, "report");
+    rho_eps = gains.rho_eps;
+    rho_max = gains.rho_max;
     band_source = "rho_eps of " + options.gains;
   }
-  const report::RunFigureSet set = report::standardRunFigures(run, rho_eps);  // NaN: read off the run per corner
+  const report::RunFigureSet set = report::standardRunFigures(run, rho_eps, rho_max);  // NaN: read off the run per corner
   const double shown_eps = std::isfinite(rho_eps) ? rho_eps : report::inferredRhoEps(run, report::runCorners(run).front());
   if (set.jobs.empty()) throw InputError(options.run + ": nothing to plot (no z_def, alpha_hat_*, F_ER ... columns)");
   const std::string gnuplot = report::findGnuplot();

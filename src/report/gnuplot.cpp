@@ -125,6 +125,22 @@ std::string plotBody(const Figure& figure, const io::TimeSeries& data, const std
     } else {
       s << "set yrange [*:*]\n";
     }
+    // Objects persist across the panels of a multiplot: each panel sets its own.
+    s << "unset object\n";
+    int object = 1;
+    for (const Band& band : panel.bands) {
+      if (!(band.low < band.high) || band.colour.size() != 7 || band.colour[0] != '#') {
+        throw std::invalid_argument("figure '" + figure.name + "': a band needs low < high and a '#rrggbb' colour");
+      }
+      const auto edge = [](double y, const char* beyond) {
+        std::ostringstream text;
+        if (std::isfinite(y)) text << "first " << y;
+        else text << beyond;
+        return text.str();
+      };
+      s << "set object " << object++ << " rect from graph 0, " << edge(band.low, "graph 0") << " to graph 1, "
+        << edge(band.high, "graph 1") << " fc rgb '" << band.colour << "' fs transparent solid 0.3 noborder front\n";
+    }
     std::vector<std::string> items, truths;  // the truth is drawn last, on top of the estimates
     std::size_t colour = 0;
     for (const Curve& curve : panel.curves) {
@@ -145,6 +161,12 @@ std::string plotBody(const Figure& figure, const io::TimeSeries& data, const std
     for (const HorizontalLine& line : panel.lines) {
       std::ostringstream item;
       item << line.y << " with lines ls 21 " << (line.title.empty() ? std::string("notitle") : "title " + quoted(line.title));
+      items.push_back(item.str());
+    }
+    for (const Band& band : panel.bands) {
+      if (band.title.empty()) continue;
+      std::ostringstream item;
+      item << "keyentry with boxes fc rgb '" << band.colour << "' fs transparent solid 0.3 noborder title " << quoted(band.title);
       items.push_back(item.str());
     }
     s << "plot ";

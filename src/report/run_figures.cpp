@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 #include "lpvfe/error.h"
+#include "lpvfe/report/html.h"
 
 namespace lpvfe::report {
 namespace {
@@ -67,6 +69,49 @@ std::vector<double> windowShare(const std::vector<double>& t, const std::vector<
     share[k] = end > begin ? ones / static_cast<double>(end - begin) : 0.0;
   }
   return share;
+}
+
+// Half a second of a run longer than 4 s, for a zoom panel (a long run's force or rho is a solid band at the
+// figures' size): where the fault has reached its final value, or the middle of a fault-free run.
+std::optional<std::pair<double, double>> zoomWindow(const io::TimeSeries& run, const std::string& suffix) {
+  const auto& t = run.column("t");
+  if (t.size() < 2 || !(t.back() - t.front() > 4.0)) return std::nullopt;
+  double centre = 0.5 * (t.front() + t.back());
+  if (run.has("alpha" + suffix)) {
+    const auto& alpha = run.column("alpha" + suffix);
+    if (alpha.back() != alpha.front()) {
+      const double tolerance = 0.02 * std::abs(alpha.back() - alpha.front());
+      for (std::size_t i = 1; i < alpha.size(); ++i) {
+        if (std::abs(alpha[i] - alpha.back()) <= tolerance) {
+          centre = std::min(t[i] + 0.5, t.back() - 0.25);
+          break;
+        }
+      }
+    }
+  }
+  return std::make_pair(std::max(t.front(), centre - 0.25), std::min(t.back(), centre + 0.25));
+}
+
+// The shares (0-1) of the finite samples of `values` with |v| < below and with |v| > above; NaN if none is finite.
+std::pair<double, double> shareInsideAndBeyond(const std::vector<double>& values, double below, double above) {
+  std::size_t inside = 0, beyond = 0, finite = 0;
+  for (const double v : values) {
+    if (!std::isfinite(v)) continue;
+    ++finite;
+    if (std::abs(v) < below) ++inside;
+    if (std::abs(v) > above) ++beyond;
+  }
+  if (finite == 0) return {std::nan(""), std::nan("")};
+  return {static_cast<double>(inside) / static_cast<double>(finite), static_cast<double>(beyond) / static_cast<double>(finite)};
+}
+
+// "12.3 %"; a share below 0.1 % (but not 0) keeps three decimals so that it does not read as 0.
+std::string percentText(double share) {
+  std::ostringstream text;
+  text.setf(std::ios::fixed);
+  text.precision(share < 0.001 && share > 0.0 ? 3 : 1);
+  text << 100.0 * share << " %";
+  return text.str();
 }
 
 }  // namespace
@@ -166,26 +211,10 @@ PlotJob forceFigure(const io::TimeSeries& run, const std::string& suffix, const 
   if (job.data.has("F_ER")) forces.curves.push_back({"F_ER", "delivered alpha F_ER", Curve::Style::kThin});
   if (!forces.curves.empty()) job.figure.panels.push_back(forces);
   std::optional<Panel> zoom_panel;
-  // A long run's force is a solid band at this size: add half a second where the fault has reached its final
-  // value (or the middle of a fault-free run), where the two forces differ most.
-  const auto& t = run.column("t");
-  if (!forces.curves.empty() && t.size() > 1 && t.back() - t.front() > 4.0) {
-    double centre = 0.5 * (t.front() + t.back());
-    if (run.has("alpha" + suffix)) {
-      const auto& alpha = run.column("alpha" + suffix);
-      if (alpha.back() != alpha.front()) {
-        const double tolerance = 0.02 * std::abs(alpha.back() - alpha.front());
-        for (std::size_t i = 1; i < alpha.size(); ++i) {
-          if (std::abs(alpha[i] - alpha.back()) <= tolerance) {
-            centre = std::min(t[i] + 0.5, t.back() - 0.25);
-            break;
-          }
-        }
-      }
-    }
+  if (const auto window = zoomWindow(run, suffix); window && !forces.curves.empty()) {
     Panel zoom = forces;
     zoom.title = "zoom";
-    zoom.x_range = std::make_pair(std::max(t.front(), centre - 0.25), std::min(t.back(), centre + 0.25));
+    zoom.x_range = window;
     zoom_panel = zoom;
   }
   if (with_duty && job.data.has("d_c_percent")) {
@@ -232,7 +261,7 @@ PlotJob outputsFigure(const io::TimeSeries& run, const std::string& suffix, cons
 }
 
 PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title,
-                  double rho_eps, bool rho_eps_from_gains) {
+                  const RhoScope& scope) {
   PlotJob job;
   job.figure.name = name;
   job.figure.title = cornerTitle(title, suffix);
@@ -243,6 +272,7 @@ PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const st
   updating.y_range = std::make_pair(-0.05, 1.05);
   std::vector<std::string> shared_estimators;  // with an updating column, drawn as its share per window
   std::vector<std::string> drawn_rho;  // estimators whose rho is drawn; identical rho columns are drawn once
+  double largest = 0.0;                // N, the largest |rho| drawn
   for (const std::string& e : runEstimators(run, suffix)) {
     if (run.has("rho_" + e + suffix)) {
       const auto& column = run.column("rho_" + e + suffix);
@@ -251,9 +281,12 @@ PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const st
       if (same == drawn_rho.end()) {
         drawn_rho.push_back(e);
         picks.push_back({"rho_" + e + suffix, "rho_" + e, 1.0});
-        rho.curves.push_back({"rho_" + e, "rho " + e + " (online damper model)", Curve::Style::kThin});
+        rho.curves.push_back({"rho_" + e, "rho " + e, Curve::Style::kThin});
+        for (const double v : column) {
+          if (std::isfinite(v)) largest = std::max(largest, std::abs(v));
+        }
       } else {
-        rho.curves[static_cast<std::size_t>(same - drawn_rho.begin())].title += ", the same for " + e;
+        rho.curves[static_cast<std::size_t>(same - drawn_rho.begin())].title += " = " + e;
       }
     }
     if (run.has("updating_" + e + suffix)) {
@@ -262,10 +295,19 @@ PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const st
       updating.curves.push_back({"updated_share_" + e, "updated " + e, Curve::Style::kSteps});
     }
   }
-  if (std::isfinite(rho_eps) && !rho.curves.empty()) {
-    rho.lines.push_back({rho_eps, rho_eps_from_gains ? "frozen band +-rho_eps (gains file)"
-                                                     : "frozen band +-rho_eps (read off the run: pass --gains for the design's)"});
-    rho.lines.push_back({-rho_eps, ""});
+  const bool band = std::isfinite(scope.rho_eps) && scope.rho_eps > 0.0 && !rho.curves.empty();
+  const bool range = std::isfinite(scope.rho_max) && scope.rho_max > 0.0 && !rho.curves.empty();
+  if (band) {
+    rho.bands.push_back({-scope.rho_eps, scope.rho_eps,
+                         scope.rho_eps_from_gains ? "frozen band (gains file)" : "frozen band (read off the run)",
+                         "#7f7f7f"});
+  }
+  if (range) {
+    const double inf = std::numeric_limits<double>::infinity();
+    rho.bands.push_back({scope.rho_max, inf, "beyond the design range", "#D55E00"});
+    rho.bands.push_back({-inf, -scope.rho_max, "", "#D55E00"});
+    const double edge = 1.1 * std::max(largest, scope.rho_max);
+    rho.y_range = std::make_pair(-edge, edge);
   }
   job.data = pickColumns(run, picks, kMaxPlotRows);
   for (const std::string& e : shared_estimators) {
@@ -273,8 +315,42 @@ PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const st
   }
   if (!rho.curves.empty()) job.figure.panels.push_back(rho);
   if (!updating.curves.empty()) job.figure.panels.push_back(updating);
-  job.description = "The scheduling variable rho (the online damper model's force) with the frozen band, and "
-                    "the share of samples in which alpha was updated rather than held.";
+  if (const auto window = zoomWindow(run, suffix); window && !rho.curves.empty()) {
+    Panel zoom = rho;
+    zoom.title = "zoom";
+    zoom.x_range = window;
+    if (!range) zoom.y_range.reset();
+    for (Band& b : zoom.bands) b.title.clear();  // one legend entry per band, in the panel above
+    job.figure.panels.push_back(zoom);
+  }
+  std::ostringstream description;
+  description << "The scheduling variable rho (the online damper model's force; where several estimators' rho are "
+                 "identical, one curve is drawn and its legend names them all) with the guarantee's scope, and the share "
+                 "of samples in which alpha was updated rather than held.";
+  if (band) {
+    description << " Frozen band: |rho| < " << formatNumber(scope.rho_eps) << " N ("
+                << (scope.rho_eps_from_gains ? "the gains file's rho_eps" : "read off the run: pass --gains for the design's")
+                << "); alpha is held there.";
+  }
+  if (range) {
+    description << " Design range: |rho| <= " << formatNumber(scope.rho_max)
+                << " N (the gains file's rho_max); beyond it the edge's gain runs on a scaled state (the decay rate "
+                   "holds for a frozen force, a force that varies there has no certificate).";
+  } else if (!rho.curves.empty()) {
+    description << " The design range rho_max is not drawn: the run does not record it (pass --gains).";
+  }
+  if (!drawn_rho.empty()) {
+    const std::string lpv = std::find(drawn_rho.begin(), drawn_rho.end(), "lpv") != drawn_rho.end() ? "lpv" : drawn_rho.front();
+    const auto [inside, beyond] = shareInsideAndBeyond(run.column("rho_" + lpv + suffix), band ? scope.rho_eps : 0.0,
+                                                       range ? scope.rho_max : std::numeric_limits<double>::infinity());
+    if (band && std::isfinite(inside)) description << " rho " << lpv << " is in the frozen band in " << percentText(inside) << " of the samples";
+    if (range && std::isfinite(beyond)) {
+      description << (band ? " and" : " rho " + lpv + " is") << " beyond the design range in " << percentText(beyond)
+                  << (beyond > 0.05 ? " (more than 5 %: outside the guarantee much of the time)" : "");
+    }
+    if ((band && std::isfinite(inside)) || (range && std::isfinite(beyond))) description << ".";
+  }
+  job.description = description.str();
   return job;
 }
 
@@ -313,7 +389,7 @@ double inferredRhoEps(const io::TimeSeries& run, const std::string& suffix) {
   return std::isfinite(smallest) ? smallest : std::nan("");
 }
 
-RunFigureSet standardRunFigures(const io::TimeSeries& run, double rho_eps) {
+RunFigureSet standardRunFigures(const io::TimeSeries& run, double rho_eps, double rho_max) {
   RunFigureSet set;
   for (const std::string& suffix : runCorners(run)) {
     std::string tag;  // (built with +=: GCC 12 warns falsely about "-" + string here, -Wrestrict)
@@ -326,7 +402,8 @@ RunFigureSet standardRunFigures(const io::TimeSeries& run, double rho_eps) {
     PlotJob jobs[] = {alphaFigure(run, suffix, "alpha" + tag, "Fault estimate: alpha and alpha_hat"),
                       forceFigure(run, suffix, "forces" + tag, "Damper force: expected and delivered", true),
                       outputsFigure(run, suffix, "outputs" + tag, "Measured outputs"),
-                      rhoFigure(run, suffix, "rho" + tag, "Scheduling variable rho and the frozen band", eps, from_gains),
+                      rhoFigure(run, suffix, "rho" + tag, "Scheduling variable rho and the guarantee's scope",
+                                RhoScope{eps, from_gains, rho_max}),
                       alarmFigure(run, suffix, "alarms" + tag, "Fault alarms")};
     for (PlotJob& job : jobs) {
       if (job.figure.panels.empty()) {

@@ -3,6 +3,9 @@
 
 #include <nlohmann/json.hpp>
 #include <set>
+#include <cstdlib>
+#include <sstream>
+#include <unistd.h>
 
 #include "cli_test_support.h"
 #include "report/png_check.h"
@@ -92,6 +95,81 @@ TEST_F(ReportCli, DrawsAnEstimateRunOfALogWithoutTheSimulationTruth) {
   for (const auto& n : summary["figures"]) names.push_back(n.get<std::string>());
   EXPECT_EQ(names, (std::vector<std::string>{"alpha", "forces", "outputs", "rho", "alarms"}));
   expectFigures(out, names);
+}
+
+// The browser: $LPVFE_CHROMIUM, else `chromium` on PATH (scripts/setup.sh installs Debian's); empty if none.
+std::string findChromium() {
+  if (const char* env = std::getenv("LPVFE_CHROMIUM"); env != nullptr && *env != '\0') return env;
+  if (const char* path = std::getenv("PATH"); path != nullptr) {
+    std::stringstream dirs(path);
+    for (std::string dir; std::getline(dirs, dir, ':');) {
+      const fs::path file = fs::path(dir.empty() ? "." : dir) / "chromium";
+      if (access(file.c_str(), X_OK) == 0) return file.string();
+    }
+  }
+  return "";
+}
+
+// A page that loads `page` in a frame and, once it has loaded, writes into its own DOM how many of the
+// frame's images the browser decoded (naturalWidth > 0): an image whose data URI is cut or corrupt counts
+// as broken, which the HTML text alone cannot show.
+std::string imageCheckPage(const fs::path& page) {
+  return "<!doctype html><html><body><iframe id=\"page\" src=\"file://" + page.string() +
+         "\" width=\"1200\" height=\"2000\"></iframe>\n<script>\n"
+         "document.getElementById('page').addEventListener('load', function () {\n"
+         "  var doc = this.contentDocument, out = document.createElement('pre'), loaded = 0, broken = [];\n"
+         "  out.id = 'result';\n"
+         "  if (!doc) { out.textContent = 'no access to the page'; document.body.appendChild(out); return; }\n"
+         "  for (var i = 0; i < doc.images.length; ++i) {\n"
+         "    if (doc.images[i].complete && doc.images[i].naturalWidth > 0) ++loaded; else broken.push(doc.images[i].alt);\n"
+         "  }\n"
+         "  out.textContent = 'images=' + doc.images.length + ' loaded=' + loaded + ' broken=' + JSON.stringify(broken);\n"
+         "  document.body.appendChild(out);\n"
+         "});\n</script></body></html>\n";
+}
+
+TEST_F(ReportCli, ThePageRendersInAHeadlessBrowserWithEveryFigureLoaded) {
+  ASSERT_EQ(simulate_->exit_code, 0) << simulate_->err;
+  const std::string chromium = findChromium();
+  if (chromium.empty()) GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it; or set LPVFE_CHROMIUM)";
+  const fs::path out = scratch_->path() / "browser-report";
+  const CommandResult report = runCli("report '" + run_.string() + "' --out '" + out.string() + "' --gains '" + gains_.string() + "'", *scratch_);
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  // Its own profile directory (HOME may be read-only); no sandbox (CI runs as root); no GPU.
+  const std::string browser = "'" + chromium + "' --headless --no-sandbox --disable-gpu --hide-scrollbars --user-data-dir='" +
+                              (scratch_->path() / "chromium-profile").string() + "' ";
+  const fs::path check = scratch_->write("image-check.html", imageCheckPage(fs::absolute(out / "index.html")));
+  const CommandResult dom = runShellCommand(browser + "--allow-file-access-from-files --virtual-time-budget=10000 --dump-dom 'file://" +
+                                                fs::absolute(check).string() + "'", *scratch_);
+  ASSERT_EQ(dom.exit_code, 0) << dom.err;
+  const std::size_t at = dom.out.find("<pre id=\"result\">");
+  ASSERT_NE(at, std::string::npos) << "the check did not run: " << dom.out.substr(0, 2000);
+  const std::string result = dom.out.substr(at + 17, dom.out.find('<', at + 17) - at - 17);
+  EXPECT_EQ(result, "images=5 loaded=5 broken=[]");
+  // The screenshots: the browser lays the page out at the window's size, and the figures are what it draws
+  // most of: the same page with its images hidden (visibility: hidden keeps the layout; only headings, captions
+  // and the figures' frames are drawn) draws less than half as much (a third, measured on this page).
+  const auto screenshot = [&](const fs::path& page, const std::string& name) {
+    const fs::path shot = scratch_->path() / name;
+    const CommandResult run = runShellCommand(browser + "--window-size=1200,2400 --screenshot='" + shot.string() + "' 'file://" +
+                                                  fs::absolute(page).string() + "'", *scratch_);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    return pngStats(shot.string());
+  };
+  std::string text_only = readWhole(out / "index.html");
+  for (std::size_t img = text_only.find("<img "); img != std::string::npos; img = text_only.find("<img ", img + 1)) {
+    text_only.insert(img + 5, "style=\"visibility: hidden\" ");
+  }
+  const fs::path text_page = scratch_->write("text-only.html", text_only);
+  const PngStats page = screenshot(out / "index.html", "page.png");
+  const PngStats text = screenshot(text_page, "text-only.png");
+  ASSERT_TRUE(page.decoded) << page.error;
+  ASSERT_TRUE(text.decoded) << text.error;
+  EXPECT_EQ(page.width, 1200u);
+  EXPECT_EQ(page.height, 2400u);
+  EXPECT_TRUE(looksLikeAPlot(page));
+  EXPECT_GT(page.non_background_fraction, 2.0 * text.non_background_fraction)
+      << page.non_background_fraction << " against " << text.non_background_fraction << " without the images";
 }
 
 TEST_F(ReportCli, BadInputIsExitTwoAndWritesNothing) {

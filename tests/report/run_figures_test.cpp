@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "lpvfe/error.h"
 
@@ -70,11 +71,13 @@ TEST(RunFigures, AQuarterCarRunGetsTheFiveStandardFigures) {
   // The rho figure draws the frozen band read off the run, and both panels.
   const report::PlotJob& rho = set.jobs[3];
   ASSERT_EQ(rho.figure.panels.size(), 2u);
-  ASSERT_EQ(rho.figure.panels[0].lines.size(), 2u);
+  ASSERT_EQ(rho.figure.panels[0].bands.size(), 1u);  // no gains file: no design range
   // The smallest sampled |rho| at or above the band edge: within one sample's change (20 N x 40 rad/s x 1 ms).
-  EXPECT_GE(rho.figure.panels[0].lines[0].y, 2.1);
-  EXPECT_LE(rho.figure.panels[0].lines[0].y, 2.1 + 0.8);
-  EXPECT_DOUBLE_EQ(rho.figure.panels[0].lines[1].y, -rho.figure.panels[0].lines[0].y);
+  const report::Band& frozen = rho.figure.panels[0].bands[0];
+  EXPECT_GE(frozen.high, 2.1);
+  EXPECT_LE(frozen.high, 2.1 + 0.8);
+  EXPECT_DOUBLE_EQ(frozen.low, -frozen.high);
+  EXPECT_NE(rho.description.find("not drawn: the run does not record it"), std::string::npos) << rho.description;
   EXPECT_EQ(set.jobs[4].figure.panels.size(), 2u);  // one alarm panel per estimator
   // The updated share per 0.5 s window (the whole 0.2 s run here): a direct count of the flag.
   const auto& share = rho.data.column("updated_share_lpv");
@@ -83,7 +86,7 @@ TEST(RunFigures, AQuarterCarRunGetsTheFiveStandardFigures) {
   double ones = 0.0;
   for (const double f : flag) ones += f;
   EXPECT_NEAR(share.back(), ones / static_cast<double>(flag.size()), 1e-12);
-  EXPECT_NE(rho.figure.panels[0].lines[0].title.find("read off the run"), std::string::npos);
+  EXPECT_NE(frozen.title.find("read off the run"), std::string::npos);
 }
 
 TEST(RunFigures, IdenticalRhoColumnsAreDrawnOnceAndAnImplausibleEstimateIsFlagged) {
@@ -96,11 +99,49 @@ TEST(RunFigures, IdenticalRhoColumnsAreDrawnOnceAndAnImplausibleEstimateIsFlagge
   const report::RunFigureSet set = report::standardRunFigures(run, 2.1);
   const report::PlotJob& rho = set.jobs[3];
   ASSERT_EQ(rho.figure.panels[0].curves.size(), 1u);
-  EXPECT_NE(rho.figure.panels[0].curves[0].title.find("the same for smo"), std::string::npos);
-  EXPECT_NE(rho.figure.panels[0].lines[0].title.find("gains file"), std::string::npos);
+  EXPECT_NE(rho.figure.panels[0].curves[0].title.find("rho lpv = smo"), std::string::npos);
+  EXPECT_NE(rho.figure.panels[0].bands[0].title.find("gains file"), std::string::npos);
   const std::string& description = set.jobs[0].description;
   EXPECT_NE(description.find("WARNING: alpha_hat smo leaves [0.0, 1.2]"), std::string::npos) << description;
   EXPECT_EQ(description.find("WARNING: alpha_hat lpv"), std::string::npos) << description;
+}
+
+// rho = 20 sin(40 t) N: with rho_max = 15 N the share of samples beyond the range is the share of the period with
+// |sin| > 0.75, 1 - (2/pi) asin(0.75) = 0.46 for whole periods; counted here on the run's own samples.
+TEST(RunFigures, TheDesignRangeIsShadedAndTheShareBeyondItReported) {
+  const io::TimeSeries run = quarterCarRun(true);
+  const report::RunFigureSet set = report::standardRunFigures(run, 2.1, 15.0);
+  const report::PlotJob& rho = set.jobs[3];
+  const report::Panel& panel = rho.figure.panels[0];
+  ASSERT_EQ(panel.bands.size(), 3u);
+  EXPECT_DOUBLE_EQ(panel.bands[1].low, 15.0);
+  EXPECT_TRUE(std::isinf(panel.bands[1].high));
+  EXPECT_DOUBLE_EQ(panel.bands[2].high, -15.0);
+  EXPECT_TRUE(std::isinf(panel.bands[2].low));
+  // The y range shows the largest sampled |rho| (about 20 N) with a 10 % margin.
+  const auto& values = run.column("rho_lpv");
+  double largest = 0.0;
+  for (const double v : values) largest = std::max(largest, std::abs(v));
+  ASSERT_TRUE(panel.y_range.has_value());
+  EXPECT_NEAR(panel.y_range->second, 1.1 * largest, 1e-12);
+  EXPECT_NEAR(panel.y_range->first, -1.1 * largest, 1e-12);
+  double beyond = 0.0, inside = 0.0;
+  for (const double v : values) beyond += std::abs(v) > 15.0, inside += std::abs(v) < 2.1;
+  std::ostringstream expected_beyond, expected_inside;
+  expected_beyond.setf(std::ios::fixed);
+  expected_inside.setf(std::ios::fixed);
+  expected_beyond.precision(1);
+  expected_inside.precision(1);
+  expected_beyond << "beyond the design range in " << 100.0 * beyond / static_cast<double>(values.size()) << " %";
+  expected_inside << "in the frozen band in " << 100.0 * inside / static_cast<double>(values.size()) << " %";
+  EXPECT_NE(rho.description.find(expected_beyond.str()), std::string::npos) << rho.description;
+  EXPECT_NE(rho.description.find(expected_inside.str()), std::string::npos) << rho.description;
+  EXPECT_NE(rho.description.find("more than 5 %"), std::string::npos) << rho.description;
+  // A range the run never leaves: nothing beyond it, and no warning.
+  const report::PlotJob& wide = report::standardRunFigures(run, 2.1, 30.0).jobs[3];
+  EXPECT_NE(wide.description.find("beyond the design range in 0.0 %"), std::string::npos) << wide.description;
+  EXPECT_EQ(wide.description.find("more than 5 %"), std::string::npos);
+  EXPECT_NEAR(wide.figure.panels[0].y_range->second, 33.0, 1e-9);  // +-rho_max shown although never reached
 }
 
 TEST(RunFigures, ALogWithoutForcesGetsADutyFigureNamedForWhatItDraws) {
@@ -117,7 +158,7 @@ TEST(RunFigures, ALogWithoutForcesGetsADutyFigureNamedForWhatItDraws) {
 
 TEST(RunFigures, AGivenBandWinsAndARunWithoutEstimatorsSkipsTheirFigures) {
   const report::RunFigureSet given = report::standardRunFigures(quarterCarRun(true), 3.0);
-  EXPECT_DOUBLE_EQ(given.jobs[3].figure.panels[0].lines[0].y, 3.0);
+  EXPECT_DOUBLE_EQ(given.jobs[3].figure.panels[0].bands[0].high, 3.0);
   const report::RunFigureSet plain = report::standardRunFigures(quarterCarRun(false));
   std::vector<std::string> names;
   for (const auto& job : plain.jobs) names.push_back(job.figure.name);

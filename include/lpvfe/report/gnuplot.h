@@ -33,13 +33,24 @@ struct HorizontalLine {
   std::string title;  // empty: no legend entry
 };
 
+// A shaded range of y across the whole panel, drawn translucent over the curves (so that a dense curve does not
+// hide it) with a legend entry: the frozen band, the region outside a design range. An infinite bound
+// reaches the panel's edge. Bands do not widen the y range: set Panel::y_range to show a band the data do not
+// reach.
+struct Band {
+  double low = 0.0, high = 0.0;  // in the panel's y units; low < high
+  std::string title;             // empty: no legend entry
+  std::string colour = "#7f7f7f";  // '#rrggbb'
+};
+
 struct Panel {
   std::string y_label;  // with its unit, e.g. "z_def (mm)"
   std::vector<Curve> curves;
-  std::vector<HorizontalLine> lines;  // drawn grey and dashed (bounds, thresholds, bands)
+  std::vector<HorizontalLine> lines;  // drawn grey and dashed (bounds, thresholds)
   std::optional<std::pair<double, double>> y_range;
   std::string title;  // above this panel (empty: none)
   std::optional<std::pair<double, double>> x_range;  // a zoom: overrides the figure's x range for this panel
+  std::vector<Band> bands;
 };
 
 inline Panel makePanel(std::string y_label, std::vector<Curve> curves) {

@@ -53,10 +53,23 @@ PlotJob forceFigure(const io::TimeSeries& run, const std::string& suffix, const 
                     bool with_duty);
 // Measured z_def and z_s'', and the deflection velocity (the simulation's true z_def_dot when present).
 PlotJob outputsFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title);
-// rho_<estimator> (identical columns drawn once) with the frozen band +-rho_eps (NaN: no band drawn; its
-// legend says whether it came from the gains file), and the share of samples alpha was updated per 0.5 s.
+// What the gains file's guarantee covers in rho (estimation/lpv_observer.h), for the rho figure:
+//  - the frozen band |rho| < rho_eps, where alpha is held (no information on alpha there);
+//  - the design range |rho| <= rho_max; beyond it the observer runs the edge's gain on a scaled state, which
+//    keeps the decay rate for a frozen force, but a force that varies while beyond it has no certificate.
+struct RhoScope {
+  double rho_eps = std::nan("");  // N; NaN: no band drawn
+  bool rho_eps_from_gains = false;  // else read off the run (inferredRhoEps)
+  double rho_max = std::nan("");  // N, from the gains file; NaN: unknown (the run does not record it)
+};
+
+// rho_<estimator> (identical columns drawn once) with the frozen band and the region beyond the design range
+// shaded (the y range then shows +-rho_max even when the run stays inside), the same over half a second of a
+// run longer than 4 s, and the share of samples alpha was updated per 0.5 s. The description gives the
+// band's and the range's values and sources and the share of the LPV's rho inside the band and beyond the
+// range.
 PlotJob rhoFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title,
-                  double rho_eps, bool rho_eps_from_gains);
+                  const RhoScope& scope);
 // alarm_<estimator>, one panel each.
 PlotJob alarmFigure(const io::TimeSeries& run, const std::string& suffix, const std::string& name, const std::string& title);
 
@@ -68,7 +81,8 @@ struct RunFigureSet {
   std::vector<PlotJob> jobs;
   std::vector<std::string> skipped;  // "alarms (corner fl): no alarm_* column", ...
 };
-// alpha, forces, outputs, rho, alarms for every corner. `rho_eps` NaN: inferred from the run.
-RunFigureSet standardRunFigures(const io::TimeSeries& run, double rho_eps = std::nan(""));
+// alpha, forces, outputs, rho, alarms for every corner. `rho_eps` NaN: inferred from the run; `rho_max` NaN:
+// the design range is not drawn (both come from the gains file when the user gives one).
+RunFigureSet standardRunFigures(const io::TimeSeries& run, double rho_eps = std::nan(""), double rho_max = std::nan(""));
 
 }  // namespace lpvfe::report
