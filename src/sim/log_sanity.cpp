@@ -90,8 +90,12 @@ UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, cons
   while (rows > 1 && t[rows - 1] - t.front() > kUnitCheckSpan) --rows;
   UnitCheck check;
   std::size_t excited = 0;
-  // As read first; then acceleration in g, deflection in mm, both.
-  const double readings[4][2] = {{1.0, 1.0}, {kStandardGravity, 1.0}, {1.0, 1e-3}, {kStandardGravity, 1e-3}};
+  // As read first; then acceleration in g, deflection in mm, both; then each of these with the two sensors'
+  // signs opposed (one sensor mounted or logged the other way round). Flipping both signs changes nothing (the
+  // damper and spring forces are odd), and the balance cannot tell which of the two is flipped: flipping z_def
+  // gives exactly the fit of flipping zs_ddot, so only zs_ddot's sign is tried.
+  const double readings[8][2] = {{1.0, 1.0},   {kStandardGravity, 1.0},  {1.0, 1e-3},  {kStandardGravity, 1e-3},
+                                 {-1.0, 1.0},  {-kStandardGravity, 1.0}, {-1.0, 1e-3}, {-kStandardGravity, 1e-3}};
   for (const auto& reading : readings) {
     std::size_t count = 0;
     check.fits.push_back(fitUnits(log, gains, suffix, reading[0], reading[1], rows, count));
@@ -107,20 +111,38 @@ UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, cons
   if (!fits || !(best->relative_residual * 2.0 < as_read.relative_residual)) return check;
   // Appended piece by piece: GCC 12 reports a false -Wrestrict on "literal" + std::string&& at -O2.
   std::string columns, fix;
-  if (best->zs_ddot_scale != 1.0) {
-    columns.append("'zs_ddot").append(suffix).append("' looks like it is in g, not m/s^2");
-    fix.append("--scale zs_ddot").append(suffix).append("=9.80665");
-  }
+  const bool in_g = std::abs(best->zs_ddot_scale) != 1.0, flipped = best->zs_ddot_scale < 0.0;
+  if (in_g) columns.append("'zs_ddot").append(suffix).append("' looks like it is in g, not m/s^2");
   if (best->z_def_scale != 1.0) {
     if (!columns.empty()) columns.append(", and ");
     columns.append("'z_def").append(suffix).append("' in mm, not m");
+  }
+  if (flipped) {
+    if (!columns.empty()) columns.append(", and ");
+    columns.append("'z_def").append(suffix).append("' and 'zs_ddot").append(suffix)
+        .append("' have opposite signs to the vehicle's convention (z_def = z_s - z_us, heights and z_s'' positive upwards: "
+                "docs/conventions.md): one of the two sensors is mounted or logged the other way round, and the force "
+                "balance cannot tell which");
+  }
+  if (in_g || flipped) {
+    fix.append("--scale zs_ddot").append(suffix).append("=").append(numberText(best->zs_ddot_scale));
+  }
+  if (best->z_def_scale != 1.0) {
     if (!fix.empty()) fix.append(" ");
     fix.append("--scale z_def").append(suffix).append("=0.001");
   }
-  throw InputError(log.source + ": column " + columns + ": read that way the force balance of the vehicle in " +
+  if (flipped) {
+    std::string other = "--scale z_def";
+    other.append(suffix).append("=").append(numberText(-best->z_def_scale));
+    fix.append(" (if it is the deflection sensor that is reversed: ");
+    if (in_g) fix.append("--scale zs_ddot").append(suffix).append("=9.80665 ");
+    fix.append(other).append(")");
+  }
+  const char* noun = flipped && !in_g && best->z_def_scale == 1.0 ? ": columns " : ": column ";
+  throw InputError(log.source + noun + columns + ": read that way the force balance of the vehicle in " +
                    gains.source + " fits with a relative residual of " + numberText(best->relative_residual, 2) +
                    " (alpha " + numberText(best->alpha, 2) + "), as logged " + numberText(as_read.relative_residual, 2) +
-                   " (alpha " + numberText(as_read.alpha, 2) + "). Convert the column to SI units, or pass " + fix +
+                   " (alpha " + numberText(as_read.alpha, 2) + "). Convert the column to SI units and the vehicle's signs, or pass " + fix +
                    " to lpvfe estimate");
 }
 

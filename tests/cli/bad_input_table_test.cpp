@@ -1,10 +1,14 @@
 // Issue 17's cases as a table: input, expected exit code, expected message fragment, expected files. No
 // case may exit 0 with a wrong or truncated output: edited or implausible gains files, wild log samples,
 // an output that is an input, a full disk (the write seam of io/atomic_file.h, and a real 64 KiB tmpfs
-// where the machine lets a user namespace mount one).
+// where the machine lets a user namespace mount one), and a user's log gone wrong as logs do (time stamps,
+// another rate, a duty in percent, an acceleration in g, a deflection in mm, one sensor reversed, cells and
+// rows cut or garbled).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <fstream>
+#include <functional>
 #include <regex>
 
 #include "cli_test_support.h"
@@ -75,12 +79,42 @@ struct Case {
   std::string fragment;     // in stderr
   bool output_written;      // OUT exists afterwards
   std::string environment = "";
+  std::function<void(std::string&)> edit_text = {};  // applied to the log's CSV text after edit_log
 };
 
 void setColumn(io::TimeSeries& log, const std::string& name, std::size_t row, double value) {
   for (std::size_t i = 0; i < log.names.size(); ++i) {
     if (log.names[i] == name) log.columns[i][row] = value;
   }
+}
+
+void scaleColumn(io::TimeSeries& log, const std::string& name, double factor) {
+  for (std::size_t i = 0; i < log.names.size(); ++i) {
+    if (log.names[i] != name) continue;
+    for (double& v : log.columns[i]) v *= factor;
+  }
+}
+
+// Every other row: a log at half the gains file's rate.
+void everyOtherRow(io::TimeSeries& log) {
+  for (auto& column : log.columns) {
+    std::vector<double> kept;
+    for (std::size_t i = 0; i < column.size(); i += 2) kept.push_back(column[i]);
+    column = kept;
+  }
+}
+
+// The CSV text's line `line` (0: the header) cut after its `cells` first cells.
+void cutLine(std::string& text, std::size_t line, std::size_t cells) {
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < line; ++i) start = text.find('\n', start) + 1;
+  std::size_t end = start;
+  for (std::size_t i = 0; i < cells; ++i) end = text.find(',', end) + 1;
+  text.erase(end - 1, text.find('\n', start) - (end - 1));
+}
+
+void replaceFirst(std::string& text, const std::string& what, const std::string& with) {
+  text.replace(text.find(what), what.size(), with);
 }
 
 std::vector<Case> cases() {
@@ -108,6 +142,40 @@ std::vector<Case> cases() {
       {"output is the log", "", "-o {log}", {}, 2, "(--data), which the run would replace", false},
       {"disk full writing CSV", "", "", {}, 1, "No space left on device", false, "LPVFE_FAIL_WRITES_AFTER_BYTES=5000"},
       {"disk full writing MAT", "", "-o {dir}/out.mat", {}, 1, "No space left on device", false, "LPVFE_FAIL_WRITES_AFTER_BYTES=5000"},
+      // A user's log gone wrong in the ways logs do (each used to be tried by hand; none may read as a result).
+      {"a repeated time stamp", "", "", [](io::TimeSeries& l) { setColumn(l, "t", 500, l.column("t")[499]); }, 2,
+       "column 't', row 502: time is not increasing", false},
+      {"time going backwards", "", "", [](io::TimeSeries& l) { setColumn(l, "t", 500, 0.1); }, 2, "time is not increasing", false},
+      {"a log at half the rate", "", "", everyOtherRow, 2, "differs from the estimator's sample time", false},
+      {"time not a number", "", "", [](io::TimeSeries& l) { setColumn(l, "t", 700, NAN); }, 2, "time is not a finite number", false},
+      {"duty cycle in percent", "", "", [](io::TimeSeries& l) { scaleColumn(l, "d_c", 100.0); }, 2,
+       "it is a fraction, not a percentage", false},
+      {"duty cycle negative", "", "", [](io::TimeSeries& l) { scaleColumn(l, "d_c", -1.0); }, 2, "is outside [0, 1]", false},
+      {"acceleration in g", "", "", [](io::TimeSeries& l) { scaleColumn(l, "zs_ddot", 1.0 / 9.80665); }, 2,
+       "'zs_ddot' looks like it is in g", false},
+      {"deflection in mm", "", "", [](io::TimeSeries& l) { scaleColumn(l, "z_def", 1000.0); }, 2, "millimetres", false},
+      {"acceleration sensor reversed", "", "", [](io::TimeSeries& l) { scaleColumn(l, "zs_ddot", -1.0); }, 2,
+       "have opposite signs", false},
+      {"deflection sensor reversed", "", "", [](io::TimeSeries& l) { scaleColumn(l, "z_def", -1.0); }, 2,
+       "have opposite signs", false},
+      {"both sensors reversed (the car upside down)", "", "",
+       [](io::TimeSeries& l) { scaleColumn(l, "z_def", -1.0), scaleColumn(l, "zs_ddot", -1.0); }, 0, "wrote", true},
+      {"a reversed sensor mended with --scale", "", "--scale zs_ddot=-1", [](io::TimeSeries& l) { scaleColumn(l, "zs_ddot", -1.0); },
+       0, "wrote", true},
+      {"no zs_ddot column", "", "", {}, 2, "no column 'zs_ddot'", false, "",
+       [](std::string& text) { replaceFirst(text, ",zs_ddot,", ",acc,"); }},
+      {"a column named twice", "", "", {}, 2, "column name 'z_def' appears twice", false, "",
+       [](std::string& text) { replaceFirst(text, ",zs_ddot,", ",z_def,"); }},
+      {"a short row", "", "", {}, 2, "row 702 has 3 cells", false, "", [](std::string& text) { cutLine(text, 701, 3); }},
+      {"a cell that is text", "", "", {}, 2, "'abc' is not a number", false, "",
+       [](std::string& text) {
+         std::size_t start = 0;
+         for (int i = 0; i < 701; ++i) start = text.find('\n', start) + 1;
+         const std::size_t cell = text.find(',', start) + 1;
+         text.replace(cell, text.find(',', cell) - cell, "abc");
+       }},
+      {"the header only", "", "", {}, 2, "the log has 0 rows", false, "",
+       [](std::string& text) { text.erase(text.find('\n') + 1); }},
   };
 }
 
@@ -119,11 +187,16 @@ TEST(BadInputTable, EveryCaseExitsAsExpectedAndLeavesOnlyTheExpectedFiles) {
     TemporaryDirectory dir;
     const fs::path gains = c.gains_text.empty() ? f.gains : dir.write("gains.toml", c.gains_text);
     fs::path log = f.run;
-    if (c.edit_log) {
+    if (c.edit_log || c.edit_text) {
       io::TimeSeries copy = run;
-      c.edit_log(copy);
+      if (c.edit_log) c.edit_log(copy);
       log = dir.path() / "log.csv";
       io::writeTimeSeriesCsv(copy, log.string());
+      if (c.edit_text) {
+        std::string text = readWhole(log);
+        c.edit_text(text);
+        std::ofstream(log, std::ios::binary | std::ios::trunc) << text;
+      }
     } else if (c.arguments.find("{log}") != std::string::npos) {
       log = dir.path() / "log.csv";
       fs::copy_file(f.run, log);

@@ -96,5 +96,44 @@ TEST(LogSanity, ADeflectionInMillimetresIsRefusedByConsistencyNamingTheColumn) {
   }
 }
 
+// One sensor the other way round: a false alarm before (alpha_hat 0.02, exit 0). Refused, whichever of the two
+// is reversed, with both fixes; both reversed is the same car upside down and passes with alpha 1.
+TEST(LogSanity, ASensorLoggedWithTheOppositeSignIsRefusedAndBothReversedPass) {
+  const io::TimeSeries clean = simulatePlant(shortAppendixA());
+  for (const char* column : {"zs_ddot", "z_def"}) {
+    SCOPED_TRACE(column);
+    io::TimeSeries log = clean;
+    log.source = "drive.csv";
+    scaleColumn(log, column, -1.0);
+    try {
+      checkUnits(log, sobenGains());
+      FAIL() << "a reversed " << column << " was accepted";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("have opposite signs"), std::string::npos) << message;
+      EXPECT_NE(message.find("--scale zs_ddot=-1"), std::string::npos) << message;
+      EXPECT_NE(message.find("--scale z_def=-1"), std::string::npos) << message;
+    }
+  }
+  io::TimeSeries both = clean;
+  scaleColumn(both, "zs_ddot", -1.0);
+  scaleColumn(both, "z_def", -1.0);
+  const UnitCheck check = checkUnits(both, sobenGains());
+  ASSERT_TRUE(check.decided);
+  EXPECT_NEAR(check.fits[0].alpha, 1.0, 0.05);
+  // A reversed acceleration in g: both named, one fix for both.
+  io::TimeSeries g = clean;
+  g.source = "drive.csv";
+  scaleColumn(g, "zs_ddot", -1.0 / 9.80665);
+  try {
+    checkUnits(g, sobenGains());
+    FAIL() << "a reversed acceleration in g was accepted";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("in g"), std::string::npos) << message;
+    EXPECT_NE(message.find("--scale zs_ddot=-9.80665"), std::string::npos) << message;
+  }
+}
+
 }  // namespace
 }  // namespace lpvfe::sim

@@ -14,13 +14,16 @@
 // Units, by the consistency of the two sensors with the vehicle. With the damper delivering alpha F,
 //   -(m_s zs_ddot + F_s(z_def)) = alpha F_ER(z_def, z_def_dot, d_c)          (docs/conventions.md)
 // must hold for one alpha in [0, 1] up to noise and model error. For each reading of the columns (zs_ddot in
-// m/s^2 or in g, z_def in m or in mm) the online damper model (estimation/online_damper_model.h) is run
+// m/s^2 or in g, z_def in m or in mm, and each of these with zs_ddot's sign flipped against z_def's: a sensor
+// mounted or logged the other way round) the online damper model (estimation/online_damper_model.h) is run
 // over the first kUnitCheckSpan seconds and alpha fitted by least squares over the samples where
 // |rho| >= rho_eps; the relative residual ||lhs - alpha F|| / ||lhs|| says how well that reading fits. A
 // log whose as-read residual is more than twice that of another reading, which itself fits (relative
 // residual below 0.5, alpha in [0.2, 1.5]), is in the wrong unit: InputError naming the column, the unit
-// it is in and the fix (`--scale COLUMN=FACTOR`). A magnitude test alone cannot tell 2 m/s^2 from 2 g;
-// the vehicle can. Too few excited samples: no verdict (the check is skipped, and says so).
+// it is in and the fix (`--scale COLUMN=FACTOR`). A magnitude test alone cannot tell 2 m/s^2 from 2 g, nor
+// any test on one sensor a reversed sign; the vehicle can. (Which of the two sensors is reversed it cannot
+// tell: flipping z_def fits exactly as flipping zs_ddot does, the forces being odd; the message gives both
+// fixes. Both reversed is the same car seen upside down and is estimated correctly.) Too few excited samples: no verdict (the check is skipped, and says so).
 #include <optional>
 #include <string>
 #include <vector>
