@@ -102,7 +102,7 @@ lpvfe_module(lmi DEPS Eigen3::Eigen ${CSDP_LIBRARY} LAPACK::LAPACK INCLUDES ${CS
 lpvfe_module(lpv DEPS lpvfe_lti lpvfe_lmi lpvfe_vehicle lpvfe_io)
 lpvfe_module(estimation DEPS lpvfe_kernel lpvfe_vehicle lpvfe_io Eigen3::Eigen)
 lpvfe_module(io DEPS lpvfe_vehicle tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::MATIO)
-lpvfe_module(ident DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io Ceres::ceres)
+lpvfe_module(ident DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io lpvfe_sim Ceres::ceres)  # sim: the log's unit check
 lpvfe_module(sim DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io)
 lpvfe_module(codegen DEPS lpvfe_io lpvfe_estimation lpvfe_vehicle)
 lpvfe_module(report DEPS lpvfe_io)

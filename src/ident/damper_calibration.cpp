@@ -7,6 +7,8 @@
 
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/rate_estimator.h"
+#include <sstream>
+#include "lpvfe/sim/log_sanity.h"
 #include "lpvfe/number_text.h"
 #include "lpvfe/vehicle/corner_forces.h"
 
@@ -89,6 +91,25 @@ std::vector<double> estimatorRate(const std::vector<double>& t, const std::vecto
   return rates;
 }
 
+// The consistency check `lpvfe estimate` runs (sim/log_sanity.h), held against the prior vehicle: a column
+// in g or mm, or one sensor reversed, is refused naming the column before any fit. The prior's damper only
+// has to be roughly right for it (the check fits alpha, so a damper 20 % off reads alpha 0.8). Samples with
+// |F_ER| below a tenth of the Coulomb force beta1 are left out, as the design's band leaves out small forces.
+void checkUnitsAgainstThePrior(const io::TimeSeries& series, const vehicle::VehicleParameters& vehicle,
+                               const CalibrationOptions& options) {
+  const auto& t = series.column("t");
+  if (t.size() < 2 || !(t.back() > t.front())) return;
+  io::TimeSeries view;
+  view.source = sourceName(series);
+  view.add("t", t);
+  view.add("z_def", series.column("z_def"));
+  view.add("zs_ddot", series.column(options.acceleration_column));
+  view.add("d_c", series.column(options.log.duty_column));
+  if (series.has("z_def_dot")) view.add("z_def_dot", series.column("z_def_dot"));
+  const double sample_time = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  sim::checkUnits(view, sim::UnitCheckModel{vehicle, sample_time, 0.1 * vehicle.damper.beta1, options.identification.prior_source, ""});
+}
+
 }  // namespace
 
 IdentificationOptions calibrationIdentificationDefaults(bool estimator_rate) {
@@ -121,6 +142,7 @@ CalibrationResult calibrateDamper(const io::TimeSeries& series, const vehicle::V
   }
   const std::vector<double>& z_def = finiteColumn(series, "z_def");
   const std::vector<double>& zs_ddot = finiteColumn(series, options.acceleration_column);
+  if (options.check_units) checkUnitsAgainstThePrior(series, vehicle, options);
 
   CalibrationResult result;
   result.m_s = vehicle.corner.m_s;
@@ -152,6 +174,18 @@ CalibrationResult calibrateDamper(const io::TimeSeries& series, const vehicle::V
   log_options.require_duty = true;
   log_options.force_column = force_column;
   result.identification = identifyDamper(log, log_options, vehicle.damper, options.identification);
+  // A model that explains next to nothing of the derived force is not a calibration of this car: the log does
+  // not fit the vehicle (a unit, a sign or m_s wrong, the wrong car). Healthy drives fit 90-97 % (the stress
+  // campaign's calibrations, docs/identification.md); a log in the wrong unit fitted 1 %.
+  if (!(result.identification.fit_percent >= options.min_fit_percent)) {
+    std::ostringstream message;
+    message << sourceName(series) << ": the calibrated damper model explains only " << numberText(result.identification.fit_percent, 3)
+            << " % of the damper force derived from the log (at least " << numberText(options.min_fit_percent, 3)
+            << " % expected of a healthy drive): the log does not fit the vehicle in " << options.identification.prior_source
+            << ". Check the units (z_def in m, zs_ddot in m/s^2), the sensors' signs (docs/conventions.md), m_s and k_s, and that the "
+               "drive is healthy; no file written";
+    throw InputError(message.str());
+  }
   return result;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/online_damper_model.h"
@@ -14,14 +15,15 @@ namespace {
 constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
 constexpr std::size_t kMinExcitedSamples = 500;
 
-UnitFit fitUnits(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix, double zs_ddot_scale,
+UnitFit fitUnits(const io::TimeSeries& log, const UnitCheckModel& model_of, const std::string& suffix, double zs_ddot_scale,
                  double z_def_scale, std::size_t rows, std::size_t& excited) {
+  const vehicle::VehicleParameters& vehicle = model_of.vehicle;
   const auto& z_def = log.column("z_def" + suffix);
   const auto& zs_ddot = log.column("zs_ddot" + suffix);
   const auto& d_c = log.column("d_c" + suffix);
   const bool rate = log.has("z_def_dot" + suffix);
   const std::vector<double>* z_def_dot = rate ? &log.column("z_def_dot" + suffix) : nullptr;
-  estimation::OnlineDamperModel model(gains.vehicle.damper, estimation::RateOptions{}, gains.sample_time);
+  estimation::OnlineDamperModel model(vehicle.damper, estimation::RateOptions{}, model_of.sample_time);
   double force_rho = 0.0, rho_rho = 0.0, force_force = 0.0;
   std::vector<double> lhs, rho;
   for (std::size_t k = 0; k < rows; ++k) {
@@ -31,9 +33,9 @@ UnitFit fitUnits(const io::TimeSeries& log, const io::GainsFile& gains, const st
     sample.d_c = std::clamp(d_c[k], 0.0, 1.0);
     if (rate) sample.z_def_dot = z_def_scale * (*z_def_dot)[k];
     const double force = model.step(sample);
-    if (static_cast<int>(k) < model.delay() || std::abs(force) < gains.rho_eps) continue;
+    if (static_cast<int>(k) < model.delay() || std::abs(force) < model_of.rho_eps) continue;
     const estimation::SensorSample& aligned = model.aligned();
-    const double delivered = -(gains.vehicle.corner.m_s * aligned.zs_ddot + vehicle::springForce(gains.vehicle, aligned.z_def));
+    const double delivered = -(vehicle.corner.m_s * aligned.zs_ddot + vehicle::springForce(vehicle, aligned.z_def));
     lhs.push_back(delivered);
     rho.push_back(force);
     force_rho += delivered * force;
@@ -85,6 +87,10 @@ std::vector<std::string> noiseWarnings(const SensorNoise& noise, const io::Gains
 }
 
 UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix) {
+  return checkUnits(log, UnitCheckModel{gains.vehicle, gains.sample_time, gains.rho_eps, gains.source, "lpvfe estimate"}, suffix);
+}
+
+UnitCheck checkUnits(const io::TimeSeries& log, const UnitCheckModel& model, const std::string& suffix) {
   const auto& t = log.column("t");
   std::size_t rows = t.size();
   while (rows > 1 && t[rows - 1] - t.front() > kUnitCheckSpan) --rows;
@@ -98,7 +104,7 @@ UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, cons
                                  {-1.0, 1.0},  {-kStandardGravity, 1.0}, {-1.0, 1e-3}, {-kStandardGravity, 1e-3}};
   for (const auto& reading : readings) {
     std::size_t count = 0;
-    check.fits.push_back(fitUnits(log, gains, suffix, reading[0], reading[1], rows, count));
+    check.fits.push_back(fitUnits(log, model, suffix, reading[0], reading[1], rows, count));
     if (check.fits.size() == 1) excited = count;
   }
   check.decided = excited >= kMinExcitedSamples;
@@ -139,11 +145,21 @@ UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, cons
     fix.append(other).append(")");
   }
   const char* noun = flipped && !in_g && best->z_def_scale == 1.0 ? ": columns " : ": column ";
-  throw InputError(log.source + noun + columns + ": read that way the force balance of the vehicle in " +
-                   gains.source + " fits with a relative residual of " + numberText(best->relative_residual, 2) +
-                   " (alpha " + numberText(best->alpha, 2) + "), as logged " + numberText(as_read.relative_residual, 2) +
-                   " (alpha " + numberText(as_read.alpha, 2) + "). Convert the column to SI units and the vehicle's signs, or pass " + fix +
-                   " to lpvfe estimate");
+  std::ostringstream message;
+  message << log.source << noun << columns << ": read that way the force balance of the vehicle in " << model.source
+          << " fits with a relative residual of " << numberText(best->relative_residual, 2) << " (alpha "
+          << numberText(best->alpha, 2) << "), as logged " << numberText(as_read.relative_residual, 2) << " (alpha "
+          << numberText(as_read.alpha, 2) << "). Convert the column to SI units and the vehicle's signs";
+  if (model.command.empty()) {
+    // No --scale to offer: say what to multiply ("--scale zs_ddot=9.80665" reads "zs_ddot x 9.80665").
+    std::string factors = fix;
+    for (std::size_t at = factors.find("--scale "); at != std::string::npos; at = factors.find("--scale ", at)) factors.erase(at, 8);
+    for (std::size_t at = factors.find('='); at != std::string::npos; at = factors.find('=', at)) factors.replace(at, 1, " x ");
+    message << " (" << factors << ")";
+  } else {
+    message << ", or pass " << fix << " to " << model.command;
+  }
+  throw InputError(message.str());
 }
 
 }  // namespace lpvfe::sim

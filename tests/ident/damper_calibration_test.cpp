@@ -319,6 +319,47 @@ TEST(DamperCalibration, AKsErrorAloneIsNotAbsorbed) {
   EXPECT_GT(std::abs(b[kCNom] / a[kCNom] - 1.0), 0.005);
 }
 
+// A calibration log in the wrong unit or with a reversed sensor was fitted and written (an acceleration in g:
+// fit 1 %, c_nom 3.3 N.s/m against 60, beta1 "identified" at 0.48 N). Now the unit check refuses it naming the
+// column, and where that check is off, the fit's share of the derived force does.
+TEST(DamperCalibration, ALogThatDoesNotFitTheVehicleIsRefusedNotWritten) {
+  const vehicle::VehicleParameters car = io::loadVehicle(sobenCarPath());
+  const io::TimeSeries clean = sensorsOnly(healthyDrive(sobenCarPath(), 0.004, 8.0));
+  const auto scaled = [&](const std::string& name, double factor) {
+    io::TimeSeries log = clean;
+    for (std::size_t c = 0; c < log.names.size(); ++c) {
+      if (log.names[c] == name) {
+        for (double& v : log.columns[c]) v *= factor;
+      }
+    }
+    return log;
+  };
+  const auto message = [&](const io::TimeSeries& log, const CalibrationOptions& options) {
+    try {
+      calibrateDamper(log, car, options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  CalibrationOptions options;
+  options.identification.prior_source = sobenCarPath();
+  const std::string in_g = message(scaled("zs_ddot", 1.0 / 9.80665), options);
+  EXPECT_NE(in_g.find("healthy-drive.csv: column 'zs_ddot' looks like it is in g"), std::string::npos) << in_g;
+  EXPECT_NE(in_g.find("zs_ddot x 9.80665"), std::string::npos) << in_g;
+  const std::string reversed = message(scaled("z_def", -1.0), options);
+  EXPECT_NE(reversed.find("have opposite signs"), std::string::npos) << reversed;
+  // The fit gate on its own (the unit check off): the same log in g explains next to nothing of the force.
+  CalibrationOptions unchecked = options;
+  unchecked.check_units = false;
+  const std::string gate = message(scaled("zs_ddot", 1.0 / 9.80665), unchecked);
+  EXPECT_NE(gate.find("explains only"), std::string::npos) << gate;
+  EXPECT_NE(gate.find(sobenCarPath()), std::string::npos) << gate;
+  // And neither refuses the healthy drive, which fits above 90 %.
+  const CalibrationResult healthy = calibrateDamper(clean, car, options);
+  EXPECT_GT(healthy.identification.fit_percent, 90.0);
+}
+
 TEST(DamperCalibration, MissingColumnsAndBadValuesNameTheFileAndTheColumn) {
   const vehicle::VehicleParameters car = io::loadVehicle(sobenCarPath());
   io::TimeSeries log;

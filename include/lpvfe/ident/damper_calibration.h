@@ -82,6 +82,11 @@ struct CalibrationOptions {
   // and the fit is far less noisy than with the chord slope of a 0.1 mm sensor (measured on the stress
   // campaign's calibration drive: docs/identification.md).
   bool estimator_rate = true;
+  // Before the fit: the log held against the vehicle's force balance (sim/log_sanity.h), which refuses a
+  // column in g or mm or one sensor reversed, naming it. After the fit: a fit below min_fit_percent (the share
+  // of the derived force the model explains, 100 (1 - nrmse)) is refused rather than written as a calibration.
+  bool check_units = true;
+  double min_fit_percent = 50.0;
 };
 
 struct CalibrationResult {

@@ -30,6 +30,7 @@
 
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/time_series.h"
+#include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::sim {
 
@@ -62,7 +63,21 @@ struct UnitCheck {
   std::vector<UnitFit> fits;   // as read first, then the alternatives
 };
 
-// Throws lpvfe::InputError if a column is in the wrong unit; otherwise returns the fits.
+// The model the check holds the log against: a vehicle (its damper, m_s and spring), the log's sample time
+// (s) and the force below which a sample is not used (N: the design's rho_eps, where the rate's sign and the
+// force are least certain). `source` names the vehicle in messages; `command`, if not empty, is the command
+// whose --scale the message offers as the fix.
+struct UnitCheckModel {
+  vehicle::VehicleParameters vehicle;
+  double sample_time = 0.001;
+  double rho_eps = 0.0;
+  std::string source;
+  std::string command;
+};
+
+// Throws lpvfe::InputError if a column is in the wrong unit or one sensor reversed; otherwise returns the fits.
+UnitCheck checkUnits(const io::TimeSeries& log, const UnitCheckModel& model, const std::string& suffix = "");
+// The same against a gains file's vehicle, sample time and rho_eps; the fix offered is `lpvfe estimate --scale`.
 UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix = "");
 
 }  // namespace lpvfe::sim
