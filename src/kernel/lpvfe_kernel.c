@@ -230,29 +230,32 @@ void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real 
   if (s->started) {
     lpvfe_real w, next[LPVFE_MAX_STATES], change[3];
     const unsigned i = lpvfe_lpv_interval(d, schedule_rho, &w);
-    const lpvfe_real w0 = LPVFE_C(1) - w; /* weight of grid point i - 1 */
     const lpvfe_real alpha_before = s->x[a];
     const lpvfe_real *phi0 = d->phi + (i - 1u) * n * n, *phi1 = d->phi + i * n * n;
     const lpvfe_real *gamma0 = d->gamma + (i - 1u) * n * 3u, *gamma1 = d->gamma + i * n * 3u;
     const lpvfe_real *ramp0 = d->gamma_ramp + (i - 1u) * n * 3u, *ramp1 = d->gamma_ramp + i * n * 3u;
+    /* the third input, the spring's nonlinear part, is 0 for a linear spring: its column is skipped */
+    const unsigned inputs = d->spring.compensate ? 3u : 2u;
     unsigned row, col;
     s->x[a] = scale * alpha_before;
     for (col = 0; col < 3u; ++col) change[col] = input[col] - s->previous_input[col];
     for (row = 0; row < n; ++row) {
-      /* x[k] = Phi x[k-1] + Gamma v[k-1] + GammaRamp (v[k] - v[k-1]), each entry interpolated
-       * ((1 - w) M[i-1] + w M[i]) as it is read */
+      /* x[k] = Phi x[k-1] + Gamma v[k-1] + GammaRamp (v[k] - v[k-1]) at both grid points, then interpolated:
+       * y0 + w (y1 - y0) with y = M z. The same as interpolating each entry first ((1 - w) M[i-1] + w M[i]),
+       * which costs one multiply more per entry (two fused multiply-adds per entry instead of three operations). */
       const lpvfe_real *p0 = phi0 + row * n, *p1 = phi1 + row * n;
       const lpvfe_real *g0 = gamma0 + row * 3u, *g1 = gamma1 + row * 3u;
       const lpvfe_real *r0 = ramp0 + row * 3u, *r1 = ramp1 + row * 3u;
-      lpvfe_real free_response = (w0 * p0[0] + w * p1[0]) * s->x[0];
-      lpvfe_real held = (w0 * g0[0] + w * g1[0]) * s->previous_input[0];
-      lpvfe_real ramp = (w0 * r0[0] + w * r1[0]) * change[0];
-      for (col = 1; col < n; ++col) free_response += (w0 * p0[col] + w * p1[col]) * s->x[col];
-      for (col = 1; col < 3u; ++col) {
-        held += (w0 * g0[col] + w * g1[col]) * s->previous_input[col];
-        ramp += (w0 * r0[col] + w * r1[col]) * change[col];
+      lpvfe_real y0 = LPVFE_C(0), y1 = LPVFE_C(0);
+      for (col = 0; col < inputs; ++col) {
+        y0 += g0[col] * s->previous_input[col] + r0[col] * change[col];
+        y1 += g1[col] * s->previous_input[col] + r1[col] * change[col];
       }
-      next[row] = free_response + held + ramp;
+      for (col = 0; col < n; ++col) {
+        y0 += p0[col] * s->x[col];
+        y1 += p1[col] * s->x[col];
+      }
+      next[row] = y0 + w * (y1 - y0);
     }
     /* in the band the table's alpha row is the identity row in exact arithmetic: hold alpha bit for bit. (One
      * loop with the alpha case inside, not a copy then a fix-up, so no compiler turns it into a memcpy call.) */
