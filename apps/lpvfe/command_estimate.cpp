@@ -128,7 +128,7 @@ int runEstimate(const EstimateOptions& options) {
     warnings.push_back(what);
   }
   // Units by the sensors' consistency with the vehicle (refused in the run if wrong), noise against the design's.
-  io::Json noise = io::Json::object();
+  io::Json noise = io::Json::object(), lag = io::Json::object();
   for (const auto& corner : run.corners) {
     if (!corner.units_decided) {
       warnings.push_back(options.data + ": too few excited samples in the first " + numberText(sim::kUnitCheckSpan) +
@@ -137,6 +137,13 @@ int runEstimate(const EstimateOptions& options) {
     noise["z_def" + corner.suffix] = corner.noise.z_def;
     noise["zs_ddot" + corner.suffix] = corner.noise.zs_ddot;
     for (const std::string& w : sim::noiseWarnings(corner.noise, gains, corner.suffix)) warnings.push_back(options.data + ": " + w);
+    if (const std::string w = sim::sensorLagWarning(corner.sensor_lag, options.data, corner.suffix); !w.empty()) warnings.push_back(w);
+    if (corner.sensor_lag.decided) {
+      lag["zs_ddot" + corner.suffix] = io::Json{{"seconds", corner.sensor_lag.seconds},
+                                                 {"residual_as_logged", corner.sensor_lag.residual_as_logged},
+                                                 {"residual_aligned", corner.sensor_lag.residual_at_best},
+                                                 {"significant", corner.sensor_lag.significant()}};
+    }
   }
   std::cerr << "estimate: " << run.report.rows << " samples at " << run.report.sample_time << " s; wrote " << output << "\n";
 
@@ -167,6 +174,7 @@ int runEstimate(const EstimateOptions& options) {
   }
   summary["estimators"] = metrics;
   summary["sensor_noise"] = noise;
+  summary["sensor_lag"] = lag;  // zs_ddot against z_def, per corner (sim/log_sanity.h); absent where undecided
   for (const std::string& w : warnings) std::cerr << "estimate: warning: " << w << "\n";
   summary["warnings"] = warnings;
   if (options.json) std::cout << summary.dump() << "\n";

@@ -162,4 +162,91 @@ UnitCheck checkUnits(const io::TimeSeries& log, const UnitCheckModel& model, con
   throw InputError(message.str());
 }
 
+SensorLag estimateSensorLag(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix) {
+  return estimateSensorLag(log, UnitCheckModel{gains.vehicle, gains.sample_time, gains.rho_eps, gains.source, "lpvfe estimate"}, suffix);
+}
+
+SensorLag estimateSensorLag(const io::TimeSeries& log, const UnitCheckModel& model_of, const std::string& suffix) {
+  const auto& t = log.column("t");
+  std::size_t rows = t.size();
+  while (rows > 1 && t[rows - 1] - t.front() > kUnitCheckSpan) --rows;
+  const auto& z_def = log.column("z_def" + suffix);
+  const auto& zs_ddot = log.column("zs_ddot" + suffix);
+  const auto& d_c = log.column("d_c" + suffix);
+  const std::vector<double>* z_def_dot = log.has("z_def_dot" + suffix) ? &log.column("z_def_dot" + suffix) : nullptr;
+  const vehicle::VehicleParameters& vehicle = model_of.vehicle;
+  // The model force and the spring force once, at the aligned sample (index k - delay of raw sample k).
+  estimation::OnlineDamperModel model(vehicle.damper, estimation::RateOptions{}, model_of.sample_time);
+  std::vector<std::size_t> index;
+  std::vector<double> rho, spring;
+  for (std::size_t k = 0; k < rows; ++k) {
+    estimation::SensorSample sample;
+    sample.z_def = z_def[k];
+    sample.zs_ddot = zs_ddot[k];
+    sample.d_c = std::clamp(d_c[k], 0.0, 1.0);
+    if (z_def_dot) sample.z_def_dot = (*z_def_dot)[k];
+    const double force = model.step(sample);
+    if (static_cast<int>(k) < model.delay() || std::abs(force) < model_of.rho_eps) continue;
+    const std::size_t aligned = k - static_cast<std::size_t>(model.delay());
+    if (aligned < static_cast<std::size_t>(kMaxSensorLagSamples) || aligned + static_cast<std::size_t>(kMaxSensorLagSamples) >= rows) continue;
+    index.push_back(aligned);
+    rho.push_back(force);
+    spring.push_back(vehicle::springForce(vehicle, model.aligned().z_def));
+  }
+  SensorLag lag;
+  lag.decided = index.size() >= kMinExcitedSamples;
+  if (!lag.decided) return lag;
+  // For each shift, the least-squares alpha of -(m_s zs_ddot[k + s] + F_s[k]) = alpha F_ER[k] and its relative
+  // residual. (Fitting a gain of zs_ddot as well, so that a scale error could not look like a delay, made the
+  // delay itself poorly determined: 1 ms went unseen and 5 ms read 4.6. So the gain is the vehicle's, and the
+  // warning names a scale error among the causes.)
+  const auto fit = [&](int shift, double& alpha) {
+    double force_rho = 0.0, rho_rho = 0.0, force_force = 0.0;
+    for (std::size_t i = 0; i < index.size(); ++i) {
+      const double delivered = -(vehicle.corner.m_s * zs_ddot[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(index[i]) + shift)] + spring[i]);
+      force_rho += delivered * rho[i];
+      rho_rho += rho[i] * rho[i];
+      force_force += delivered * delivered;
+    }
+    alpha = rho_rho > 0.0 ? force_rho / rho_rho : 0.0;
+    // ||lhs - alpha rho||^2 = ||lhs||^2 - alpha^2 ||rho||^2 at the least-squares alpha
+    return force_force > 0.0 ? std::sqrt(std::max(0.0, force_force - alpha * alpha * rho_rho) / force_force) : 1.0;
+  };
+  std::vector<double> residual(2 * kMaxSensorLagSamples + 1), alpha(residual.size());
+  for (int s = -kMaxSensorLagSamples; s <= kMaxSensorLagSamples; ++s) {
+    const auto at = static_cast<std::size_t>(s + kMaxSensorLagSamples);
+    residual[at] = fit(s, alpha[at]);
+  }
+  const std::size_t best = static_cast<std::size_t>(std::min_element(residual.begin(), residual.end()) - residual.begin());
+  double offset = 0.0;  // the parabola's vertex through best - 1, best, best + 1
+  if (best > 0 && best + 1 < residual.size()) {
+    const double left = residual[best - 1], mid = residual[best], right = residual[best + 1];
+    const double curvature = left - 2.0 * mid + right;
+    if (curvature > 0.0) offset = std::clamp(0.5 * (left - right) / curvature, -0.5, 0.5);
+  }
+  const std::size_t zero = static_cast<std::size_t>(kMaxSensorLagSamples);
+  lag.samples = static_cast<double>(best) - static_cast<double>(zero) + offset;
+  lag.seconds = lag.samples * model_of.sample_time;
+  lag.residual_as_logged = residual[zero];
+  lag.residual_at_best = residual[best];
+  lag.alpha_as_logged = alpha[zero];
+  lag.alpha_at_best = alpha[best];
+  return lag;
+}
+
+std::string sensorLagWarning(const SensorLag& lag, const std::string& source, const std::string& suffix) {
+  if (!lag.significant()) return "";
+  std::ostringstream text;
+  const double ms = 1e3 * std::abs(lag.seconds);
+  text << source << ": column 'zs_ddot" << suffix << "' is " << (lag.seconds > 0.0 ? "late" : "early") << " against 'z_def" << suffix
+       << "' by about " << numberText(ms, 2) << " ms (a delay between the two sensors' paths, or a low-pass filter on the "
+       << "accelerometer): the vehicle's force balance fits with a relative residual of " << numberText(lag.residual_at_best, 2)
+       << " (alpha " << numberText(lag.alpha_at_best, 3) << ") with it shifted " << (lag.seconds > 0.0 ? "earlier" : "later")
+       << ", " << numberText(lag.residual_as_logged, 2) << " (alpha " << numberText(lag.alpha_as_logged, 3)
+       << ") as logged (a scale error of zs_ddot or m_s can shift the best fit too, by under 1 ms for 10 %). The observer takes the two as simultaneous: alpha_hat is biased (about -0.025 per ms on the "
+       << "Appendix-A drive). Align the columns in the log (shift zs_ddot" << suffix << " by " << numberText(-lag.seconds, 2)
+       << " s) before estimating";
+  return text.str();
+}
+
 }  // namespace lpvfe::sim

@@ -59,6 +59,7 @@ struct CornerState {
   }
   void checkUnitsNow(const io::GainsFile& gains) {
     units_decided = checkUnits(units, gains, suffix).decided;
+    if (units_decided) sensor_lag = estimateSensorLag(units, gains, suffix);
     units_checked = true;
     units = io::TimeSeries{};  // its memory back
   }
@@ -69,6 +70,7 @@ struct CornerState {
   std::ptrdiff_t rate, alpha;
   io::TimeSeries units;
   bool units_checked = false, units_decided = false;
+  SensorLag sensor_lag;
   std::vector<double> noise_z_def, noise_zs_ddot;
   FaultTimingAccumulator timing;
 };
@@ -210,7 +212,7 @@ StreamedEstimate estimateStream(io::RowSource& source, StreamingEstimateSetup& s
     if (!corner.units_checked) corner.checkUnitsNow(gains);
     result.corners.push_back({corner.suffix,
                               {whiteNoiseFromFourthDifferences(corner.noise_z_def), whiteNoiseFromFourthDifferences(corner.noise_zs_ddot)},
-                              corner.units_decided});
+                              corner.units_decided, corner.sensor_lag});
   }
   for (EstimatorState& e : estimators) {
     StreamedEstimate::Estimator entry;

@@ -162,6 +162,15 @@ std::vector<Case> cases() {
        [](io::TimeSeries& l) { scaleColumn(l, "z_def", -1.0), scaleColumn(l, "zs_ddot", -1.0); }, 0, "wrote", true},
       {"a reversed sensor mended with --scale", "", "--scale zs_ddot=-1", [](io::TimeSeries& l) { scaleColumn(l, "zs_ddot", -1.0); },
        0, "wrote", true},
+      {"acceleration logged 3 ms late", "", "",
+       [](io::TimeSeries& l) {
+         for (std::size_t c = 0; c < l.names.size(); ++c) {
+           if (l.names[c] != "zs_ddot") continue;
+           const std::vector<double> original = l.columns[c];
+           for (std::size_t k = 3; k < original.size(); ++k) l.columns[c][k] = original[k - 3];
+         }
+       },
+       0, "column 'zs_ddot' is late against 'z_def' by about 3", true},
       {"no zs_ddot column", "", "", {}, 2, "no column 'zs_ddot'", false, "",
        [](std::string& text) { replaceFirst(text, ",zs_ddot,", ",acc,"); }},
       {"a column named twice", "", "", {}, 2, "column name 'z_def' appears twice", false, "",

@@ -135,5 +135,46 @@ TEST(LogSanity, ASensorLoggedWithTheOppositeSignIsRefusedAndBothReversedPass) {
   }
 }
 
+// A delay between the sensors (zs_ddot logged d samples late) made alpha_hat read 0.025 low per ms with no
+// warning (5 ms: a false alarm). The force balance finds d; none on the clean log nor on a 10 % scale error's
+// log beyond a sample.
+TEST(LogSanity, ADelayBetweenTheSensorsIsMeasuredByTheForceBalance) {
+  const io::TimeSeries clean = simulatePlant(shortAppendixA());
+  const auto delayed = [&](int samples) {
+    io::TimeSeries log = clean;
+    log.source = "drive.csv";
+    for (std::size_t c = 0; c < log.names.size(); ++c) {
+      if (log.names[c] != "zs_ddot") continue;
+      const std::vector<double> original = log.columns[c];
+      for (std::size_t k = 0; k < original.size(); ++k) log.columns[c][k] = original[k >= static_cast<std::size_t>(samples) ? k - samples : 0];
+    }
+    return log;
+  };
+  const SensorLag none = estimateSensorLag(clean, sobenGains());
+  ASSERT_TRUE(none.decided);
+  EXPECT_LT(std::abs(none.samples), 0.5);
+  EXPECT_FALSE(none.significant());
+  EXPECT_TRUE(sensorLagWarning(none, "drive.csv").empty());
+  for (const int d : {2, 5}) {
+    SCOPED_TRACE(d);
+    const SensorLag lag = estimateSensorLag(delayed(d), sobenGains());
+    std::printf("[log sanity] zs_ddot %d ms late: measured %.2f ms, residual %.3f as logged, %.3f shifted (alpha %.3f -> %.3f)\n", d,
+                1e3 * lag.seconds, lag.residual_as_logged, lag.residual_at_best, lag.alpha_as_logged, lag.alpha_at_best);
+    EXPECT_NEAR(lag.samples, d, 0.3);
+    EXPECT_TRUE(lag.significant());
+    EXPECT_NEAR(lag.alpha_at_best, 1.0, 0.05);  // aligned, the healthy damper reads healthy
+    const std::string warning = sensorLagWarning(lag, "drive.csv");
+    EXPECT_NE(warning.find("drive.csv: column 'zs_ddot' is late against 'z_def'"), std::string::npos) << warning;
+  }
+  // Early (z_def logged late) reads as a negative delay.
+  io::TimeSeries z_late = clean;
+  for (std::size_t c = 0; c < z_late.names.size(); ++c) {
+    if (z_late.names[c] != "z_def") continue;
+    const std::vector<double> original = z_late.columns[c];
+    for (std::size_t k = 3; k < original.size(); ++k) z_late.columns[c][k] = original[k - 3];
+  }
+  EXPECT_NEAR(estimateSensorLag(z_late, sobenGains()).samples, -3.0, 0.3);
+}
+
 }  // namespace
 }  // namespace lpvfe::sim

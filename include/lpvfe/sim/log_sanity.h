@@ -24,6 +24,7 @@
 // any test on one sensor a reversed sign; the vehicle can. (Which of the two sensors is reversed it cannot
 // tell: flipping z_def fits exactly as flipping zs_ddot does, the forces being odd; the message gives both
 // fixes. Both reversed is the same car seen upside down and is estimated correctly.) Too few excited samples: no verdict (the check is skipped, and says so).
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,5 +80,34 @@ struct UnitCheckModel {
 UnitCheck checkUnits(const io::TimeSeries& log, const UnitCheckModel& model, const std::string& suffix = "");
 // The same against a gains file's vehicle, sample time and rho_eps; the fix offered is `lpvfe estimate --scale`.
 UnitCheck checkUnits(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix = "");
+
+// The delay between the two sensors, by the same force balance: -(m_s zs_ddot[k + s] + F_s(z_def[k])) =
+// alpha F_ER[k] fitted for each shift s of zs_ddot against z_def, |s| <= kMaxSensorLagSamples, with z_def,
+// the rate and the model force as logged. (A 10 % scale error of zs_ddot or m_s also moves the best shift, by
+// 0.9 ms; the warning says so.) A delay d > 0 (zs_ddot logged d samples late: another ECU, a bus,
+// a low-pass filter on the accelerometer, whose group delay acts alike at the body's frequencies) fits best
+// at s = d. It matters: the observer takes the two as simultaneous, and measured on a healthy Appendix-A
+// drive alpha_hat reads -0.025 per ms of delay (5 ms: 0.86 and a false alarm; a 20 Hz low-pass on the
+// accelerometer: 0.72). Sub-sample resolution from a parabola through the best shift's neighbours.
+inline constexpr int kMaxSensorLagSamples = 20;
+// A lag is reported when it is at least this many samples and the best shift's relative residual is below
+// kSensorLagResidualRatio times the as-logged one.
+inline constexpr double kMinReportedSensorLag = 0.5;
+inline constexpr double kSensorLagResidualRatio = 0.8;
+
+struct SensorLag {
+  bool decided = false;      // enough excited samples (as for the units)
+  double samples = 0.0;      // the best shift, sub-sample (> 0: zs_ddot late)
+  double seconds = 0.0;      // samples x the sample time
+  double residual_as_logged = 0.0, residual_at_best = 0.0;  // relative residuals of the two fits
+  double alpha_as_logged = 0.0, alpha_at_best = 0.0;
+  bool significant() const {
+    return decided && std::abs(samples) >= kMinReportedSensorLag && residual_at_best < kSensorLagResidualRatio * residual_as_logged;
+  }
+};
+SensorLag estimateSensorLag(const io::TimeSeries& log, const UnitCheckModel& model, const std::string& suffix = "");
+SensorLag estimateSensorLag(const io::TimeSeries& log, const io::GainsFile& gains, const std::string& suffix = "");
+// The warning for a significant lag (empty if none): the delay, both fits, what it does to alpha_hat, the fix.
+std::string sensorLagWarning(const SensorLag& lag, const std::string& source, const std::string& suffix = "");
 
 }  // namespace lpvfe::sim

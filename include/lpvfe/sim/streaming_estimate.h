@@ -58,6 +58,7 @@ struct StreamedEstimate {
     std::string suffix;
     SensorNoise noise;
     bool units_decided = false;
+    SensorLag sensor_lag;  // zs_ddot against z_def over the first kUnitCheckSpan seconds (log_sanity.h)
   };
   std::vector<Corner> corners;
   struct Estimator {
