@@ -36,6 +36,8 @@ lpv::SynthesisSettings settingsFrom(const io::DesignConfig& c) {
   s.decay_rate = c.decay_rate;
   s.max_pole_magnitude = c.max_pole_magnitude;
   s.solver.margin = c.margin;
+  s.pole_disk_center = c.pole_disk_center;
+  s.min_damping_ratio = c.min_damping_ratio;
   return s;
 }
 
@@ -59,7 +61,7 @@ void checkSettings(const io::DesignConfig& config, const lpv::SynthesisSettings&
     if (rho_eps < 1e-6 * rho_max)
       fail("rho_eps", "(" + number(rho_eps) + " N) is below 1e-6 rho_max (" + number(rho_max) + " N): a degenerate rho grid reaching rho = 0, where alpha is unobservable");
   }
-  if (s.max_pole_magnitude > 0.0 && s.decay_rate >= s.max_pole_magnitude)
+  if (s.max_pole_magnitude > 0.0 && s.pole_disk_center == 0.0 && s.decay_rate >= s.max_pole_magnitude)
     fail("decay_rate", "(" + number(s.decay_rate) + " 1/s) must be below max_pole_magnitude (" + number(s.max_pole_magnitude) +
                            " rad/s): no eigenvalue can have real part < -decay_rate and modulus < max_pole_magnitude");
   if (s.objective == lpv::Objective::kWeightedSum && s.gamma_inf > 0.0)
@@ -144,6 +146,10 @@ int runDesign(const DesignOptions& options) {
     std::cerr << " (automatic: the smallest level with trace(N) <= " << settings.gamma_inf_factor << " x its minimum "
               << design.trace_n_minimum << "; every level > 0 is reachable, the smallest reachable is "
               << design.gamma_inf_minimum << ")";
+  if (design.certified.ok())
+    std::cerr << "\ndesign: certified for these gains (own Lyapunov matrix each): ||T_nu||_2 <= " << design.certified.h2
+              << " (" << design.certified.h2 / report.worst_h2_in_scope << " x the worst frozen), ||T_dw||_inf <= "
+              << design.certified.hinf << " 1/m (" << design.certified.hinf / report.worst_hinf_in_scope << " x)";
   std::cerr << "\ndesign: verification: " << report.failures_in_scope << " failures where guaranteed, "
             << report.failures_out_of_scope << " outside; worst decay in scope " << -report.worst_abscissa_in_scope
             << " 1/s (beta = " << design.settings.decay_rate << ")\n"
@@ -177,6 +183,11 @@ int runDesign(const DesignOptions& options) {
     // Bound over the worst frozen norm in scope: how conservative each certificate is (1 = tight).
     j["h2_bound_ratio"] = report.worst_h2_in_scope > 0.0 ? design.gammaH2() / report.worst_h2_in_scope : 0.0;
     j["hinf_bound_ratio"] = report.worst_hinf_in_scope > 0.0 ? design.gamma_inf / report.worst_hinf_in_scope : 0.0;
+    // The delivered gains' own bounds (lpv/certified_bounds.h; null if not certified) and their ratios.
+    j["certified_h2"] = design.certified.ok() ? io::Json(design.certified.h2) : io::Json();
+    j["certified_hinf"] = design.certified.ok() ? io::Json(design.certified.hinf) : io::Json();
+    j["certified_h2_ratio"] = design.certified.ok() && report.worst_h2_in_scope > 0.0 ? io::Json(design.certified.h2 / report.worst_h2_in_scope) : io::Json();
+    j["certified_hinf_ratio"] = design.certified.ok() && report.worst_hinf_in_scope > 0.0 ? io::Json(design.certified.hinf / report.worst_hinf_in_scope) : io::Json();
     j["sdp_files"] = exported;
     j["solver"] = {{"status", lmi::toString(design.summary.status)},
                    {"iterations", design.summary.iterations},

@@ -29,7 +29,7 @@ DesignConfig loadDesignConfig(const std::string& path) {
   }
   if (const auto s = root.optionalTable("synthesis")) {
     s->rejectUnknownKeys({"scheduling", "objective", "gamma_inf", "gamma_inf_factor", "theta", "rho_max", "rho_eps",
-                          "decay_rate", "max_pole_magnitude", "margin"});
+                          "decay_rate", "max_pole_magnitude", "margin", "pole_disk_center", "min_damping_ratio"});
     if (s->contains("scheduling")) c.scheduling = s->choice("scheduling", {"banded", "paper-vertex"}) == 0 ? "banded" : "paper-vertex";
     if (s->contains("objective")) c.objective = s->choice("objective", {"fixed-hinf", "weighted-sum"}) == 0 ? "fixed-hinf" : "weighted-sum";
     c.gamma_inf = s->number("gamma_inf", c.gamma_inf, NumberRule::kNonNegative);
@@ -42,6 +42,19 @@ DesignConfig loadDesignConfig(const std::string& path) {
     c.decay_rate = s->number("decay_rate", c.decay_rate, NumberRule::kNonNegative);
     c.max_pole_magnitude = s->number("max_pole_magnitude", c.max_pole_magnitude, NumberRule::kNonNegative);
     c.margin = s->number("margin", c.margin, NumberRule::kPositive);
+    c.pole_disk_center = s->number("pole_disk_center", c.pole_disk_center, NumberRule::kNonNegative);
+    if (c.pole_disk_center > 0.0 && c.max_pole_magnitude == 0.0)
+      s->fail("pole_disk_center", "needs max_pole_magnitude > 0 (the disk's radius), got max_pole_magnitude = 0");
+    // (Centre 0: the decay_rate >= max_pole_magnitude check of `lpvfe design` names decay_rate.)
+    if (c.pole_disk_center > 0.0 && c.pole_disk_center + c.max_pole_magnitude <= c.decay_rate)
+      s->fail("pole_disk_center",
+              "puts the pole disk |lambda + " + detail::formatNumber(c.pole_disk_center) + "| <= " +
+                  detail::formatNumber(c.max_pole_magnitude) + " right of -decay_rate (" + detail::formatNumber(c.decay_rate) +
+                  " 1/s): no eigenvalue can lie in both");
+    c.min_damping_ratio = s->number("min_damping_ratio", c.min_damping_ratio, NumberRule::kFraction);
+    if (c.min_damping_ratio >= 1.0)
+      s->fail("min_damping_ratio", "must be below 1 (1 would allow real eigenvalues only, an empty LMI region), got " +
+                                       detail::formatNumber(c.min_damping_ratio));
   }
   if (const auto d = root.optionalTable("discrete")) {
     d->rejectUnknownKeys({"sample_time"});

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lpvfe/lpv/certified_bounds.h"
 #include "lpvfe/vehicle/quarter_car.h"
 
 namespace lpvfe::lpv {
@@ -63,8 +64,16 @@ void validate(const SynthesisSettings& s) {
     message << "rho_eps (" << s.rho_eps << " N) is below 1e-6 rho_max: the design interval [rho_eps, rho_max] would reach rho = 0, where alpha is unobservable";
   else if (!(s.decay_rate >= 0.0)) message << "decay_rate must be >= 0 1/s, got " << s.decay_rate;
   else if (!(s.max_pole_magnitude >= 0.0)) message << "max_pole_magnitude must be >= 0 rad/s, got " << s.max_pole_magnitude;
-  else if (s.max_pole_magnitude > 0.0 && s.max_pole_magnitude <= s.decay_rate)
+  else if (s.max_pole_magnitude > 0.0 && s.pole_disk_center == 0.0 && s.max_pole_magnitude <= s.decay_rate)
     message << "max_pole_magnitude (" << s.max_pole_magnitude << " rad/s) must exceed decay_rate (" << s.decay_rate << ")";
+  else if (!(s.pole_disk_center >= 0.0) || (s.pole_disk_center > 0.0 && !(s.max_pole_magnitude > 0.0)))
+    message << "pole_disk_center must be >= 0 1/s and needs max_pole_magnitude > 0 (the disk's radius), got "
+            << s.pole_disk_center;
+  else if (s.max_pole_magnitude > 0.0 && s.pole_disk_center + s.max_pole_magnitude <= s.decay_rate)
+    message << "the pole disk |lambda + " << s.pole_disk_center << "| <= " << s.max_pole_magnitude
+            << " lies right of -decay_rate (" << s.decay_rate << " 1/s): no eigenvalue can be in both";
+  else if (!(s.min_damping_ratio >= 0.0 && s.min_damping_ratio < 1.0))
+    message << "min_damping_ratio must lie in [0, 1), got " << s.min_damping_ratio;
   else if (s.objective == Objective::kFixedHinf && !(s.gamma_inf >= 0.0))
     message << "gamma_inf must be >= 0 1/m (0: automatic), got " << s.gamma_inf;
   else if (s.objective == Objective::kFixedHinf && s.gamma_inf == 0.0 && !(s.gamma_inf_factor > 1.0))
@@ -109,20 +118,29 @@ Eigen::MatrixXd ObserverDesign::gain(double rho) const {
   return L;
 }
 
+std::string ObserverDesign::certifiedNote() const {
+  if (!certified.ok()) return "";
+  std::ostringstream text;
+  text << " (each certified for these gains with its own Lyapunov matrix; the synthesis's shared one gave trace(N) = "
+       << trace_n << ", gamma_inf = " << gamma_inf << " 1/m)";
+  return text.str();
+}
+
 std::string ObserverDesign::guarantee() const {
   std::ostringstream text;
   if (settings.scheduling == Scheduling::kBanded) {
     text << "Banded design: for every rho with " << settings.rho_eps << " N <= |rho| <= " << settings.rho_max
          << " N, frozen or varying arbitrarily fast (sign changes included: P commutes with T), the estimation error"
          << " decays at least at rate beta = " << settings.decay_rate << " 1/s, ||T_{e_alpha nu}||_2^2 <= "
-         << trace_n << " and ||T_{e_alpha dw}||_inf <= " << gamma_inf << " 1/m. For |rho| < " << settings.rho_eps
+         << h2Bound() * h2Bound() << " and ||T_{e_alpha dw}||_inf <= " << hinfBound() << " 1/m" << certifiedNote()
+         << ". For |rho| < " << settings.rho_eps
          << " N the alpha estimate is frozen (held); the other error states keep decaying at rate beta.";
   } else {
     text << "Paper vertex design: the LMIs hold at rho = " << vertex_rho[0] << " N and " << vertex_rho[1]
          << " N only. Between the vertices nothing is guaranteed (the conditions are quadratic in rho), and at"
          << " rho = 0 the alpha mode is unobservable: A_a - L C_a has an eigenvalue at 0 whatever L is. Bounds at"
-         << " the vertices: ||T_{e_alpha nu}||_2^2 <= " << trace_n << ", ||T_{e_alpha dw}||_inf <= " << gamma_inf
-         << " 1/m, decay rate " << settings.decay_rate << " 1/s.";
+         << " the vertices: ||T_{e_alpha nu}||_2^2 <= " << h2Bound() * h2Bound() << ", ||T_{e_alpha dw}||_inf <= "
+         << hinfBound() << " 1/m" << certifiedNote() << ", decay rate " << settings.decay_rate << " 1/s.";
   }
   return text.str();
 }
@@ -137,6 +155,25 @@ enum class SolveKind {
   // them without a margin, and CSDP can prove infeasibility (the right-hand side is not 0).
   kConstraintsOnly
 };
+
+// The pole-region LMIs beyond the decay half-plane at one design point, X = P A_a - Q C_a (header):
+// the disk |lambda + c| <= r and the damping sector. Non-strict: with the strict decay LMI, P > 0.
+void addPoleRegions(lmi::Problem& problem, const SynthesisSettings& settings, const AffineMatrix& P,
+                    const AffineMatrix& X, const std::string& at) {
+  if (settings.max_pole_magnitude > 0.0) {
+    const double r = settings.max_pole_magnitude, c = settings.pole_disk_center;
+    const AffineMatrix shifted = X + c * P;
+    problem.addNegativeDefinite(lmi::block({{-r * P, shifted}, {transpose(shifted), -r * P}}),
+                                (c > 0.0 ? "pole disk" : "pole magnitude") + at, 0.0);
+  }
+  if (settings.min_damping_ratio > 0.0) {
+    const double t = std::acos(settings.min_damping_ratio);
+    const AffineMatrix sym = lmi::He(X), skew = X - transpose(X);
+    problem.addNegativeDefinite(lmi::block({{std::sin(t) * sym, std::cos(t) * skew},
+                                            {std::cos(t) * transpose(skew), std::sin(t) * sym}}),
+                                "damping sector" + at, 0.0);
+  }
+}
 
 // One synthesis SDP and its variables, in the scaled coordinates.
 struct SynthesisLmis {
@@ -195,10 +232,7 @@ SynthesisLmis buildLmis(const AugmentedModel& model, const ScaledModel& m, const
       const std::string at = " at rho = " + std::to_string(rho);
       const AffineMatrix PA_QC = P * AffineMatrix(m.A0 + rho * m.A1) - lmis.Q_at_vertex[k] * AffineMatrix(m.C0 + rho * m.C1);
       problem.addNegativeDefinite(lmi::He(PA_QC) + (2.0 * settings.decay_rate) * P, "decay rate" + at, 0.0);
-      if (settings.max_pole_magnitude > 0.0) {
-        const double r = settings.max_pole_magnitude;
-        problem.addNegativeDefinite(lmi::block({{-r * P, PA_QC}, {transpose(PA_QC), -r * P}}), "pole magnitude" + at, 0.0);
-      }
+      addPoleRegions(problem, settings, P, PA_QC, at);
     }
     return lmis;
   }
@@ -224,10 +258,7 @@ SynthesisLmis buildLmis(const AugmentedModel& model, const ScaledModel& m, const
     }
     // The one strict LMI (beta = 0 included: then it is the Lyapunov inequality H_k < 0).
     problem.addNegativeDefinite(H + (2.0 * settings.decay_rate) * P, "decay rate" + at);
-    if (settings.max_pole_magnitude > 0.0) {
-      const double r = settings.max_pole_magnitude;
-      problem.addNegativeDefinite(lmi::block({{-r * P, PA_QC}, {transpose(PA_QC), -r * P}}), "pole magnitude" + at, 0.0);
-    }
+    addPoleRegions(problem, settings, P, PA_QC, at);
   }
   if (kind == SolveKind::kWeightedSum) {
     // g is in scaled units; its physical value is g / dw_scale, which is what the weight applies to.
@@ -290,7 +321,9 @@ std::string diagnose(const AugmentedModel& model, const SynthesisSettings& setti
                                 ? "on [" + text(settings.rho_eps) + ", " + text(settings.rho_max) + "] N"
                                 : "at rho = +-" + text(settings.rho_max) + " N";
   const std::string constraints = "decay_rate " + text(settings.decay_rate) + " 1/s with max_pole_magnitude " +
-                                  (settings.max_pole_magnitude > 0.0 ? text(settings.max_pole_magnitude) + " rad/s" : "off");
+                                  (settings.max_pole_magnitude > 0.0 ? text(settings.max_pole_magnitude) + " rad/s" : "off") +
+                                  (settings.pole_disk_center > 0.0 ? " (disk centred at -" + text(settings.pole_disk_center) + " 1/s)" : "") +
+                                  (settings.min_damping_ratio > 0.0 ? " and min_damping_ratio " + text(settings.min_damping_ratio) : "");
   const ObserverDesign alone = solveOnce(model, settings, SolveKind::kConstraintsOnly, "diagnosis-decay-pole", run);
   if (alone.summary.status == lmi::SolveStatus::kInfeasible) {
     return constraints + " cannot be met " + where + " for this vehicle (CSDP proved the decay and pole LMIs " +
@@ -324,6 +357,14 @@ ObserverDesign synthesizeObserver(const AugmentedModel& model, double force_max,
   const auto finish = [&](ObserverDesign design) {
     design.solves = run.solves;
     if (!design.ok() && design.failure.empty()) design.failure = diagnose(model, design.settings, design, run);
+    if (design.ok()) {
+      // The delivered gains' own bounds (certified_bounds.h), counted and exported like the other solves.
+      const SolveHook counted = [&run](const std::string& name, const lmi::Problem& problem, const lmi::SolverOptions& options) {
+        ++run.solves;
+        if (run.hook) run.hook(std::to_string(run.solves) + "-" + name, problem, options);
+      };
+      design.certified = certifyBounds(design, counted);
+    }
     design.solves = run.solves;
     return design;
   };

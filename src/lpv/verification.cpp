@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 #include <thread>
@@ -24,6 +25,22 @@ Eigen::MatrixXd withoutRowAndColumn(const Eigen::MatrixXd& M, int index) {
 }
 
 }  // namespace
+
+bool inPoleRegion(const SynthesisSettings& settings, const Eigen::MatrixXd& A, double tolerance) {
+  if (!(settings.max_pole_magnitude > 0.0) && !(settings.min_damping_ratio > 0.0)) return true;
+  const Eigen::VectorXcd eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(balanced(A), false).eigenvalues();
+  for (const std::complex<double>& lambda : eigenvalues) {
+    if (settings.max_pole_magnitude > 0.0 &&
+        std::abs(lambda + settings.pole_disk_center) > settings.max_pole_magnitude * (1.0 + 1e-6) + tolerance)
+      return false;
+    // Damping zeta = -Re / |lambda|: -Re >= zeta |lambda|. The region LMIs are non-strict, so an eigenvalue
+    // may sit on the boundary: 1e-6 relative slack for the solver's accuracy, as for the norms.
+    if (settings.min_damping_ratio > 0.0 &&
+        -lambda.real() < (settings.min_damping_ratio - 1e-6) * std::abs(lambda) - tolerance)
+      return false;
+  }
+  return true;
+}
 
 Eigen::MatrixXd balanced(const Eigen::MatrixXd& A) {
   // Parlett-Reinsch: scale row i by 1/f and column i by f (a similarity, powers of two: exact) until each
@@ -123,9 +140,11 @@ FrozenRhoCheck checkPoint(const ObserverDesign& design, double rho) {
     }
   }
   check.decay_ok = check.spectral_abscissa <= -beta + tolerance && !check.alpha_unobservable;
+  check.region_ok = inPoleRegion(design.settings, check.alpha_frozen ? withoutRowAndColumn(s.A, alpha) : s.A, tolerance);
   // Norm bounds: 1e-6 relative slack for the norms' own computational accuracy.
-  check.h2_ok = check.h2 <= design.gammaH2() * (1.0 + 1e-6);
-  check.hinf_ok = check.hinf <= design.gamma_inf * (1.0 + 1e-6);
+  // Against the tightest certified bound (the delivered gains' own, else the synthesis's).
+  check.h2_ok = check.h2 <= design.h2Bound() * (1.0 + 1e-6);
+  check.hinf_ok = check.hinf <= design.hinfBound() * (1.0 + 1e-6);
   return check;
 }
 

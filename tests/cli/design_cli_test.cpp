@@ -104,6 +104,9 @@ TEST(DesignCli, ContradictorySettingsAreExitCodeTwoWithFileAndKey) {
       {"[synthesis]\ndecay_rate = 20.0\nmax_pole_magnitude = 10.0\n", "synthesis.decay_rate"},
       {"[synthesis]\nrho_max = 10.0\nrho_eps = 12.0\n", "synthesis.rho_eps"},
       {"[synthesis]\nrho_eps = 1e-9\n", "synthesis.rho_eps"},
+      {"[synthesis]\nmin_damping_ratio = 1.0\n", "synthesis.min_damping_ratio"},
+      // The pole disk |lambda + 5| <= 10 lies right of Re = -20: no eigenvalue can decay at rate 20.
+      {"[synthesis]\ndecay_rate = 20.0\npole_disk_center = 5.0\nmax_pole_magnitude = 10.0\n", "synthesis.pole_disk_center"},
       {"[synthesis]\nobjective = \"weighted-sum\"\ngamma_inf = 3.0\n", "synthesis.gamma_inf"},
   };
   int index = 0;

@@ -61,6 +61,7 @@ TEST(Verification, DesignPointStableByOneMicroPassesTheVerification) {
   design.vertex_gain[0].row(m.alpha_index) = l * c / (c * m.C1.col(m.alpha_index))(0);
   design.settings.decay_rate = 0.0;
   design.trace_n = design.gamma_inf = std::numeric_limits<double>::max();
+  design.certified = {};  // the certified bounds belong to the designed gains, not to these
   const FrozenErrorSystem s = frozenErrorSystem(design, rho);
   ASSERT_NEAR(spectralAbscissa(s.A), -1e-6, 1e-9);
   ASSERT_GT(1e-9 * s.A.norm(), 1e-6) << "the old tolerance would not decide this point";
@@ -75,6 +76,28 @@ TEST(Verification, DesignPointStableByOneMicroPassesTheVerification) {
     EXPECT_TRUE(p.ok());
   }
   EXPECT_TRUE(seen);
+}
+
+// The pole-region test on eigenvalues: -3 +- 4i (|lambda| = 5, damping 0.6), -1 and -8 (damping 1).
+TEST(Verification, PoleRegionIsDecidedOnTheEigenvalues) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4, 4);
+  A(0, 0) = -3.0, A(0, 1) = 4.0, A(1, 0) = -4.0, A(1, 1) = -3.0;
+  A(2, 2) = -1.0, A(3, 3) = -8.0;
+  const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(4, 4) + 0.3 * Eigen::MatrixXd::Ones(4, 4);
+  A = V * A * V.inverse();  // not normal: the test reads eigenvalues, not entries
+  const double tolerance = eigenvalueTolerance(A);
+  SynthesisSettings s;
+  s.max_pole_magnitude = 8.5;
+  EXPECT_TRUE(inPoleRegion(s, A, tolerance));
+  s.max_pole_magnitude = 7.9;  // -8 is outside the disk |lambda| <= 7.9
+  EXPECT_FALSE(inPoleRegion(s, A, tolerance));
+  s.pole_disk_center = 4.0;  // |lambda + 4| <= 7.9: -8 (4), -1 (3), -3 +- 4i (4.1) inside
+  EXPECT_TRUE(inPoleRegion(s, A, tolerance));
+  s.pole_disk_center = 0.0, s.max_pole_magnitude = 0.0;
+  s.min_damping_ratio = 0.59;
+  EXPECT_TRUE(inPoleRegion(s, A, tolerance));
+  s.min_damping_ratio = 0.61;  // the complex pair has damping 0.6
+  EXPECT_FALSE(inPoleRegion(s, A, tolerance));
 }
 
 // The points checked on several threads give the report of one thread, point for point and bit for bit

@@ -8,7 +8,8 @@
 //                  damper_force (N, the online damper model's error)
 //   [synthesis]    scheduling = "banded" | "paper-vertex", objective = "fixed-hinf" | "weighted-sum",
 //                  gamma_inf (1/m, 0 = automatic), gamma_inf_factor, theta, rho_max (N, 0 = force_max),
-//                  rho_eps (N, 0 = rho_max / 10), decay_rate (1/s), max_pole_magnitude (rad/s), margin
+//                  rho_eps (N, 0 = rho_max / 10), decay_rate (1/s), max_pole_magnitude (rad/s), margin,
+//                  pole_disk_center (1/s), min_damping_ratio
 //   [discrete]     sample_time (s)
 //   [verification] points
 #include <string>
@@ -37,6 +38,8 @@ struct DesignConfig {
   double margin = 1e-6;
   double sample_time = 0.001;
   int verification_points = 1001;
+  double pole_disk_center = 0.0;   // 1/s: the pole disk |lambda + center| <= max_pole_magnitude
+  double min_damping_ratio = 0.0;  // the damping sector (0: off)
 };
 
 // InputError naming the file and key for a bad value or an unknown key.

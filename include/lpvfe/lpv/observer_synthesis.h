@@ -11,8 +11,11 @@
 //                         => ||T_{e_alpha nu}||_2^2 < trace(N)  (the paper's gamma_H2 is this squared norm)
 //   H-inf (dw -> e_alpha): [[H_k, P B_w - Q_k D_w, E^T], [*, -g I, 0], [*, *, -g I]] < 0  => ||T||_inf < g
 //   decay rate:           H_k + 2 beta P < 0  => every eigenvalue of A_a - L C_a has real part < -beta
-//   pole magnitude:       [[-r P, P A_a - Q_k C_a], [*, -r P]] < 0  => |lambda| < r (keeps the observer
-//                         implementable at the sample rate; not in the paper, 0 disables it)
+//   pole disk:            [[-r P, X_k + c P], [*, -r P]] <= 0, X_k = P A_a - Q_k C_a  => |lambda + c| <= r
+//                         (c = 0: the pole magnitude, which keeps the observer implementable at the sample
+//                         rate; not in the paper, r = 0 disables it)
+//   damping sector:       [[sin t He(X_k), cos t (X_k - X_k^T)], [*, sin t He(X_k)]] <= 0, t = acos(zeta)
+//                         => every eigenvalue has damping ratio >= zeta (|Im| <= tan t |Re|; not in the paper)
 // Objectives: kFixedHinf fixes g = gamma_inf and minimises trace(N) (the paper, Remark 5.1);
 // kWeightedSum minimises theta trace(N) + (1 - theta) g (Remark 5.1's convex sum).
 //
@@ -50,8 +53,10 @@
 // with z_ref = force_max / k_s and velocities scaled by the body mode, so a 1/5-scale car and a full-size
 // corner both give O(1) data; the gains are mapped back to SI. Units of the results: gamma_inf in 1/m
 // (alpha error per metre of road error), trace(N) dimensionless (nu is unit white noise through B_nu, D_nu).
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -82,6 +87,22 @@ struct SynthesisSettings {
   double theta = 0.5;                  // weight of trace(N) (kWeightedSum)
   double force_reference = 0.0;        // N for the scaling z_ref = force_reference / k_s (0: rho_max)
   lmi::SolverOptions solver;
+  // LMI pole regions beyond the decay half-plane (D-stability, Chilali and Gahinet 1996), 1/s:
+  // the disk |lambda + pole_disk_center| <= max_pole_magnitude (center 0: the pole-magnitude bound above), and
+  // the conic sector of damping >= min_damping_ratio (|Im lambda| <= tan(acos zeta) |Re lambda|; 0 disables it).
+  double pole_disk_center = 0.0;
+  double min_damping_ratio = 0.0;
+};
+
+// The norm bounds of the delivered gains, each certified by an analysis LMI with its own Lyapunov matrix
+// (certified_bounds.h). Infinite where not certified.
+struct CertifiedBounds {
+  double h2 = std::numeric_limits<double>::infinity();    // ||T_{e_alpha nu}||_2 <= h2 (a norm, not squared)
+  double hinf = std::numeric_limits<double>::infinity();  // ||T_{e_alpha dw}||_inf <= hinf, 1/m
+  lmi::SolveSummary h2_summary, hinf_summary;
+  // Both bounds certified: each solve converged with its LMIs satisfied (lmi::SolveSummary::ok()) and its
+  // Lyapunov matrices passed the double-precision check of certified_bounds.h.
+  bool ok() const { return std::isfinite(h2) && std::isfinite(hinf); }
 };
 
 struct ObserverDesign {
@@ -101,10 +122,18 @@ struct ObserverDesign {
   int solves = 0;                          // SDP solves this design took
   lmi::SolveSummary summary;
   std::string failure;  // empty if ok(); else what failed, e.g. "decay_rate 1400 1/s is infeasible ..."
+  // The bounds of the delivered gains, certified once L is fixed (certified_bounds.h): each norm with its
+  // own Lyapunov matrix, over the same scope as trace_n and gamma_inf. Computed by synthesizeObserver for a
+  // successful design; what the design reports as its guarantee (h2Bound(), hinfBound()).
+  CertifiedBounds certified;
 
   bool ok() const { return summary.ok(); }
   // The H2 bound as a norm: sqrt(trace N).
   double gammaH2() const { return std::sqrt(trace_n); }
+  // The tightest certified bounds: min(synthesis bound, certified bound of the delivered gains). A design
+  // rebuilt from a gains file has only the synthesis bounds.
+  double h2Bound() const { return std::min(gammaH2(), certified.h2); }
+  double hinfBound() const { return std::min(gamma_inf, certified.hinf); }
   // Whether the run-time observer freezes alpha at this rho (kBanded, |rho| < rho_eps).
   bool alphaFrozen(double rho) const;
   // L(rho) as the run-time observer uses it (saturating rho to [-rho_max, rho_max]): kBanded: L for
@@ -112,6 +141,8 @@ struct ObserverDesign {
   Eigen::MatrixXd gain(double rho) const;
   // One paragraph: the scope of the guarantee, as stated in the header above, with this design's numbers.
   std::string guarantee() const;
+  // "" or, when `certified` holds, the clause saying the bounds are the gains' own and what the synthesis gave.
+  std::string certifiedNote() const;
 };
 
 // Called before each SDP solve with a name for it ("1-h2-only", "2-level", ..., in solve order), the

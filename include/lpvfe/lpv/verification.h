@@ -1,7 +1,8 @@
 #pragma once
 // Verification of an observer design independent of its LMI certificate (docs/paper-notes.md 4.2: solver status is not
 // proof). On a dense grid of frozen rho over [-rho_max, rho_max] it computes, from the gains alone:
-//   - the spectral abscissa of A_a(rho) - L(rho) C_a(rho) (Eigen), and whether it is <= -beta;
+//   - the spectral abscissa of A_a(rho) - L(rho) C_a(rho) (Eigen), and whether it is <= -beta; whether every
+//     eigenvalue lies in the design's pole disk and damping sector;
 //   - the frozen H2 norm nu -> e_alpha (SLICOT AB13BD) against sqrt(trace N);
 //   - the frozen H-inf norm dw -> e_alpha (SLICOT AB13DD) against gamma_inf;
 // and flags every rho inside the design's claimed scope where one fails. Two special cases are reported,
@@ -26,7 +27,10 @@ struct FrozenRhoCheck {
   double h2 = 0.0;                   // ||T_{e_alpha nu}||_2 (+inf if not stable)
   double hinf = 0.0;                 // ||T_{e_alpha dw}||_inf, 1/m (+inf if not stable)
   bool decay_ok = false, h2_ok = false, hinf_ok = false;
-  bool ok() const { return decay_ok && h2_ok && hinf_ok; }
+  // Every (non-held) eigenvalue in the design's pole disk and damping sector (SynthesisSettings), within the
+  // eigenvalues' accuracy; true when the design sets no region.
+  bool region_ok = true;
+  bool ok() const { return decay_ok && h2_ok && hinf_ok && region_ok; }
 };
 
 struct VerificationReport {
@@ -54,6 +58,9 @@ VerificationReport verifyDesign(const ObserverDesign& design, int points = 1001,
 // the accuracy to which it is known: 1000 eps ||balanced A||_F, on the scale of the eigenvalues and not of
 // A's entries (which mix units). "Stable" and "decays at rate beta" are decided with this tolerance.
 Eigen::MatrixXd balanced(const Eigen::MatrixXd& A);
+// Whether every eigenvalue of A lies in the settings' pole disk |lambda + pole_disk_center| <= max_pole_magnitude
+// and damping sector (damping >= min_damping_ratio), each within `tolerance` (1/s).
+bool inPoleRegion(const SynthesisSettings& settings, const Eigen::MatrixXd& A, double tolerance);
 double spectralAbscissa(const Eigen::MatrixXd& A);
 double eigenvalueTolerance(const Eigen::MatrixXd& A);
 
