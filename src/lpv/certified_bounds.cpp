@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -14,6 +15,13 @@ namespace lpvfe::lpv {
 namespace {
 
 using lmi::AffineMatrix;
+
+// "<what> at rho = <rho>" (an ostringstream: GCC 12 warns falsely on inlined literal + std::string chains).
+std::string atRho(const char* what, double rho) {
+  std::ostringstream text;
+  text << what << " at rho = " << rho;
+  return text.str();
+}
 
 // One design point's error system in the synthesis's scaled coordinates: x~ = S x, dw~ = dw / dw_scale.
 struct ScaledErrorSystem {
@@ -116,6 +124,33 @@ bool positiveSemidefinite(const std::vector<Eigen::MatrixXd>& P) {
   return true;
 }
 
+// One Lyapunov variable per design point, each constrained P_k >= 0: banded, the same (shared) one at both.
+std::vector<AffineMatrix> lyapunovVariables(lmi::Problem& problem, const ObserverDesign& design,
+                                            const std::vector<double>& points) {
+  std::vector<AffineMatrix> P;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (design.settings.scheduling == Scheduling::kBanded && k > 0) {
+      P.push_back(P.front());
+      continue;
+    }
+    P.push_back(lyapunovVariable(problem, design, k == 0 ? "P0" : "P1"));
+    problem.addPositiveDefinite(P.back(), atRho("P >= 0", points[k]), 0.0);
+  }
+  return P;
+}
+
+// The squared bound the solver's P certifies in double precision (bestRepair), or +inf if the solve failed
+// or P is not positive semidefinite.
+template <typename Certify>
+double checkedBound(const lmi::Problem& problem, const lmi::SolveSummary& summary, const std::vector<AffineMatrix>& P,
+                    const Eigen::MatrixXd& P_syn, Certify certified) {
+  if (!summary.ok()) return std::numeric_limits<double>::infinity();
+  std::vector<Eigen::MatrixXd> values;
+  for (const AffineMatrix& p : P) values.push_back(problem.value(p, summary));
+  if (!positiveSemidefinite(values)) return std::numeric_limits<double>::infinity();
+  return bestRepair(values, P_syn, certified);
+}
+
 }  // namespace
 
 CertifiedBounds certifyBounds(const ObserverDesign& design, const SolveHook& hook) {
@@ -144,7 +179,6 @@ CertifiedBounds certifyBounds(const ObserverDesign& design, const SolveHook& hoo
   // other states' here; dividing the input alone made their response 1e7 and CSDP's point violated the LMI by
   // 2e-5, the output alone made E^T E 1e13). A point with norm 0 keeps scale 1.
   const double nu_scale = h2_frozen > 0.0 ? h2_frozen : 1.0, w_scale = hinf_frozen > 0.0 ? hinf_frozen : 1.0;
-  const bool shared = design.settings.scheduling == Scheduling::kBanded;
   // The synthesis's Lyapunov matrix in the scaled coordinates (design.P = S P~ S), for bestRepair.
   const Eigen::MatrixXd S_inv = scaling.s.cwiseInverse().asDiagonal();
   const Eigen::MatrixXd P_syn = S_inv * design.P * S_inv;
@@ -153,62 +187,40 @@ CertifiedBounds certifyBounds(const ObserverDesign& design, const SolveHook& hoo
   {  // H2: minimise t >= trace(B^T P_k B) at every point.
     lmi::Problem problem;
     const auto t = problem.scalar("t");
-    std::vector<AffineMatrix> P;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      if (shared && k > 0) P.push_back(P.front());
-      else P.push_back(lyapunovVariable(problem, design, "P" + std::to_string(k)));
-    }
+    const std::vector<AffineMatrix> P = lyapunovVariables(problem, design, points);
     for (std::size_t k = 0; k < points.size(); ++k) {
       const ScaledErrorSystem& s = systems[k];
-      const std::string at = " at rho = " + std::to_string(points[k]);
-      if (!shared || k == 0) problem.addPositiveDefinite(P[k], "P >= 0" + at, 0.0);
       problem.addNegativeDefinite(lmi::He(P[k] * AffineMatrix(s.A)) + AffineMatrix(s.E.transpose() * s.E),
-                                  "H2 Lyapunov" + at, 0.0);
+                                  atRho("H2 Lyapunov", points[k]), 0.0);
       const Eigen::MatrixXd B = s.B_nu / nu_scale;
       problem.addPositiveDefinite(t - lmi::trace(AffineMatrix(B.transpose()) * P[k] * AffineMatrix(B)),
-                                  "H2 trace" + at, 0.0);
+                                  atRho("H2 trace", points[k]), 0.0);
     }
     problem.minimize(t);
     if (hook) hook("certify-h2", problem, design.settings.solver);
     bounds.h2_summary = problem.solve(design.settings.solver);
-    if (bounds.h2_summary.ok()) {
-      std::vector<Eigen::MatrixXd> values;
-      for (const AffineMatrix& p : P) values.push_back(problem.value(p, bounds.h2_summary));
-      if (positiveSemidefinite(values))
-        bounds.h2 = std::sqrt(bestRepair(values, P_syn, [&](const std::vector<Eigen::MatrixXd>& candidate) {
-                      return h2Certified(candidate, systems, nu_scale);
-                    })) * nu_scale;
-    }
+    bounds.h2 = std::sqrt(checkedBound(problem, bounds.h2_summary, P, P_syn, [&](const std::vector<Eigen::MatrixXd>& candidate) {
+                  return h2Certified(candidate, systems, nu_scale);
+                })) * nu_scale;
   }
   {  // H-inf: minimise h = (g / w_scale)^2 subject to the bounded-real LMI of the normalised system (header).
     lmi::Problem problem;
-    const auto g = problem.scalar("h");
-    std::vector<AffineMatrix> P;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      if (shared && k > 0) P.push_back(P.front());
-      else P.push_back(lyapunovVariable(problem, design, "P" + std::to_string(k)));
-    }
+    const auto h = problem.scalar("h");
+    const std::vector<AffineMatrix> P = lyapunovVariables(problem, design, points);
     for (std::size_t k = 0; k < points.size(); ++k) {
       const ScaledErrorSystem& s = systems[k];
-      const std::string at = " at rho = " + std::to_string(points[k]);
-      if (!shared || k == 0) problem.addPositiveDefinite(P[k], "P >= 0" + at, 0.0);
       const AffineMatrix PB = P[k] * AffineMatrix(s.B_w / std::sqrt(w_scale));
-      const AffineMatrix E(s.E);
-      problem.addNegativeDefinite(lmi::block({{lmi::He(P[k] * AffineMatrix(s.A)) + AffineMatrix(s.E.transpose() * s.E / w_scale), PB},
-                                              {transpose(PB), -1.0 * g}}),
-                                  "bounded real" + at, 0.0);
+      problem.addNegativeDefinite(
+          lmi::block({{lmi::He(P[k] * AffineMatrix(s.A)) + AffineMatrix(s.E.transpose() * s.E / w_scale), PB},
+                      {transpose(PB), -1.0 * h}}),
+          atRho("bounded real", points[k]), 0.0);
     }
-    problem.minimize(g);
+    problem.minimize(h);
     if (hook) hook("certify-hinf", problem, design.settings.solver);
     bounds.hinf_summary = problem.solve(design.settings.solver);
-    if (bounds.hinf_summary.ok()) {
-      std::vector<Eigen::MatrixXd> values;
-      for (const AffineMatrix& p : P) values.push_back(problem.value(p, bounds.hinf_summary));
-      if (positiveSemidefinite(values))
-        bounds.hinf = std::sqrt(bestRepair(values, P_syn, [&](const std::vector<Eigen::MatrixXd>& candidate) {
-                        return hinfCertified(candidate, systems, w_scale);
-                      })) * w_scale / scaling.dw_scale;  // 1/m
-    }
+    bounds.hinf = std::sqrt(checkedBound(problem, bounds.hinf_summary, P, P_syn, [&](const std::vector<Eigen::MatrixXd>& candidate) {
+                    return hinfCertified(candidate, systems, w_scale);
+                  })) * w_scale / scaling.dw_scale;  // 1/m
   }
   return bounds;
 }

@@ -162,7 +162,7 @@ void addPoleRegions(lmi::Problem& problem, const SynthesisSettings& settings, co
                     const AffineMatrix& X, const std::string& at) {
   if (settings.max_pole_magnitude > 0.0) {
     const double r = settings.max_pole_magnitude, c = settings.pole_disk_center;
-    const AffineMatrix shifted = X + c * P;
+    const AffineMatrix shifted = c > 0.0 ? X + c * P : X;
     problem.addNegativeDefinite(lmi::block({{-r * P, shifted}, {transpose(shifted), -r * P}}),
                                 (c > 0.0 ? "pole disk" : "pole magnitude") + at, 0.0);
   }
