@@ -139,11 +139,16 @@ std::vector<AffineMatrix> lyapunovVariables(lmi::Problem& problem, const Observe
   return P;
 }
 
-// The squared bound the solver's P certifies in double precision (bestRepair), or +inf if the solve failed
-// or P is not positive semidefinite.
+// Minimises `objective` (after handing the problem to the hook as `name`) and returns the squared bound the
+// solver's P certifies in double precision (bestRepair), or +inf if the solve failed or P is not positive
+// semidefinite. `summary` receives the solve's.
 template <typename Certify>
-double checkedBound(const lmi::Problem& problem, const lmi::SolveSummary& summary, const std::vector<AffineMatrix>& P,
-                    const Eigen::MatrixXd& P_syn, Certify certified) {
+double solveAndCheck(lmi::Problem& problem, const AffineMatrix& objective, const char* name, const SolveHook& hook,
+                     const lmi::SolverOptions& options, const std::vector<AffineMatrix>& P, const Eigen::MatrixXd& P_syn,
+                     lmi::SolveSummary& summary, Certify certified) {
+  problem.minimize(objective);
+  if (hook) hook(name, problem, options);
+  summary = problem.solve(options);
   if (!summary.ok()) return std::numeric_limits<double>::infinity();
   std::vector<Eigen::MatrixXd> values;
   for (const AffineMatrix& p : P) values.push_back(problem.value(p, summary));
@@ -196,12 +201,11 @@ CertifiedBounds certifyBounds(const ObserverDesign& design, const SolveHook& hoo
       problem.addPositiveDefinite(t - lmi::trace(AffineMatrix(B.transpose()) * P[k] * AffineMatrix(B)),
                                   atRho("H2 trace", points[k]), 0.0);
     }
-    problem.minimize(t);
-    if (hook) hook("certify-h2", problem, design.settings.solver);
-    bounds.h2_summary = problem.solve(design.settings.solver);
-    bounds.h2 = std::sqrt(checkedBound(problem, bounds.h2_summary, P, P_syn, [&](const std::vector<Eigen::MatrixXd>& candidate) {
-                  return h2Certified(candidate, systems, nu_scale);
-                })) * nu_scale;
+    const double squared = solveAndCheck(problem, t, "certify-h2", hook, design.settings.solver, P, P_syn, bounds.h2_summary,
+                                         [&](const std::vector<Eigen::MatrixXd>& candidate) {
+                                           return h2Certified(candidate, systems, nu_scale);
+                                         });
+    bounds.h2 = std::sqrt(squared) * nu_scale;
   }
   {  // H-inf: minimise h = (g / w_scale)^2 subject to the bounded-real LMI of the normalised system (header).
     lmi::Problem problem;
@@ -215,12 +219,11 @@ CertifiedBounds certifyBounds(const ObserverDesign& design, const SolveHook& hoo
                       {transpose(PB), -1.0 * h}}),
           atRho("bounded real", points[k]), 0.0);
     }
-    problem.minimize(h);
-    if (hook) hook("certify-hinf", problem, design.settings.solver);
-    bounds.hinf_summary = problem.solve(design.settings.solver);
-    bounds.hinf = std::sqrt(checkedBound(problem, bounds.hinf_summary, P, P_syn, [&](const std::vector<Eigen::MatrixXd>& candidate) {
-                    return hinfCertified(candidate, systems, w_scale);
-                  })) * w_scale / scaling.dw_scale;  // 1/m
+    const double squared = solveAndCheck(problem, h, "certify-hinf", hook, design.settings.solver, P, P_syn,
+                                         bounds.hinf_summary, [&](const std::vector<Eigen::MatrixXd>& candidate) {
+                                           return hinfCertified(candidate, systems, w_scale);
+                                         });
+    bounds.hinf = std::sqrt(squared) * w_scale / scaling.dw_scale;  // 1/m
   }
   return bounds;
 }
