@@ -25,12 +25,12 @@ AugmentedModel sobenModel() { return buildAugmentedModel(vehicle::CornerParamete
 double simulatedGain(const ObserverDesign& design, double omega) {
   const double dt = 1e-4, duration = 4.0;
   const double lo = design.settings.rho_eps, hi = design.settings.rho_max;
+  const FrozenErrorSystem at_lo = frozenErrorSystem(design, lo), at_hi = frozenErrorSystem(design, hi);
   Eigen::VectorXd e = Eigen::VectorXd::Zero(design.model.states());
   double out_energy = 0.0, in_energy = 0.0;
   for (int step = 0; step * dt < duration; ++step) {
     const double t = step * dt;
-    const double rho = std::fmod(t * 20.0, 1.0) < 0.5 ? lo : hi;
-    const FrozenErrorSystem s = frozenErrorSystem(design, rho);
+    const FrozenErrorSystem& s = std::fmod(t * 20.0, 1.0) < 0.5 ? at_lo : at_hi;
     const auto f = [&](double time, const Eigen::VectorXd& x) -> Eigen::VectorXd {
       return s.A * x + s.B_w.col(0) * (1e-3 * std::sin(omega * time));
     };
