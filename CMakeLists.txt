@@ -106,6 +106,9 @@ lpvfe_module(ident DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io Ceres::ceres)
 lpvfe_module(sim DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io)
 lpvfe_module(codegen DEPS lpvfe_io lpvfe_estimation lpvfe_vehicle)
 lpvfe_module(report DEPS lpvfe_io)
+# Semi-active suspension control with the estimate (docs/control.md): ride metrics, laws, duty mapping, the
+# closed loop of plant, sensors, estimator and controller.
+lpvfe_module(control DEPS lpvfe_sim lpvfe_estimation lpvfe_vehicle lpvfe_io)
 # The identification's automatic differentiation (Ceres Jets carried through a recursion over every sample)
 # runs about 100x slower unoptimised: the sanitizer build optimises that one module, so its tests (and the
 # calibration inside the stress tests) stay within their time budget; the sanitizers still instrument it.
@@ -124,7 +127,7 @@ endif()
 # The licensing boundary (docs/licensing.md): every BSD module's transitive link libraries, written at
 # configure time for tests/licensing, which fails if one reaches the GPL side (SLICOT, through lpvfe_lti) or
 # CSDP, or if a BSD module's source includes one of their headers.
-set(LPVFE_BSD_MODULES kernel vehicle estimation io ident sim codegen report)
+set(LPVFE_BSD_MODULES kernel vehicle estimation io ident sim codegen report control)
 function(lpvfe_collect_links item out_var)
   set(seen ${${out_var}})
   string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" item "${item}")

@@ -28,6 +28,7 @@ lpvfe_module_tests(ident lpvfe_ident lpvfe_sim)  # the calibration tests simulat
 lpvfe_module_tests(sim lpvfe_sim lpvfe_lpv)  # lpv: the tests design observers for their logs
 lpvfe_module_tests(codegen lpvfe_codegen lpvfe_sim lpvfe_lpv)
 lpvfe_module_tests(report lpvfe_report PNG::PNG)
+lpvfe_module_tests(control lpvfe_control lpvfe_lpv)  # lpv: the closed-loop tests design an observer
 lpvfe_module_tests(stress lpvfe_stress)
 lpvfe_module_tests(campaign lpvfe_campaign lpvfe_report nlohmann_json::nlohmann_json)
 if(TARGET campaign_tests)

@@ -15,7 +15,7 @@
 
 namespace {
 
-const std::vector<std::string> kBsdModules = {"kernel", "vehicle", "estimation", "io", "ident", "sim", "codegen", "report"};
+const std::vector<std::string> kBsdModules = {"kernel", "vehicle", "estimation", "io", "ident", "sim", "codegen", "report", "control"};
 const std::vector<std::string> kSynthesisModules = {"lti", "lmi", "lpv", "stress"};
 
 // The link items of one module's line that cross the boundary: an lpvfe synthesis module, or a library
