@@ -18,8 +18,8 @@
 
 namespace lpvfe::control {
 
-double recoveredShare(double healthy, double faulty, double tolerant) {
-  if (!(faulty > healthy)) return std::numeric_limits<double>::quiet_NaN();
+double recoveredShare(double healthy, double faulty, double tolerant, double min_relative_degradation) {
+  if (!(faulty - healthy > min_relative_degradation * std::abs(healthy))) return std::numeric_limits<double>::quiet_NaN();
   return (faulty - tolerant) / (faulty - healthy);
 }
 
@@ -71,7 +71,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const io::GainsFile& 
     ControlInput input;
     input.z_def = measured.z_def;
     input.zs_ddot = measured.zs_ddot;
-    input.alpha_hat = alpha_hat + spec.alpha_offset;
+    input.alpha_hat = spec.alpha_override.value_or(alpha_hat) + spec.alpha_offset;
     input.verdict = spec.verdict_override.value_or(current);
     const ControlOutput command = controller.step(input);
     const estimation::EstimatorOutput estimate =

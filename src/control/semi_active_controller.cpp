@@ -139,10 +139,26 @@ ControlOutput SemiActiveController::step(const ControlInput& input) {
     out.d_c = fixed_duty;
     return out;
   }
-  const DutyCommand command = dutyForRequest(damper_, out.request, input.z_def, out.z_def_dot, out.alpha_used,
-                                             spec_.soft_duty, spec_.hard_duty);
-  out.d_c = command.d_c;
-  out.saturated = command.saturated;
+  if (fixed_duty >= 0.0) {
+    const DutyCommand tolerant = dutyForRequest(damper_, out.request, input.z_def, out.z_def_dot, out.alpha_used,
+                                                spec_.soft_duty, spec_.hard_duty);
+    out.d_c = tolerant.d_c;
+    out.saturated = tolerant.saturated;
+    return out;
+  }
+  // The nominal duty of the request; with a fault, the duty that makes the faulty damper deliver what the
+  // healthy one would have delivered at that duty (the request as the healthy damper meets it: its passive
+  // floor and its hardest force included).
+  const DutyCommand nominal = dutyForRequest(damper_, out.request, input.z_def, out.z_def_dot, 1.0, spec_.soft_duty,
+                                             spec_.hard_duty);
+  out.d_c = nominal.d_c;
+  out.saturated = nominal.saturated;
+  if (out.alpha_used == 1.0) return out;
+  const double healthy = damper_.saturatedStaticForce(input.z_def, out.z_def_dot, nominal.d_c);
+  const DutyCommand tolerant =
+      dutyForRequest(damper_, healthy, input.z_def, out.z_def_dot, out.alpha_used, spec_.soft_duty, spec_.hard_duty);
+  out.d_c = tolerant.d_c;
+  out.saturated = tolerant.saturated;
   return out;
 }
 

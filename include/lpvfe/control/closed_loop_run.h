@@ -9,7 +9,8 @@
 // estimator steps on (z_def[k], z_s''[k], d_c[k]) (its output lags by its rate estimator's delay, 6 samples
 // at 1 kHz by default); the metrics take the true values at t; the plant advances to t + dt with d_c[k].
 // The estimate the controller sees can be corrupted on purpose (robustness runs): alpha_offset is added to
-// alpha_hat, and verdict_override replaces the verdict (e.g. a wrongly raised "degraded").
+// alpha_hat (alpha_override, if given, replaces alpha_hat first), and verdict_override replaces the verdict
+// (e.g. a wrongly raised "degraded"). The estimator itself always runs on the true data.
 // Units: SI (m, m/s, m/s^2, N, s); duties and alpha are fractions.
 #include <optional>
 #include <vector>
@@ -30,6 +31,7 @@ struct ClosedLoopSpec {
   double travel_limit = 0.02;  // m: the suspension travel the metrics compare |z_def| with (+-20 mm: a
                                // full-size car's +-100 mm at the Soben-car's 1/5 scale)
   double alpha_offset = 0.0;   // added to alpha_hat before the controller sees it
+  std::optional<double> alpha_override;  // replaces alpha_hat (before the offset) for the controller
   std::optional<estimation::Verdict> verdict_override;  // replaces the verdict the controller sees
   estimation::LpvObserverOptions observer;
   estimation::VerdictOptions verdict;
@@ -58,7 +60,9 @@ struct ClosedLoopResult {
 ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const io::GainsFile& gains);
 
 // The share of a fault's degradation of a metric that the tolerant mode wins back:
-// (faulty - tolerant) / (faulty - healthy). NaN when the fault does not degrade the metric (faulty <= healthy).
-double recoveredShare(double healthy, double faulty, double tolerant);
+// (faulty - tolerant) / (faulty - healthy). NaN when the fault does not degrade the metric by more than
+// `min_relative_degradation` of the healthy value (faulty - healthy <= that x |healthy|): a share of a
+// difference within the run-to-run spread of the metric is not a measurement (1 / a tiny number).
+double recoveredShare(double healthy, double faulty, double tolerant, double min_relative_degradation = 0.02);
 
 }  // namespace lpvfe::control

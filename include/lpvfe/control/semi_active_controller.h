@@ -32,9 +32,11 @@
 // round) for the target u / alpha_used at (z_def, z_def_dot_hat), the target limited to +-force_max (the
 // static force saturates there), then d_c clamped to [soft_duty, hard_duty]. Nominal mode: alpha_used = 1.
 // Fault-tolerant mode: alpha_used = clamp(alpha_hat, alpha_floor, 1) when the verdict is healthy or
-// degraded, else 1 (not_excited, model_mismatch: the estimate is not trusted). The damper delivers
-// alpha sat(static force), so with alpha_hat = alpha and a feasible target the delivered force is the
-// request. The laws defined by a duty (passive, sh_add) use their duty directly in nominal mode (and
+// degraded, else 1 (not_excited, model_mismatch: the estimate is not trusted). With alpha_used < 1 the
+// target is the force the healthy damper would deliver under the same law (its static force at the nominal
+// duty: the passive floor and the hardest force included), divided by alpha_used and mapped again. The
+// damper delivers alpha sat(static force), so with alpha_hat = alpha and a feasible target the faulty
+// damper delivers the healthy damper's force. The laws defined by a duty (passive, sh_add) use their duty directly in nominal mode (and
 // whenever alpha_used = 1), and map their request (the healthy force at that duty) when alpha_used < 1.
 // Allocation-free after construction.
 #include <string>
@@ -62,7 +64,10 @@ struct ControllerSpec {
   double velocity_leak_time = 1.0;  // tau_leak of the body velocity's leaky integrator, s
   double rate_cutoff_hz = 70.0;     // the deflection-rate differentiator's cutoff, Hz
   bool fault_tolerant = false;
-  double alpha_floor = 0.3;  // the smallest alpha_hat the tolerant mapping divides by, in (0, 1]
+  // The smallest alpha_hat the tolerant mapping divides by, in (0, 1]: the compensation at most multiplies the
+  // healthy force by 1 / alpha_floor. 0.5: with a smaller floor and an alpha_hat too low (alpha 0.5 seen as
+  // 0.3), the over-compensation sustains a wheel-hop oscillation after a bump (docs/control.md, measured).
+  double alpha_floor = 0.5;
 };
 
 // Throws lpvfe::InputError (message starting with `where`, which names the file) for values out of range.
