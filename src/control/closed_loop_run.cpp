@@ -23,6 +23,16 @@ double recoveredShare(double healthy, double faulty, double tolerant, double min
   return (faulty - tolerant) / (faulty - healthy);
 }
 
+ClosedLoopSpec closedLoopSpec(const sim::Scenario& scenario) {
+  if (!scenario.control) {
+    throw InputError(scenario.source + ": has no [control] table, which a closed-loop run needs (docs/control.md)");
+  }
+  ClosedLoopSpec spec;
+  spec.scenario = scenario;
+  spec.controller = *scenario.control;
+  return spec;
+}
+
 ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const io::GainsFile& gains) {
   const sim::Scenario& scenario = spec.scenario;
   if (scenario.plant == sim::PlantModel::kFullVehicle) {
@@ -48,7 +58,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const io::GainsFile& 
   RideMetricsOptions metric_options;
   metric_options.sample_time = scenario.dt;
   metric_options.static_tyre_load = (model_vehicle.corner.m_s + model_vehicle.corner.m_us) * vehicle::kGravity;
-  metric_options.travel_limit = spec.travel_limit;
+  metric_options.travel_limit = spec.controller.travel_limit;
   metric_options.window_start = scenario.metrics_window[0];
   metric_options.window_end = scenario.metrics_window[1];
   RideMetricsAccumulator metrics(metric_options);

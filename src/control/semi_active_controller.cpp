@@ -19,6 +19,17 @@ void reject(const std::string& where, const char* key, double value, const char*
   throw InputError(message.str());
 }
 
+// The differentiator's cutoff must lie below the Nyquist frequency of the sample time.
+double checkedCutoff(double cutoff_hz, double sample_time, const std::string& where) {
+  if (sample_time > 0.0 && !(cutoff_hz < 0.5 / sample_time)) {
+    std::ostringstream message;
+    message << where << ": rate_cutoff_hz = " << cutoff_hz << " Hz must be below the Nyquist frequency "
+            << 0.5 / sample_time << " Hz of the sample time " << sample_time << " s";
+    throw InputError(message.str());
+  }
+  return cutoff_hz;
+}
+
 }  // namespace
 
 const char* toString(ControlLaw law) {
@@ -63,6 +74,9 @@ void checkControllerSpec(const ControllerSpec& spec, const std::string& where) {
     reject(where, "rate_cutoff_hz", spec.rate_cutoff_hz, "Hz must be finite and > 0");
   }
   if (!(spec.alpha_floor > 0.0 && spec.alpha_floor <= 1.0)) reject(where, "alpha_floor", spec.alpha_floor, "must be in (0, 1]");
+  if (!(spec.travel_limit > 0.0) || !std::isfinite(spec.travel_limit)) {
+    reject(where, "travel_limit", spec.travel_limit, "m must be finite and > 0");
+  }
 }
 
 DutyCommand dutyForRequest(const vehicle::ErDamper& damper, double request, double z_def, double z_def_dot,
@@ -87,13 +101,12 @@ double alphaForMapping(const ControllerSpec& spec, double alpha_hat, estimation:
 
 SemiActiveController::SemiActiveController(const ControllerSpec& spec, const vehicle::DamperParameters& damper,
                                            double sample_time, const std::string& where)
-    : spec_(spec),
+    : spec_((checkControllerSpec(spec, where), spec)),
       damper_(damper),
       sample_time_(sample_time),
       leak_(std::exp(-sample_time / spec.velocity_leak_time)),
-      rate_(estimation::DerivativeFilterOptions{sample_time, spec.rate_cutoff_hz, 0.7}) {
-  checkControllerSpec(spec, where);
-}
+      rate_(estimation::DerivativeFilterOptions{sample_time,
+                                                checkedCutoff(spec.rate_cutoff_hz, sample_time, where), 0.7}) {}
 
 void SemiActiveController::reset() {
   rate_ = estimation::DerivativeFilter(estimation::DerivativeFilterOptions{sample_time_, spec_.rate_cutoff_hz, 0.7});

@@ -335,6 +335,35 @@ void readCorners(const TomlTable& table, sim::Scenario& scenario) {
   if (any_pwm) scenario.corner_pwm = std::move(pwms);
 }
 
+// [control] (docs/control.md): every key optional; the defaults are sim::ControlSpec's.
+sim::ControlSpec readControl(const TomlTable& table) {
+  table.rejectUnknownKeys({"law", "soft_duty", "hard_duty", "c_sky", "c_ground", "hybrid_sigma", "crossover_hz",
+                           "velocity_leak_time", "rate_cutoff_hz", "fault_tolerant", "alpha_floor", "travel_limit"});
+  sim::ControlSpec c;
+  if (table.contains("law")) {
+    const sim::ControlLaw laws[] = {sim::ControlLaw::kPassiveSoft, sim::ControlLaw::kPassiveHard,
+                                    sim::ControlLaw::kSkyhook,     sim::ControlLaw::kGroundhook,
+                                    sim::ControlLaw::kHybrid,      sim::ControlLaw::kSkyhookAdd};
+    c.law = laws[table.choice("law", {"passive_soft", "passive_hard", "skyhook", "groundhook", "hybrid", "sh_add"})];
+  }
+  c.soft_duty = table.number("soft_duty", c.soft_duty, NumberRule::kFraction);
+  c.hard_duty = table.number("hard_duty", c.hard_duty, NumberRule::kFraction);
+  if (c.hard_duty < c.soft_duty) {
+    table.fail("hard_duty", "must not be below soft_duty (" + formatNumber(c.soft_duty) + "), got " + formatNumber(c.hard_duty));
+  }
+  c.c_sky = table.number("c_sky", c.c_sky, NumberRule::kNonNegative);
+  c.c_ground = table.number("c_ground", c.c_ground, NumberRule::kNonNegative);
+  c.hybrid_sigma = table.number("hybrid_sigma", c.hybrid_sigma, NumberRule::kFraction);
+  c.crossover_hz = table.number("crossover_hz", c.crossover_hz, NumberRule::kPositive);
+  c.velocity_leak_time = table.number("velocity_leak_time", c.velocity_leak_time, NumberRule::kPositive);
+  c.rate_cutoff_hz = table.number("rate_cutoff_hz", c.rate_cutoff_hz, NumberRule::kPositive);
+  c.fault_tolerant = table.boolean("fault_tolerant", c.fault_tolerant);
+  c.alpha_floor = table.number("alpha_floor", c.alpha_floor, NumberRule::kFraction);
+  if (c.alpha_floor == 0.0) table.fail("alpha_floor", "must be > 0 (the tolerant mapping divides by it), got 0");
+  c.travel_limit = table.number("travel_limit", c.travel_limit, NumberRule::kPositive);
+  return c;
+}
+
 }  // namespace
 
 sim::Scenario loadScenario(const std::string& path) { return detail::parseScenario(TomlTable::parseFile(path)); }
@@ -342,7 +371,7 @@ sim::Scenario loadScenario(const std::string& path) { return detail::parseScenar
 sim::Scenario detail::parseScenario(const TomlTable& root) {
   const std::string& path = root.file();
   root.rejectUnknownKeys({"duration", "dt", "vehicle", "plant", "road", "pwm", "fault", "corners", "sensors",
-                          "observer", "estimators", "metrics"});
+                          "observer", "estimators", "metrics", "control"});
   sim::Scenario scenario;
   scenario.source = path;
 
@@ -394,6 +423,7 @@ sim::Scenario detail::parseScenario(const TomlTable& root) {
     }
   }
   if (const auto estimators = root.optionalTable("estimators")) scenario.estimators = readEstimators(*estimators);
+  if (const auto control = root.optionalTable("control")) scenario.control = readControl(*control);
   const auto metrics = root.optionalTable("metrics");
   scenario.metrics_window = metrics ? readMetricsWindow(*metrics, scenario.duration)
                                     : std::array<double, 2>{std::min(5.0, scenario.duration / 4.0), scenario.duration};

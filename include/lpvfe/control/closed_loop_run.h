@@ -28,8 +28,7 @@ namespace lpvfe::control {
 struct ClosedLoopSpec {
   sim::Scenario scenario;  // a quarter-car plant (linear or nonlinear); duration, dt, road, fault, sensors
   ControllerSpec controller;
-  double travel_limit = 0.02;  // m: the suspension travel the metrics compare |z_def| with (+-20 mm: a
-                               // full-size car's +-100 mm at the Soben-car's 1/5 scale)
+  // (controller.travel_limit is the metrics' travel limit)
   double alpha_offset = 0.0;   // added to alpha_hat before the controller sees it
   std::optional<double> alpha_override;  // replaces alpha_hat (before the offset) for the controller
   std::optional<estimation::Verdict> verdict_override;  // replaces the verdict the controller sees
@@ -58,6 +57,11 @@ struct ClosedLoopResult {
 // Throws lpvfe::InputError for a full-vehicle scenario, a gains file whose sample time is not the
 // scenario's dt, or a bad controller spec (checkControllerSpec, naming the scenario's source).
 ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const io::GainsFile& gains);
+
+// The closed-loop spec of a scenario with a [control] table (scenario.control): the scenario and its
+// controller, every other member at its default. Throws lpvfe::InputError naming the scenario's file when
+// it has no [control] table.
+ClosedLoopSpec closedLoopSpec(const sim::Scenario& scenario);
 
 // The share of a fault's degradation of a metric that the tolerant mode wins back:
 // (faulty - tolerant) / (faulty - healthy). NaN when the fault does not degrade the metric by more than

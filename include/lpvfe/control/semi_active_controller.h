@@ -43,32 +43,18 @@
 
 #include "lpvfe/estimation/derivative_filter.h"
 #include "lpvfe/estimation/fault_verdict.h"
+#include "lpvfe/sim/scenario.h"
 #include "lpvfe/vehicle/er_damper.h"
 
 namespace lpvfe::control {
 
-enum class ControlLaw { kPassiveSoft, kPassiveHard, kSkyhook, kGroundhook, kHybrid, kSkyhookAdd };
+// The laws and the spec are the scenario's pure data (sim/scenario.h, the [control] table).
+using ControlLaw = sim::ControlLaw;
+using ControllerSpec = sim::ControlSpec;
 // "passive_soft", "passive_hard", "skyhook", "groundhook", "hybrid", "sh_add".
 const char* toString(ControlLaw law);
 // Throws lpvfe::InputError (naming `where`) for an unknown name.
 ControlLaw parseControlLaw(const std::string& name, const std::string& where);
-
-struct ControllerSpec {
-  ControlLaw law = ControlLaw::kSkyhook;
-  double soft_duty = 0.0;    // fraction: the duty range [soft_duty, hard_duty] within [0, 1]
-  double hard_duty = 1.0;
-  double c_sky = 150.0;      // N.s/m
-  double c_ground = 50.0;    // N.s/m
-  double hybrid_sigma = 0.5; // in [0, 1]: 1 skyhook, 0 groundhook
-  double crossover_hz = 3.0; // sh_add: skyhook below, ADD above, Hz
-  double velocity_leak_time = 1.0;  // tau_leak of the body velocity's leaky integrator, s
-  double rate_cutoff_hz = 70.0;     // the deflection-rate differentiator's cutoff, Hz
-  bool fault_tolerant = false;
-  // The smallest alpha_hat the tolerant mapping divides by, in (0, 1]: the compensation at most multiplies the
-  // healthy force by 1 / alpha_floor. 0.5: with a smaller floor and an alpha_hat too low (alpha 0.5 seen as
-  // 0.3), the over-compensation sustains a wheel-hop oscillation after a bump (docs/control.md, measured).
-  double alpha_floor = 0.5;
-};
 
 // Throws lpvfe::InputError (message starting with `where`, which names the file) for values out of range.
 void checkControllerSpec(const ControllerSpec& spec, const std::string& where);

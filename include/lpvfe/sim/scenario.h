@@ -31,6 +31,29 @@ struct PlantDamperSpec {
   vehicle::HysteresisParameters hysteresis;  // Model::kBoucWen only
 };
 
+// The semi-active controller of a closed-loop run: a scenario's optional [control] table (docs/control.md),
+// parsed by io/scenario_file.h, run by control/closed_loop_run.h (control/semi_active_controller.h defines
+// the laws and the keys' meaning). Pure data.
+enum class ControlLaw { kPassiveSoft, kPassiveHard, kSkyhook, kGroundhook, kHybrid, kSkyhookAdd };
+struct ControlSpec {
+  ControlLaw law = ControlLaw::kSkyhook;
+  double soft_duty = 0.0;    // fraction: the duty range [soft_duty, hard_duty] within [0, 1]
+  double hard_duty = 1.0;
+  double c_sky = 150.0;      // N.s/m
+  double c_ground = 50.0;    // N.s/m
+  double hybrid_sigma = 0.5; // in [0, 1]: 1 skyhook, 0 groundhook
+  double crossover_hz = 3.0; // sh_add: skyhook below, ADD above, Hz
+  double velocity_leak_time = 1.0;  // the body velocity's leaky integrator, s
+  double rate_cutoff_hz = 70.0;     // the controller's deflection-rate differentiator, Hz
+  bool fault_tolerant = false;
+  // The smallest alpha_hat the tolerant mapping divides by, in (0, 1]: the compensation at most multiplies
+  // the healthy force by 1 / alpha_floor. 0.5: with a smaller floor and an alpha_hat too low (alpha 0.5
+  // seen as 0.3), the over-compensation sustains a wheel-hop oscillation after a bump (docs/control.md).
+  double alpha_floor = 0.5;
+  double travel_limit = 0.02;  // m: the suspension travel the metrics compare |z_def| with (+-20 mm: a
+                               // full-size car's +-100 mm at the Soben-car's 1/5 scale)
+};
+
 using vehicle::FaultSpec;
 using vehicle::PwmSpec;
 using vehicle::RoadSpec;
@@ -54,6 +77,7 @@ struct Scenario {
   double road_frequency_error = 0.15;  // relative error of the observer's road model frequency
   std::vector<std::string> estimators = {"lpv"};
   std::array<double, 2> metrics_window = {5.0, 80.0};  // s
+  std::optional<ControlSpec> control;  // [control]: absent for an open-loop run (the duty from [pwm])
 };
 
 }  // namespace lpvfe::sim
