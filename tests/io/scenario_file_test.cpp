@@ -342,7 +342,7 @@ INSTANTIATE_TEST_SUITE_P(
                     "sampled at least a few times per period, got 0.02"},
         BadScenario{"UnknownTopLevelKey", "durration = 1\n" + kMinimal,
                     "unknown key 'durration'; known keys at the top level: duration, dt, vehicle, plant, road, pwm, "
-                    "fault, corners, sensors, observer, estimators, metrics"},
+                    "fault, corners, sensors, observer, estimators, metrics, control"},
         BadScenario{"UnknownRoadKey", kMinimal + "amplitdue = 0.01\n",
                     "unknown key 'road.amplitdue'; known keys in [road]: kind, speed, right_track_scale, "
                     "right_track_delay, amplitude, frequency, phase"},
