@@ -29,6 +29,16 @@ ClosedLoopSpec randomRoadRun(ControlLaw law, double alpha, bool tolerant) {
   return spec;
 }
 
+// The skyhook's healthy and uncompensated faulty runs, which both tests compare with (run once per program).
+struct References {
+  ClosedLoopResult healthy, faulty;
+};
+const References& references() {
+  static const References r{runClosedLoop(randomRoadRun(ControlLaw::kSkyhook, 1.0, false), testing::sobenGains()),
+                            runClosedLoop(randomRoadRun(ControlLaw::kSkyhook, 0.5, false), testing::sobenGains())};
+  return r;
+}
+
 void print(const char* label, const ClosedLoopResult& r) {
   std::printf("%-28s wk_rms %.4f m/s^2  vdv %.4f  tyre %.4f  travel %.3f  alpha_hat_end %.3f  tolerant %.2f  saturated %.2f\n",
               label, r.metrics.wk_rms, r.metrics.vdv, r.metrics.tyre_load_ratio, r.metrics.travel_used,
@@ -37,8 +47,8 @@ void print(const char* label, const ClosedLoopResult& r) {
 
 TEST(ClosedLoop, TheTolerantSkyhookWinsBackRoadHoldingTheFaultCosts) {
   const io::GainsFile& gains = testing::sobenGains();
-  const ClosedLoopResult healthy = runClosedLoop(randomRoadRun(ControlLaw::kSkyhook, 1.0, false), gains);
-  const ClosedLoopResult faulty = runClosedLoop(randomRoadRun(ControlLaw::kSkyhook, 0.5, false), gains);
+  const ClosedLoopResult& healthy = references().healthy;
+  const ClosedLoopResult& faulty = references().faulty;
   const ClosedLoopResult tolerant = runClosedLoop(randomRoadRun(ControlLaw::kSkyhook, 0.5, true), gains);
   print("skyhook healthy", healthy);
   print("skyhook faulty (50 %)", faulty);
@@ -66,8 +76,8 @@ TEST(ClosedLoop, TheTolerantSkyhookWinsBackRoadHoldingTheFaultCosts) {
 
 TEST(ClosedLoop, AWrongEstimateOrAWronglyRaisedAlarmDoesNotDestabiliseTheLoop) {
   const io::GainsFile& gains = testing::sobenGains();
-  const ClosedLoopResult healthy = runClosedLoop(randomRoadRun(ControlLaw::kSkyhook, 1.0, false), gains);
-  const ClosedLoopResult faulty = runClosedLoop(randomRoadRun(ControlLaw::kSkyhook, 0.5, false), gains);
+  const ClosedLoopResult& healthy = references().healthy;
+  const ClosedLoopResult& faulty = references().faulty;
   const double worst_tyre = std::max(healthy.metrics.tyre_load_ratio, faulty.metrics.tyre_load_ratio);
   const double worst_wk = std::max(healthy.metrics.wk_rms, faulty.metrics.wk_rms);
   // alpha_hat - 0.2 = 0.3 is mapped with the floor 0.5 (semi_active_controller.h); the floor is lowered
