@@ -57,11 +57,15 @@ find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/lpvfe/version.h @ONLY)
 
 # One static library per module folder under src/ (see docs/architecture.md).
-# lpvfe_module(NAME DEPS ...) globs src/NAME/*.cpp so adding a file needs no CMake edit.
+# lpvfe_module(NAME DEPS ...) globs src/NAME/*.cpp so adding a file needs no CMake edit; FOLDER names another
+# folder under src/ (the workflow layer's design part, src/workflow/design, is the module workflow_design).
 function(lpvfe_module name)
-  cmake_parse_arguments(ARG "" "" "DEPS;INCLUDES" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp ${PROJECT_SOURCE_DIR}/src/${name}/*.c
-                    ${PROJECT_SOURCE_DIR}/src/${name}/*.f)
+  cmake_parse_arguments(ARG "" "FOLDER" "DEPS;INCLUDES" ${ARGN})
+  if(NOT ARG_FOLDER)
+    set(ARG_FOLDER ${name})
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${ARG_FOLDER}/*.cpp ${PROJECT_SOURCE_DIR}/src/${ARG_FOLDER}/*.c
+                    ${PROJECT_SOURCE_DIR}/src/${ARG_FOLDER}/*.f)
   if(sources)
     add_library(lpvfe_${name} STATIC ${sources})
     target_include_directories(lpvfe_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated
@@ -106,6 +110,11 @@ lpvfe_module(ident DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io Ceres::ceres)
 lpvfe_module(sim DEPS lpvfe_vehicle lpvfe_estimation lpvfe_io)
 lpvfe_module(codegen DEPS lpvfe_io lpvfe_estimation lpvfe_vehicle)
 lpvfe_module(report DEPS lpvfe_io)
+# The workflow layer under the CLI (and the Python bindings): the run-time part (estimate a log, run a
+# scenario, identify and calibrate a damper, mimic a fault) is BSD; the design part (design, analyze, the
+# default design, reproduce) links the synthesis side.
+lpvfe_module(workflow DEPS lpvfe_sim lpvfe_ident lpvfe_estimation lpvfe_io lpvfe_vehicle)
+lpvfe_module(workflow_design FOLDER workflow/design DEPS lpvfe_workflow lpvfe_lpv lpvfe_report lpvfe_io tomlplusplus::tomlplusplus)
 # The identification's automatic differentiation (Ceres Jets carried through a recursion over every sample)
 # runs about 100x slower unoptimised: the sanitizer build optimises that one module, so its tests (and the
 # calibration inside the stress tests) stay within their time budget; the sanitizers still instrument it.
@@ -124,7 +133,7 @@ endif()
 # The licensing boundary (docs/licensing.md): every BSD module's transitive link libraries, written at
 # configure time for tests/licensing, which fails if one reaches the GPL side (SLICOT, through lpvfe_lti) or
 # CSDP, or if a BSD module's source includes one of their headers.
-set(LPVFE_BSD_MODULES kernel vehicle estimation io ident sim codegen report)
+set(LPVFE_BSD_MODULES kernel vehicle estimation io ident sim codegen report workflow)
 function(lpvfe_collect_links item out_var)
   set(seen ${${out_var}})
   string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" item "${item}")

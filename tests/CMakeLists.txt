@@ -36,6 +36,10 @@ if(TARGET campaign_tests)
   target_compile_definitions(campaign_tests PRIVATE LPVFE_MPIRUN="$<IF:$<BOOL:${LPVFE_MPIRUN}>,${LPVFE_MPIRUN},>"
                                                     LPVFE_WITH_MPI=$<BOOL:${LPVFE_MPI}>)
 endif()
+lpvfe_module_tests(workflow lpvfe_workflow_design lpvfe_workflow)
+if(TARGET workflow_tests)
+  add_dependencies(workflow_tests lpvfe)  # a summary is compared with what the built CLI prints
+endif()
 lpvfe_module_tests(cli lpvfe_io nlohmann_json::nlohmann_json PNG::PNG)
 lpvfe_module_tests(licensing)  # reads the source tree and the configure-time link listing
 if(TARGET licensing_tests)

@@ -1,154 +1,38 @@
-// lpvfe analyze GAINS [--out DIR] [--points N] [--json]: verifies a gains file on its own (the gains the
-// run-time observer will use, not the solver's certificate), prints the verification as a table and writes
-// the CSV data behind the paper's Figs 6 and 7:
-//   DIR/verification.csv        rho, in_scope, alpha_frozen, alpha_unobservable, spectral_abscissa, h2, hinf, ok
-//   DIR/sigma_road_error.csv    omega (rad/s), then sigma_max of T_{e_alpha dw} (1/m) per frozen rho (Fig 6)
-//   DIR/sigma_noise.csv         omega (rad/s), then sigma_max of T_{e_alpha nu} per frozen rho (Fig 7)
-// A rho where the curve has no meaning (alpha frozen, or unobservable at rho = 0) gets no column; the table
-// and the JSON say why.
-#include <filesystem>
-#include <iomanip>
+// lpvfe analyze GAINS [--out DIR] [--points N] [--json]: verifies a gains file on its own, prints the
+// verification as a table and writes the CSV data behind the paper's Figs 6 and 7 (workflow/design/analyze.h).
 #include <iostream>
-#include <sstream>
 
-#include "command_api.h"
 #include "commands.h"
-#include "gains_loading.h"
-#include "lpvfe/error.h"
-#include "lpvfe/io/gains_file.h"
-#include "lpvfe/io/json.h"
-#include "lpvfe/io/output_transaction.h"
-#include "lpvfe/io/time_series.h"
-#include "lpvfe/lpv/frequency_analysis.h"
-#include "lpvfe/lpv/gains_export.h"
-#include "lpvfe/lti/frequency_response.h"
+#include "lpvfe/workflow/design/analyze.h"
+#include "lpvfe/workflow/gains_loading.h"
 
 namespace lpvfe::cli {
 namespace {
 
-std::string rhoName(double rho) {
-  std::ostringstream s;
-  s << "rho_" << std::setprecision(6) << rho;
-  return s.str();
-}
+struct AnalyzeCommandOptions {
+  std::string gains;
+  workflow::AnalyzeOptions run;
+  bool allow_edited_gains = false;
+  bool json = false;
+};
 
-void writeSigma(const std::vector<lpv::SigmaCurve>& curves, const std::vector<double>& omegas, const std::string& path) {
-  io::TimeSeries table;
-  table.source = path;
-  table.add("omega", omegas);
-  for (const auto& curve : curves) {
-    if (curve.status == "ok") table.add(rhoName(curve.rho), curve.sigma);
-  }
-  io::writeTimeSeriesCsv(table, path);
-}
-
-io::Json curvesJson(const std::vector<lpv::SigmaCurve>& curves) {
-  io::Json list = io::Json::array();
-  for (const auto& c : curves) {
-    io::Json entry = {{"rho", c.rho}, {"status", c.status}};
-    if (c.status == "ok") entry["peak"] = c.peak;
-    list.push_back(entry);
-  }
-  return list;
+int runAnalyze(const AnalyzeCommandOptions& options) {
+  workflow::checkAnalyzeOptions(options.run);
+  const io::GainsFile gains = workflow::loadGains(options.gains, options.allow_edited_gains, "analyze", std::cerr);
+  const workflow::AnalyzeResult result = workflow::analyze(gains, options.run);
+  workflow::printAnalysis(result, gains, options.gains, options.run, options.json ? std::cerr : std::cout);
+  if (options.json) std::cout << workflow::summaryJson(result, gains, options.gains, options.run).dump() << "\n";
+  return result.guaranteeHolds() ? 0 : 1;
 }
 
 }  // namespace
 
-int runAnalyze(const AnalyzeOptions& options) {
-  if (options.points < 3) throw InputError("--points must be at least 3, got " + std::to_string(options.points));
-  const io::GainsFile gains = loadGains(options.gains, options.allow_edited_gains, "analyze");
-  const lpv::ObserverDesign design = lpv::designFromGainsFile(gains);
-  const lpv::VerificationReport report = lpv::verifyDesign(design, options.points);
-  // The three CSVs appear together or not at all, and a directory made for them is removed on failure.
-  io::OutputTransaction outputs;
-  outputs.createDirectories(options.out);
-
-  io::TimeSeries table;
-  table.source = options.out + "/verification.csv";
-  std::vector<double> rho, in_scope, frozen, unobservable, abscissa, h2, hinf, ok;
-  for (const auto& p : report.points) {
-    rho.push_back(p.rho);
-    in_scope.push_back(p.in_scope);
-    frozen.push_back(p.alpha_frozen);
-    unobservable.push_back(p.alpha_unobservable);
-    abscissa.push_back(p.spectral_abscissa);
-    h2.push_back(p.h2);
-    hinf.push_back(p.hinf);
-    ok.push_back(p.ok());
-  }
-  table.add("rho", rho);
-  table.add("in_scope", in_scope);
-  table.add("alpha_frozen", frozen);
-  table.add("alpha_unobservable", unobservable);
-  table.add("spectral_abscissa", abscissa);
-  table.add("h2", h2);
-  table.add("hinf", hinf);
-  table.add("ok", ok);
-  io::writeTimeSeriesCsv(table, table.source);
-
-  const std::vector<double> omegas = lti::logspace(0.1, 1e4, 400);
-  const std::vector<double> figure_rhos = lpv::figureRhoValues(design.settings.rho_max);
-  const auto road_curves = lpv::sigmaCurves(design, figure_rhos, omegas, lpv::ErrorInput::kRoadError);
-  const auto noise_curves = lpv::sigmaCurves(design, figure_rhos, omegas, lpv::ErrorInput::kNoise);
-  writeSigma(road_curves, omegas, options.out + "/sigma_road_error.csv");
-  writeSigma(noise_curves, omegas, options.out + "/sigma_noise.csv");
-  outputs.commit();
-
-  std::ostream& text = options.json ? std::cerr : std::cout;
-  text << "gains " << options.gains << ": " << gains.scheduling << " design for " << gains.vehicle.name << ", made by lpvfe "
-       << gains.software_version << " on " << gains.created << "\n"
-       << "bounds: trace(N) = " << gains.trace_n << ", gamma_inf = " << gains.gamma_inf << " 1/m, decay rate "
-       << gains.decay_rate << " 1/s\n\n"
-       << std::setw(10) << "rho (N)" << std::setw(10) << "scope" << std::setw(14) << "max Re(eig)" << std::setw(13)
-       << "||T_nu||_2" << std::setw(15) << "||T_dw||_inf" << "  verdict\n";
-  // The table shows the figure rhos and the band edges; the CSV has every point.
-  std::vector<double> shown = figure_rhos;
-  if (gains.rho_eps > 0.0) {
-    shown.push_back(gains.rho_eps);
-    shown.push_back(-gains.rho_eps);
-  }
-  std::sort(shown.begin(), shown.end());
-  for (double r : shown) {
-    const auto& p = *std::min_element(report.points.begin(), report.points.end(),
-                                      [r](const auto& a, const auto& b) { return std::abs(a.rho - r) < std::abs(b.rho - r); });
-    std::string verdict = p.ok() ? "ok" : "FAILS";
-    if (p.alpha_frozen) verdict += " (alpha frozen: held, not driven)";
-    if (p.alpha_unobservable) verdict += " (alpha unobservable: eigenvalue at 0)";
-    if (!p.in_scope) verdict += " [no guarantee claimed]";
-    text << std::setw(10) << p.rho + 0.0 /* no "-0" */ << std::setw(10) << (p.in_scope ? "yes" : "no") << std::setw(14) << p.spectral_abscissa
-         << std::setw(13) << p.h2 << std::setw(15) << p.hinf << "  " << verdict << "\n";
-  }
-  text << "\n" << report.points.size() << " frozen rho values checked: " << report.failures_in_scope
-       << " failures where the design claims its guarantee, " << report.failures_out_of_scope << " outside\n"
-       << gains.guarantee << "\nwrote " << options.out << "/{verification,sigma_road_error,sigma_noise}.csv\n";
-
-  if (options.json) {
-    io::Json j;
-    j["gains"] = options.gains;
-    j["scheduling"] = gains.scheduling;
-    j["trace_n"] = gains.trace_n;
-    j["gamma_inf"] = gains.gamma_inf;
-    j["verification"] = {{"points", report.points.size()},
-                         {"failures_in_scope", report.failures_in_scope},
-                         {"failures_out_of_scope", report.failures_out_of_scope},
-                         {"guarantee_holds", report.guaranteeHolds()},
-                         {"worst_abscissa_in_scope", report.worst_abscissa_in_scope},
-                         {"worst_h2_in_scope", report.worst_h2_in_scope},
-                         {"worst_hinf_in_scope", report.worst_hinf_in_scope}};
-    j["figure_6"] = curvesJson(road_curves);
-    j["figure_7"] = curvesJson(noise_curves);
-    j["out"] = options.out;
-    std::cout << j.dump() << "\n";
-  }
-  return report.guaranteeHolds() ? 0 : 1;
-}
-
 void registerAnalyze(CLI::App& app) {
-  static AnalyzeOptions options;
+  static AnalyzeCommandOptions options;
   auto* sub = app.add_subcommand("analyze", "Verify a gains file on a dense rho grid and write the data of Figs 6-7");
   sub->add_option("GAINS", options.gains, "gains file written by lpvfe design")->required();
-  sub->add_option("--out", options.out, "directory for the CSV data")->capture_default_str();
-  sub->add_option("--points", options.points, "number of frozen rho values to check")->capture_default_str();
+  sub->add_option("--out", options.run.out, "directory for the CSV data")->capture_default_str();
+  sub->add_option("--points", options.run.points, "number of frozen rho values to check")->capture_default_str();
   addAllowEditedGainsFlag(sub, options.allow_edited_gains);
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout (the table goes to stderr)");
   addCommand(sub, [] { return guarded("analyze", &options.json, [] { return runAnalyze(options); }); });

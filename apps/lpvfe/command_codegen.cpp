@@ -9,8 +9,8 @@
 #include <iostream>
 
 #include "commands.h"
-#include "estimator_setup.h"
-#include "gains_loading.h"
+#include "lpvfe/workflow/verdict_defaults.h"
+#include "lpvfe/workflow/gains_loading.h"
 #include "lpvfe/codegen/observer_codegen.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/gains_file.h"
@@ -29,10 +29,10 @@ struct CodegenCommandOptions {
 };
 
 int runCodegen(const CodegenCommandOptions& options) {
-  const io::GainsFile gains = loadGains(options.gains, options.allow_edited_gains, "codegen");
+  const io::GainsFile gains = workflow::loadGains(options.gains, options.allow_edited_gains, "codegen", std::cerr);
   codegen::CodegenOptions settings;
   settings.precision = options.single ? codegen::Precision::kFloat : codegen::Precision::kDouble;
-  settings.alarm = defaultAlarm();
+  settings.alarm = workflow::defaultAlarm();
   const codegen::GeneratedObserver generated = codegen::generateObserver(gains, settings);
   // The five files appear together or not at all; a directory made for them is removed on failure.
   io::OutputTransaction outputs;

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "commands.h"
-#include "gains_loading.h"
+#include "lpvfe/workflow/gains_loading.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/io/gains_file.h"
@@ -48,7 +48,7 @@ int runReport(const ReportOptions& options) {
   double rho_eps = std::nan("");
   std::string band_source = "read off the run (smallest |rho_lpv| at which alpha was updated)";
   if (!options.gains.empty()) {
-    rho_eps = loadGains(options.gains, options.allow_edited_gains, "report").rho_eps;
+    rho_eps = workflow::loadGains(options.gains, options.allow_edited_gains, "report", std::cerr).rho_eps;
     band_source = "rho_eps of " + options.gains;
   }
   const report::RunFigureSet set = report::standardRunFigures(run, rho_eps);  // NaN: read off the run per corner

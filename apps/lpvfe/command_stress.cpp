@@ -11,7 +11,7 @@
 #include <optional>
 
 #include "commands.h"
-#include "estimator_setup.h"
+#include "lpvfe/workflow/verdict_defaults.h"
 #include "lpvfe/error.h"
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/io/json.h"
@@ -90,7 +90,7 @@ int runStress(const StressCommandOptions& options) {
 
   stress::StressOptions stress_options;
   stress_options.calibrate = !options.no_calibrate;
-  stress_options.verdict = defaultVerdict();
+  stress_options.verdict = workflow::defaultVerdict();
   if (options.decay_rate) {
     if (!(*options.decay_rate > 0.0) || !std::isfinite(*options.decay_rate)) {
       throw InputError("--decay-rate " + numberText(*options.decay_rate) + " must be a positive rate in 1/s");

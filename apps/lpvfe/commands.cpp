@@ -46,6 +46,12 @@ int guarded(const std::string& command, const bool* json, const std::function<in
   }
 }
 
+void addAllowEditedGainsFlag(CLI::App* subcommand, bool& allow_edited) {
+  subcommand->add_flag("--allow-edited-gains", allow_edited,
+                       "use a gains file whose content no longer matches its digest (edited after lpvfe design wrote\n"
+                       "it), with a warning; its content is still checked");
+}
+
 std::vector<std::string> commaSeparated(const std::string& text) {
   std::vector<std::string> items;
   std::stringstream stream(text);

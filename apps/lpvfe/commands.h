@@ -21,6 +21,9 @@ int guarded(const std::string& command, const std::function<int()>& body);
 // The same; when *json is true on failure, also prints the error object of error_json.h on stdout.
 int guarded(const std::string& command, const bool* json, const std::function<int()>& body);
 
+// Adds the --allow-edited-gains flag to a subcommand that reads a gains file.
+void addAllowEditedGainsFlag(CLI::App* subcommand, bool& allow_edited);
+
 // The items of a comma-separated option value ("lpv,smo"), empty items dropped.
 std::vector<std::string> commaSeparated(const std::string& text);
 

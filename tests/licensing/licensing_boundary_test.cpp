@@ -15,8 +15,13 @@
 
 namespace {
 
-const std::vector<std::string> kBsdModules = {"kernel", "vehicle", "estimation", "io", "ident", "sim", "codegen", "report"};
-const std::vector<std::string> kSynthesisModules = {"lti", "lmi", "lpv", "stress"};
+const std::vector<std::string> kBsdModules = {"kernel", "vehicle", "estimation", "io", "ident", "sim", "codegen", "report",
+                                              "workflow"};
+const std::vector<std::string> kSynthesisModules = {"lti", "lmi", "lpv", "stress", "workflow_design"};
+// The workflow layer's design part lives inside the BSD part's folders (src/workflow/design,
+// include/lpvfe/workflow/design): it is the GPL module workflow_design, skipped by the BSD scan and
+// forbidden to BSD includes.
+const std::string kSynthesisSubfolder = "design";
 
 // The link items of one module's line that cross the boundary: an lpvfe synthesis module, or a library
 // whose name says SLICOT or CSDP (Debian's libslicot, libsdp).
@@ -39,7 +44,7 @@ std::vector<std::string> forbiddenLinks(const std::string& links) {
 // "line N: #include ..." for every include of a synthesis module's header in `text`.
 std::vector<std::string> forbiddenIncludes(const std::string& text) {
   std::vector<std::string> found;
-  const std::regex include(R"(^\s*#\s*include\s*[<"](lpvfe/)?(lti|lmi|lpv|stress)/[^>"]*[>"])");
+  const std::regex include(R"(^\s*#\s*include\s*[<"](lpvfe/)?(lti|lmi|lpv|stress|workflow/design)/[^>"]*[>"])");
   std::stringstream lines(text);
   std::string line;
   for (int number = 1; std::getline(lines, line); ++number) {
@@ -57,6 +62,8 @@ TEST(LicensingBoundary, TheCheckersCatchAViolation) {
                 .size(),
             2u);
   EXPECT_EQ(forbiddenIncludes("#include \"lti/slicot.h\"\n").size(), 1u);  // a private header of src/lti
+  EXPECT_EQ(forbiddenIncludes("#include \"lpvfe/workflow/design/design.h\"\n").size(), 1u);
+  EXPECT_TRUE(forbiddenIncludes("#include \"lpvfe/workflow/estimate.h\"\n").empty());
   EXPECT_TRUE(forbiddenIncludes("#include \"lpvfe/io/gains_file.h\"\n// lpvfe/lti/ is not included here\n").empty());
 }
 
@@ -83,7 +90,12 @@ TEST(LicensingBoundary, NoRunTimeSourceIncludesASynthesisHeader) {
   for (const std::string& module : kBsdModules) {
     for (const std::filesystem::path& folder : {root / "src" / module, root / "include" / "lpvfe" / module}) {
       if (!std::filesystem::exists(folder)) continue;
-      for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+      for (auto it = std::filesystem::recursive_directory_iterator(folder); it != std::filesystem::recursive_directory_iterator(); ++it) {
+        const auto& entry = *it;
+        if (module == "workflow" && entry.is_directory() && entry.path().filename() == kSynthesisSubfolder) {
+          it.disable_recursion_pending();
+          continue;
+        }
         if (!entry.is_regular_file()) continue;
         std::ifstream file(entry.path());
         std::stringstream text;

@@ -1,5 +1,5 @@
 // Shared output of `lpvfe identify` and `lpvfe calibrate`. See damper_report.h.
-#include "damper_report.h"
+#include "lpvfe/workflow/damper_report.h"
 
 #include <array>
 #include <charconv>
@@ -10,7 +10,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/io/time_series.h"
 
-namespace lpvfe::cli {
+namespace lpvfe::workflow {
 
 std::string tomlNumber(double value) {
   char buffer[64];
@@ -266,4 +266,4 @@ void writeFitSeries(const ident::IdentificationResult& result, const std::string
   io::writeTimeSeries(figure, path);
 }
 
-}  // namespace lpvfe::cli
+}  // namespace lpvfe::workflow

@@ -7,7 +7,7 @@
 
 #include "lpvfe/io/time_series.h"
 
-namespace lpvfe::cli {
+namespace lpvfe::workflow {
 
 // --map NAME=COLUMN: the log's COLUMN is renamed NAME (e.g. --map z_def=deflection_m); on the column names
 // alone for a streamed log (`source` names it in messages).
@@ -21,4 +21,4 @@ std::vector<std::pair<std::string, double>> parseScales(const std::vector<std::s
 // --scale COLUMN=FACTOR: the column is multiplied by FACTOR (finite, nonzero), e.g. zs_ddot=9.80665 for g.
 void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales);
 
-}  // namespace lpvfe::cli
+}  // namespace lpvfe::workflow

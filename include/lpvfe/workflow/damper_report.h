@@ -8,7 +8,7 @@
 #include "lpvfe/ident/damper_identification.h"
 #include "lpvfe/io/json.h"
 
-namespace lpvfe::cli {
+namespace lpvfe::workflow {
 
 // Shortest text that reads back as the same double, always with a '.' or an exponent so TOML reads a float.
 std::string tomlNumber(double value);
@@ -42,4 +42,4 @@ void addIdentificationJson(const ident::IdentificationResult& result, io::Json& 
 // The fit figure's series (t, <measured_name>, F_model) written to `path` (--fit-csv; the paper's Fig 3).
 void writeFitSeries(const ident::IdentificationResult& result, const std::string& path, const std::string& measured_name);
 
-}  // namespace lpvfe::cli
+}  // namespace lpvfe::workflow

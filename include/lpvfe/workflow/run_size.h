@@ -10,10 +10,10 @@
 
 #include "lpvfe/sim/scenario.h"
 
-namespace lpvfe::cli {
+namespace lpvfe::workflow {
 
 inline constexpr double kColumnsPerCorner = 12.0;
 
 void refuseRunsThatDoNotFit(const sim::Scenario& scenario, const std::string& source, const std::string& output);
 
-}  // namespace lpvfe::cli
+}  // namespace lpvfe::workflow

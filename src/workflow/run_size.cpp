@@ -1,4 +1,4 @@
-#include "run_size.h"
+#include "lpvfe/workflow/run_size.h"
 
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/number_text.h"
 
-namespace lpvfe::cli {
+namespace lpvfe::workflow {
 namespace {
 
 std::string gib(double bytes) { return numberText(bytes / (1024.0 * 1024.0 * 1024.0), 3) + " GiB"; }
@@ -41,4 +41,4 @@ void refuseRunsThatDoNotFit(const sim::Scenario& scenario, const std::string& so
   }
 }
 
-}  // namespace lpvfe::cli
+}  // namespace lpvfe::workflow

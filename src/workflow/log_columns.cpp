@@ -1,4 +1,4 @@
-#include "log_columns.h"
+#include "lpvfe/workflow/log_columns.h"
 
 #include <algorithm>
 #include <charconv>
@@ -6,7 +6,7 @@
 
 #include "lpvfe/error.h"
 
-namespace lpvfe::cli {
+namespace lpvfe::workflow {
 
 void applyMaps(io::TimeSeries& log, const std::vector<std::string>& maps) { applyMaps(log.names, log.source, maps); }
 
@@ -54,4 +54,4 @@ void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales) {
   }
 }
 
-}  // namespace lpvfe::cli
+}  // namespace lpvfe::workflow

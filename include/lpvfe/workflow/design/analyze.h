@@ -1,0 +1,49 @@
+#pragma once
+// Analyze a gains file (`lpvfe analyze`, GPL side): the gains the run-time observer will use verified on
+// their own (not the solver's certificate) on a dense frozen-rho grid, and the frequency curves behind the
+// paper's Figs 6 and 7, written as CSV data:
+//   OUT/verification.csv        rho, in_scope, alpha_frozen, alpha_unobservable, spectral_abscissa, h2, hinf, ok
+//   OUT/sigma_road_error.csv    omega (rad/s), then sigma_max of T_{e_alpha dw} (1/m) per frozen rho (Fig 6)
+//   OUT/sigma_noise.csv         omega (rad/s), then sigma_max of T_{e_alpha nu} per frozen rho (Fig 7)
+// A rho where the curve has no meaning (alpha frozen, or unobservable at rho = 0) gets no column; the
+// table and the JSON say why. The three files appear together or not at all (io/output_transaction.h).
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "lpvfe/io/gains_file.h"
+#include "lpvfe/io/json.h"
+#include "lpvfe/lpv/frequency_analysis.h"
+#include "lpvfe/lpv/verification.h"
+
+namespace lpvfe::workflow {
+
+struct AnalyzeOptions {
+  std::string out = "out/analysis";  // directory of the three CSVs (created, with its parents)
+  int points = 1001;                 // frozen rho values verified, >= 3 (InputError otherwise)
+};
+
+struct AnalyzeResult {
+  lpv::VerificationReport report;
+  std::vector<double> figure_rhos;                // N, the rho values of Figs 6-7
+  std::vector<lpv::SigmaCurve> road_curves;       // Fig 6: e_alpha from the road-model error dw
+  std::vector<lpv::SigmaCurve> noise_curves;      // Fig 7: e_alpha from the noise nu
+  bool guaranteeHolds() const { return report.guaranteeHolds(); }
+};
+
+// InputError for options out of range (before any work; analyze checks them too).
+void checkAnalyzeOptions(const AnalyzeOptions& options);
+
+AnalyzeResult analyze(const io::GainsFile& gains, const AnalyzeOptions& options);
+
+// The verification as a table on `text`: the figure rhos and the band edges (the CSV has every point),
+// the counts, the guarantee and the files written. `gains_path` names the gains file.
+void printAnalysis(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
+                   const AnalyzeOptions& options, std::ostream& text);
+
+// The JSON summary of `lpvfe analyze --json`: gains, scheduling, trace_n, gamma_inf, verification,
+// figure_6, figure_7 (rho, status and peak per curve), out.
+io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
+                     const AnalyzeOptions& options);
+
+}  // namespace lpvfe::workflow

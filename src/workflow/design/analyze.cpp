@@ -1,0 +1,145 @@
+#include "lpvfe/workflow/design/analyze.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "lpvfe/error.h"
+#include "lpvfe/io/output_transaction.h"
+#include "lpvfe/io/time_series.h"
+#include "lpvfe/lpv/gains_export.h"
+#include "lpvfe/lti/frequency_response.h"
+
+namespace lpvfe::workflow {
+namespace {
+
+std::string rhoName(double rho) {
+  std::ostringstream s;
+  s << "rho_" << std::setprecision(6) << rho;
+  return s.str();
+}
+
+void writeSigma(const std::vector<lpv::SigmaCurve>& curves, const std::vector<double>& omegas, const std::string& path) {
+  io::TimeSeries table;
+  table.source = path;
+  table.add("omega", omegas);
+  for (const auto& curve : curves) {
+    if (curve.status == "ok") table.add(rhoName(curve.rho), curve.sigma);
+  }
+  io::writeTimeSeriesCsv(table, path);
+}
+
+void writeVerification(const lpv::VerificationReport& report, const std::string& path) {
+  io::TimeSeries table;
+  table.source = path;
+  std::vector<double> rho, in_scope, frozen, unobservable, abscissa, h2, hinf, ok;
+  for (const auto& p : report.points) {
+    rho.push_back(p.rho);
+    in_scope.push_back(p.in_scope);
+    frozen.push_back(p.alpha_frozen);
+    unobservable.push_back(p.alpha_unobservable);
+    abscissa.push_back(p.spectral_abscissa);
+    h2.push_back(p.h2);
+    hinf.push_back(p.hinf);
+    ok.push_back(p.ok());
+  }
+  table.add("rho", rho);
+  table.add("in_scope", in_scope);
+  table.add("alpha_frozen", frozen);
+  table.add("alpha_unobservable", unobservable);
+  table.add("spectral_abscissa", abscissa);
+  table.add("h2", h2);
+  table.add("hinf", hinf);
+  table.add("ok", ok);
+  io::writeTimeSeriesCsv(table, table.source);
+}
+
+io::Json curvesJson(const std::vector<lpv::SigmaCurve>& curves) {
+  io::Json list = io::Json::array();
+  for (const auto& c : curves) {
+    io::Json entry = {{"rho", c.rho}, {"status", c.status}};
+    if (c.status == "ok") entry["peak"] = c.peak;
+    list.push_back(entry);
+  }
+  return list;
+}
+
+}  // namespace
+
+void checkAnalyzeOptions(const AnalyzeOptions& options) {
+  if (options.points < 3) throw InputError("--points must be at least 3, got " + std::to_string(options.points));
+}
+
+AnalyzeResult analyze(const io::GainsFile& gains, const AnalyzeOptions& options) {
+  checkAnalyzeOptions(options);
+  const lpv::ObserverDesign design = lpv::designFromGainsFile(gains);
+  AnalyzeResult result;
+  result.report = lpv::verifyDesign(design, options.points);
+  // The three CSVs appear together or not at all, and a directory made for them is removed on failure.
+  io::OutputTransaction outputs;
+  outputs.createDirectories(options.out);
+  writeVerification(result.report, options.out + "/verification.csv");
+  const std::vector<double> omegas = lti::logspace(0.1, 1e4, 400);
+  result.figure_rhos = lpv::figureRhoValues(design.settings.rho_max);
+  result.road_curves = lpv::sigmaCurves(design, result.figure_rhos, omegas, lpv::ErrorInput::kRoadError);
+  result.noise_curves = lpv::sigmaCurves(design, result.figure_rhos, omegas, lpv::ErrorInput::kNoise);
+  writeSigma(result.road_curves, omegas, options.out + "/sigma_road_error.csv");
+  writeSigma(result.noise_curves, omegas, options.out + "/sigma_noise.csv");
+  outputs.commit();
+  return result;
+}
+
+void printAnalysis(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
+                   const AnalyzeOptions& options, std::ostream& text) {
+  const lpv::VerificationReport& report = result.report;
+  text << "gains " << gains_path << ": " << gains.scheduling << " design for " << gains.vehicle.name << ", made by lpvfe "
+       << gains.software_version << " on " << gains.created << "\n"
+       << "bounds: trace(N) = " << gains.trace_n << ", gamma_inf = " << gains.gamma_inf << " 1/m, decay rate "
+       << gains.decay_rate << " 1/s\n\n"
+       << std::setw(10) << "rho (N)" << std::setw(10) << "scope" << std::setw(14) << "max Re(eig)" << std::setw(13)
+       << "||T_nu||_2" << std::setw(15) << "||T_dw||_inf" << "  verdict\n";
+  // The table shows the figure rhos and the band edges; the CSV has every point.
+  std::vector<double> shown = result.figure_rhos;
+  if (gains.rho_eps > 0.0) {
+    shown.push_back(gains.rho_eps);
+    shown.push_back(-gains.rho_eps);
+  }
+  std::sort(shown.begin(), shown.end());
+  for (double r : shown) {
+    const auto& p = *std::min_element(report.points.begin(), report.points.end(),
+                                      [r](const auto& a, const auto& b) { return std::abs(a.rho - r) < std::abs(b.rho - r); });
+    std::string verdict = p.ok() ? "ok" : "FAILS";
+    if (p.alpha_frozen) verdict += " (alpha frozen: held, not driven)";
+    if (p.alpha_unobservable) verdict += " (alpha unobservable: eigenvalue at 0)";
+    if (!p.in_scope) verdict += " [no guarantee claimed]";
+    text << std::setw(10) << p.rho + 0.0 /* no "-0" */ << std::setw(10) << (p.in_scope ? "yes" : "no") << std::setw(14) << p.spectral_abscissa
+         << std::setw(13) << p.h2 << std::setw(15) << p.hinf << "  " << verdict << "\n";
+  }
+  text << "\n" << report.points.size() << " frozen rho values checked: " << report.failures_in_scope
+       << " failures where the design claims its guarantee, " << report.failures_out_of_scope << " outside\n"
+       << gains.guarantee << "\nwrote " << options.out << "/{verification,sigma_road_error,sigma_noise}.csv\n";
+}
+
+io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
+                     const AnalyzeOptions& options) {
+  const lpv::VerificationReport& report = result.report;
+  io::Json j;
+  j["gains"] = gains_path;
+  j["scheduling"] = gains.scheduling;
+  j["trace_n"] = gains.trace_n;
+  j["gamma_inf"] = gains.gamma_inf;
+  j["verification"] = {{"points", report.points.size()},
+                       {"failures_in_scope", report.failures_in_scope},
+                       {"failures_out_of_scope", report.failures_out_of_scope},
+                       {"guarantee_holds", report.guaranteeHolds()},
+                       {"worst_abscissa_in_scope", report.worst_abscissa_in_scope},
+                       {"worst_h2_in_scope", report.worst_h2_in_scope},
+                       {"worst_hinf_in_scope", report.worst_hinf_in_scope}};
+  j["figure_6"] = curvesJson(result.road_curves);
+  j["figure_7"] = curvesJson(result.noise_curves);
+  j["out"] = options.out;
+  return j;
+}
+
+}  // namespace lpvfe::workflow

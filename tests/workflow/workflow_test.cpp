@@ -1,0 +1,159 @@
+// The workflow layer called directly (what the CLI and the Python bindings call): a simulated fault is
+// recovered by the estimate workflow on the simulated log, the result structs say what the CLI prints for
+// the same input, and a design passes its own verification.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "cli/cli_test_support.h"
+#include "lpvfe/error.h"
+#include "lpvfe/io/scenario_file.h"
+#include "lpvfe/io/time_series.h"
+#include "lpvfe/workflow/design/analyze.h"
+#include "lpvfe/workflow/design/default_design.h"
+#include "lpvfe/workflow/design/design.h"
+#include "lpvfe/workflow/estimate.h"
+#include "lpvfe/workflow/simulate.h"
+
+namespace lpvfe::workflow {
+namespace {
+
+using lpvfe::testing::TemporaryDirectory;
+
+// The appendix-A scenario (a step of alpha from 1 to 0.85 at 25 s, sine road, duty steps) cut to 40 s,
+// the LPV observer alone: long enough for the estimate to settle after the step, short under ASan.
+sim::Scenario stepScenario() {
+  sim::Scenario scenario = io::loadScenario(std::string(LPVFE_SOURCE_DIR) + "/scenarios/paper-appendix-a.toml");
+  scenario.duration = 40.0;
+  scenario.metrics_window = {5.0, 40.0};
+  scenario.estimators = {"lpv"};
+  return scenario;
+}
+
+// One default design for every test of the file (about 0.2 s in Release).
+const io::GainsFile& stepGains() {
+  static const io::GainsFile gains = defaultDesign(defaultDesignRequest(stepScenario()));
+  return gains;
+}
+
+TEST(SimulateWorkflow, RecoversTheSimulatedStepFault) {
+  const TemporaryDirectory dir;
+  SimulateOptions options;
+  options.output = (dir.path() / "run.csv").string();
+  options.default_design = [](const DefaultDesignRequest&) { return stepGains(); };
+  std::ostringstream log;
+  const SimulateResult result = simulate(stepScenario(), options, log);
+  ASSERT_EQ(result.estimators.size(), 1u);
+  EXPECT_EQ(result.estimators[0].label, "lpv");
+  EXPECT_LT(result.estimators[0].metrics.rmse, 0.05);
+  const std::vector<double>& alpha_hat = result.series.column("alpha_hat_lpv");
+  EXPECT_NEAR(alpha_hat.back(), 0.85, 0.03);
+  EXPECT_NE(log.str().find("simulate: designed the LPV observer with the defaults"), std::string::npos);
+  // The file written is the series returned.
+  EXPECT_EQ(io::readTimeSeries(options.output).column("alpha_hat_lpv").size(), alpha_hat.size());
+}
+
+TEST(EstimateWorkflow, OnTheSimulatedLogRecoversTheFaultAsTheSimulationDid) {
+  const TemporaryDirectory dir;
+  SimulateOptions simulate_options;
+  simulate_options.output = (dir.path() / "log.csv").string();
+  simulate_options.default_design = [](const DefaultDesignRequest&) { return stepGains(); };
+  std::ostringstream log;
+  const SimulateResult simulated = simulate(stepScenario(), simulate_options, log);
+
+  EstimateOptions options;
+  options.data = simulate_options.output;
+  options.output = (dir.path() / "estimate.csv").string();
+  const EstimateResult result = estimate(stepGains(), options, log);
+  ASSERT_EQ(result.run.estimators.size(), 1u);
+  const auto& lpv = result.run.estimators[0];
+  ASSERT_TRUE(lpv.metrics.has_value());  // the log carries alpha
+  EXPECT_NEAR(lpv.alpha_hat_end, 0.85, 0.03);
+  EXPECT_EQ(result.run.report.rows, simulated.series.rows());
+  // The same estimator on the same samples: the same estimate, sample for sample.
+  EXPECT_EQ(io::readTimeSeries(options.output).column("alpha_hat_lpv"), simulated.series.column("alpha_hat_lpv"));
+  EXPECT_EQ(lpv.alpha_hat_end, simulated.series.column("alpha_hat_lpv").back());
+}
+
+TEST(EstimateWorkflow, ItsSummaryIsWhatTheCliPrints) {
+  const TemporaryDirectory dir;
+  SimulateOptions simulate_options;
+  simulate_options.output = (dir.path() / "log.csv").string();
+  simulate_options.default_design = [](const DefaultDesignRequest&) { return stepGains(); };
+  std::ostringstream log;
+  simulate(stepScenario(), simulate_options, log);
+  const std::string gains_path = (dir.path() / "gains.toml").string();
+  io::writeGainsFile(stepGains(), gains_path);
+
+  EstimateOptions options;
+  options.data = simulate_options.output;
+  options.output = (dir.path() / "workflow.csv").string();
+  options.estimators = {"lpv", "smo"};
+  const io::Json summary = summaryJson(estimate(io::readGainsFile(gains_path), options, log), options.data);
+
+  const auto cli = lpvfe::testing::runCli("estimate --gains '" + gains_path + "' --data '" + options.data + "' -o '" +
+                                              (dir.path() / "cli.csv").string() + "' --estimators lpv,smo --json",
+                                          dir);
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  io::Json printed = io::Json::parse(cli.out);
+  printed["output"] = options.output;  // the one difference asked for
+  EXPECT_EQ(printed.dump(), io::Json::parse(io::toJsonLine(summary)).dump());
+  EXPECT_EQ(lpvfe::testing::readWhole(dir.path() / "cli.csv"), lpvfe::testing::readWhole(options.output));
+}
+
+TEST(EstimateWorkflow, RefusesABadAlarmThresholdNamingTheOption) {
+  EstimateOptions options;
+  options.data = "unused.csv";
+  options.alarm_threshold = 1.5;
+  std::ostringstream log;
+  try {
+    const TemporaryDirectory dir;
+    options.data = dir.write("log.csv", "t,z_def,zs_ddot,d_c\n0,0,0,0.2\n0.001,0,0,0.2\n").string();
+    estimate(stepGains(), options, log);
+    FAIL() << "no InputError";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("--alarm-threshold 1.5 must lie in"), std::string::npos) << error.what();
+  }
+}
+
+TEST(DesignWorkflow, TheDefaultDesignPassesItsVerificationAndAnalysis) {
+  const TemporaryDirectory dir;
+  DesignOptions options;
+  options.output = (dir.path() / "gains.toml").string();
+  std::ostringstream log;
+  const DesignResult result = design(options, log);
+  ASSERT_TRUE(result.ok()) << log.str();
+  EXPECT_EQ(result.report.failures_in_scope, 0);
+  EXPECT_GT(result.report.points.size(), 100u);
+  EXPECT_GT(result.design.gamma_inf, 0.0);
+  EXPECT_NEAR(result.gains.gamma_inf, result.design.gamma_inf, 1e-12 * result.design.gamma_inf);
+  const io::Json summary = summaryJson(result, options.output);
+  EXPECT_EQ(summary["verification"]["failures_in_scope"], 0);
+  EXPECT_EQ(summary["gains"], options.output);
+
+  // The file written reads back, and its gains pass the independent analysis.
+  const io::GainsFile gains = io::readGainsFile(options.output);
+  AnalyzeOptions analyze_options{(dir.path() / "analysis").string(), 51};
+  const AnalyzeResult analysis = analyze(gains, analyze_options);
+  EXPECT_TRUE(analysis.guaranteeHolds());
+  EXPECT_EQ(analysis.report.points.size(), 51u);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "analysis" / "sigma_noise.csv"));
+}
+
+TEST(DesignWorkflow, ContradictingSettingsAreBadInputNamingFileAndKey) {
+  const TemporaryDirectory dir;
+  DesignOptions options;
+  options.config = dir.write("design.toml", "[synthesis]\nrho_max = 10.0\nrho_eps = 12.0\n").string();
+  std::ostringstream log;
+  try {
+    design(options, log);
+    FAIL() << "no InputError";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(options.config + ": key 'synthesis.rho_eps'"), std::string::npos) << message;
+  }
+}
+
+}  // namespace
+}  // namespace lpvfe::workflow
