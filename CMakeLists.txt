@@ -114,7 +114,8 @@ lpvfe_module(report DEPS lpvfe_io)
 # scenario, identify and calibrate a damper, mimic a fault) is BSD; the design part (design, analyze, the
 # default design, reproduce) links the synthesis side.
 lpvfe_module(workflow DEPS lpvfe_sim lpvfe_ident lpvfe_estimation lpvfe_io lpvfe_vehicle)
-lpvfe_module(workflow_design FOLDER workflow/design DEPS lpvfe_workflow lpvfe_lpv lpvfe_report lpvfe_io tomlplusplus::tomlplusplus)
+lpvfe_module(workflow_design FOLDER workflow/design DEPS lpvfe_workflow lpvfe_stress lpvfe_lpv lpvfe_report lpvfe_io
+                tomlplusplus::tomlplusplus)
 # The identification's automatic differentiation (Ceres Jets carried through a recursion over every sample)
 # runs about 100x slower unoptimised: the sanitizer build optimises that one module, so its tests (and the
 # calibration inside the stress tests) stay within their time budget; the sanitizers still instrument it.

@@ -1,15 +1,7 @@
 // lpvfe estimate --gains G --data LOG [-o OUT.csv] [--estimators lpv,...] [--map NAME=COLUMN]...
 //                [--corner C | --full-vehicle VEHICLE] [--json]
-// Runs the LPV observer (and any baselines named) on a user's logged data, exactly as online: one sample at
-// a time at the gains file's sample time. The log (CSV or MAT) needs t, z_def, zs_ddot, d_c in SI units, and
-// may have z_def_dot (a measured rate) and alpha (the truth, for metrics). --map renames columns
-// (e.g. --map z_def=deflection_m); --corner fl selects the _fl columns of a full-vehicle run, alone;
-// --full-vehicle runs all four corners (_fl, _fr, _rl, _rr), the LPV observers coupled through the body of
-// the vehicle file's [full_vehicle] table (estimation/coupled_corner_observers.h). The log is
-// checked (sim/log_checks.h): bad time, wrong units and gaps are refused; NaN samples are held and
-// reported. Output: the log's columns plus alpha_hat_<name>, alarm_<name>, rho_<name>, updating_<name>.
-// A CSV log is streamed (sim/streaming_estimate.h): read, checked, estimated and written row by row in
-// constant memory, the JSON summary's figures accumulated on the way.
+// Runs the LPV observer (and any baselines named) on a user's logged data, exactly as online
+// (workflow/estimate.h); --full-vehicle runs all four corners, the LPV observers coupled through the body.
 #include <iostream>
 
 #include "commands.h"

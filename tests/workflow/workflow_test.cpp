@@ -10,6 +10,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/io/scenario_file.h"
 #include "lpvfe/io/time_series.h"
+#include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/workflow/design/analyze.h"
 #include "lpvfe/workflow/design/default_design.h"
 #include "lpvfe/workflow/design/design.h"
@@ -20,6 +21,13 @@ namespace lpvfe::workflow {
 namespace {
 
 using lpvfe::testing::TemporaryDirectory;
+
+// Built-in vehicles (soben-car) are found in the source tree, as the CLI finds them.
+class SourceDataDirectory : public ::testing::Environment {
+ public:
+  void SetUp() override { io::setDataDirectory(LPVFE_SOURCE_DIR); }
+};
+::testing::Environment* const kSourceDataDirectory = ::testing::AddGlobalTestEnvironment(new SourceDataDirectory);
 
 // The appendix-A scenario (a step of alpha from 1 to 0.85 at 25 s, sine road, duty steps) cut to 40 s,
 // the LPV observer alone: long enough for the estimate to settle after the step, short under ASan.
@@ -137,7 +145,7 @@ TEST(DesignWorkflow, TheDefaultDesignPassesItsVerificationAndAnalysis) {
   AnalyzeOptions analyze_options{(dir.path() / "analysis").string(), 51};
   const AnalyzeResult analysis = analyze(gains, analyze_options);
   EXPECT_TRUE(analysis.guaranteeHolds());
-  EXPECT_EQ(analysis.report.points.size(), 51u);
+  EXPECT_GE(analysis.report.points.size(), 51u);  // the grid, and the band edges
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "analysis" / "sigma_noise.csv"));
 }
 
