@@ -14,6 +14,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/fault_alarm.h"
 #include "lpvfe/io/scenario_file.h"
+#include "lpvfe/sim/scenario.h"
 #include "lpvfe/vehicle/pwm.h"
 #include "lpvfe/vehicle/road.h"
 

@@ -238,7 +238,7 @@ std::vector<std::string> readEstimators(const TomlTable& table) {
   table.rejectUnknownKeys({"run"});
   const std::vector<std::string_view> known = {"lpv", "smo", "ekf", "lti"};
   const auto names = table.optionalStringArray("run");
-  if (!names) return sim::Scenario{}.estimators;
+  if (!names) return io::Scenario{}.estimators;
   for (std::size_t i = 0; i < names->size(); ++i) {
     const std::string& name = (*names)[i];
     if (std::find(known.begin(), known.end(), name) == known.end()) {
@@ -269,10 +269,10 @@ std::array<double, 2> readMetricsWindow(const TomlTable& table, double duration)
 }
 
 // [plant] damper_model, [plant.damper], [plant.hysteresis]: how the plant's dampers differ from the vehicle
-// file's (sim::PlantDamperSpec).
-sim::PlantDamperSpec readPlantDamper(const TomlTable& plant) {
-  using Model = sim::PlantDamperSpec::Model;
-  sim::PlantDamperSpec spec;
+// file's (io::PlantDamperSpec).
+io::PlantDamperSpec readPlantDamper(const TomlTable& plant) {
+  using Model = io::PlantDamperSpec::Model;
+  io::PlantDamperSpec spec;
   if (plant.contains("damper_model")) {
     spec.model = plant.choice("damper_model", {"er", "bouc-wen"}) == 0 ? Model::kEr : Model::kBoucWen;
   }
@@ -308,8 +308,8 @@ sim::PlantDamperSpec readPlantDamper(const TomlTable& plant) {
 }
 
 // Per-corner overrides: each a complete [fault] / [pwm] table; the others keep the global one.
-void readCorners(const TomlTable& table, sim::Scenario& scenario) {
-  if (scenario.plant != sim::PlantModel::kFullVehicle) {
+void readCorners(const TomlTable& table, io::Scenario& scenario) {
+  if (scenario.plant != io::PlantModel::kFullVehicle) {
     table.failFile("[corners] is only meaningful for plant.model = \"full-vehicle\"; a quarter-car has one "
                    "corner: use [fault] and [pwm]");
   }
@@ -337,13 +337,13 @@ void readCorners(const TomlTable& table, sim::Scenario& scenario) {
 
 }  // namespace
 
-sim::Scenario loadScenario(const std::string& path) { return detail::parseScenario(TomlTable::parseFile(path)); }
+io::Scenario loadScenario(const std::string& path) { return detail::parseScenario(TomlTable::parseFile(path)); }
 
-sim::Scenario detail::parseScenario(const TomlTable& root) {
+io::Scenario detail::parseScenario(const TomlTable& root) {
   const std::string& path = root.file();
   root.rejectUnknownKeys({"duration", "dt", "vehicle", "plant", "road", "pwm", "fault", "corners", "sensors",
                           "observer", "estimators", "metrics"});
-  sim::Scenario scenario;
+  io::Scenario scenario;
   scenario.source = path;
 
   scenario.duration = root.number("duration", NumberRule::kPositive);
@@ -367,8 +367,8 @@ sim::Scenario detail::parseScenario(const TomlTable& root) {
   const auto plant = root.optionalTable("plant");
   if (!plant) root.failFile("missing required key 'plant.model'");
   plant->rejectUnknownKeys({"model", "damper_model", "damper", "hysteresis"});
-  const sim::PlantModel models[] = {sim::PlantModel::kQuarterCarLinear, sim::PlantModel::kQuarterCarNonlinear,
-                                    sim::PlantModel::kFullVehicle};
+  const io::PlantModel models[] = {io::PlantModel::kQuarterCarLinear, io::PlantModel::kQuarterCarNonlinear,
+                                    io::PlantModel::kFullVehicle};
   scenario.plant = models[plant->choice("model", {"quarter-car-linear", "quarter-car-nonlinear", "full-vehicle"})];
   scenario.plant_damper = readPlantDamper(*plant);
 

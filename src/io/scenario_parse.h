@@ -3,10 +3,10 @@
 // that a campaign can lay a case's keys over a base scenario (TomlTable::overlaid) and parse the result.
 // root.file() is the scenario's path: Scenario::source, and the directory relative paths resolve against.
 #include "io/toml_document.h"
-#include "lpvfe/sim/scenario.h"
+#include "lpvfe/io/scenario.h"
 
 namespace lpvfe::io::detail {
 
-sim::Scenario parseScenario(const TomlTable& root);
+io::Scenario parseScenario(const TomlTable& root);
 
 }  // namespace lpvfe::io::detail

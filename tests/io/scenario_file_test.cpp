@@ -1,4 +1,4 @@
-// Scenario files: the docs/interfaces.md schema parses into sim::Scenario, paths resolve relative to the
+// Scenario files: the docs/interfaces.md schema parses into io::Scenario, paths resolve relative to the
 // scenario file, and every invalid value is rejected with a message naming the file and the key.
 #include "lpvfe/io/scenario_file.h"
 
@@ -79,12 +79,12 @@ run = ["lpv", "smo", "ekf"]
 [metrics]
 window = [5.0, 80.0]
 )");
-  const sim::Scenario scenario = loadScenario(path);
+  const io::Scenario scenario = loadScenario(path);
   EXPECT_EQ(scenario.source, path);
   EXPECT_EQ(scenario.duration, 80.0);
   EXPECT_EQ(scenario.dt, 0.001);
   EXPECT_EQ(scenario.vehicle, kSourceDir + "/vehicles/soben-car.toml");
-  EXPECT_EQ(scenario.plant, sim::PlantModel::kQuarterCarNonlinear);
+  EXPECT_EQ(scenario.plant, io::PlantModel::kQuarterCarNonlinear);
   EXPECT_EQ(scenario.road.kind, RoadKind::kSine);
   EXPECT_EQ(scenario.road.amplitude, 0.005);
   EXPECT_EQ(scenario.road.frequency, 5.0);
@@ -107,8 +107,8 @@ window = [5.0, 80.0]
 }
 
 TEST_F(ScenarioFile, AbsentTablesKeepTheDefaults) {
-  const sim::Scenario scenario = loadScenario(write(kMinimal));
-  const sim::Scenario defaults;
+  const io::Scenario scenario = loadScenario(write(kMinimal));
+  const io::Scenario defaults;
   EXPECT_EQ(scenario.vehicle, kSourceDir + "/vehicles/soben-car.toml");
   EXPECT_EQ(scenario.pwm.kind, defaults.pwm.kind);
   EXPECT_EQ(scenario.pwm.constant, defaults.pwm.constant);
@@ -126,10 +126,10 @@ TEST_F(ScenarioFile, DefaultMetricsWindowFollowsTheDuration) {
 }
 
 TEST_F(ScenarioFile, RoadKindsMapTheirKeys) {
-  sim::Scenario scenario = loadScenario(write(
+  io::Scenario scenario = loadScenario(write(
       "duration = 20\ndt = 0.002\n[plant]\nmodel = \"full-vehicle\"\n[road]\nkind = \"iso8608\"\nclass = \"D\"\n"
       "speed = 15.0\nseed = 42\nn_max = 10\nright_track_scale = 0.8\nright_track_delay = 0.01\n"));
-  EXPECT_EQ(scenario.plant, sim::PlantModel::kFullVehicle);
+  EXPECT_EQ(scenario.plant, io::PlantModel::kFullVehicle);
   EXPECT_EQ(scenario.road.kind, RoadKind::kIso8608);
   EXPECT_EQ(scenario.road.iso_class, 'D');
   EXPECT_EQ(scenario.road.speed, 15.0);
@@ -141,7 +141,7 @@ TEST_F(ScenarioFile, RoadKindsMapTheirKeys) {
 
   scenario = loadScenario(write("duration = 5\ndt = 0.001\n[plant]\nmodel = \"quarter-car-linear\"\n[road]\n"
                                 "kind = \"bump\"\nheight = 0.02\nlength = 0.3\ntime = 1.5\n"));
-  EXPECT_EQ(scenario.plant, sim::PlantModel::kQuarterCarLinear);
+  EXPECT_EQ(scenario.plant, io::PlantModel::kQuarterCarLinear);
   EXPECT_EQ(scenario.road.kind, RoadKind::kBump);
   EXPECT_EQ(scenario.road.bump_height, 0.02);
   EXPECT_EQ(scenario.road.bump_length, 0.3);
@@ -167,7 +167,7 @@ file = "pwm.csv"
 kind = "file"
 file = ")" + alpha + "\"\n",
                                  "scenarios/run.toml");
-  const sim::Scenario scenario = loadScenario(path);
+  const io::Scenario scenario = loadScenario(path);
   EXPECT_EQ(scenario.vehicle, vehicle);
   EXPECT_EQ(scenario.road.kind, RoadKind::kFile);
   EXPECT_EQ(scenario.road.file, road);
@@ -178,7 +178,7 @@ file = ")" + alpha + "\"\n",
 }
 
 TEST_F(ScenarioFile, FaultKinds) {
-  sim::Scenario scenario = loadScenario(write(kMinimal + "[fault]\nkind = \"step\"\nt_start = 3.0\nalpha_end = 0.4\n"));
+  io::Scenario scenario = loadScenario(write(kMinimal + "[fault]\nkind = \"step\"\nt_start = 3.0\nalpha_end = 0.4\n"));
   EXPECT_EQ(scenario.fault.kind, FaultKind::kStep);
   EXPECT_EQ(scenario.fault.t_start, 3.0);
   EXPECT_EQ(scenario.fault.alpha_end, 0.4);
@@ -196,7 +196,7 @@ TEST_F(ScenarioFile, FaultKinds) {
 TEST_F(ScenarioFile, RandomPwmAndIntermittentFault) {
   std::string text = kMinimal;
   text.replace(0, 15, "duration = 30.0");
-  sim::Scenario scenario = loadScenario(write(text + R"([pwm]
+  io::Scenario scenario = loadScenario(write(text + R"([pwm]
 kind = "random"
 min = 0.05
 max = 0.45
@@ -234,7 +234,7 @@ off_time = 1.5
 TEST_F(ScenarioFile, PerCornerIntermittentFaultsGetTheRunsEnd) {
   std::string text = kMinimal;
   text.replace(text.find("quarter-car-nonlinear"), 21, "full-vehicle");
-  const sim::Scenario scenario = loadScenario(write(text + R"([corners.rear-right.fault]
+  const io::Scenario scenario = loadScenario(write(text + R"([corners.rear-right.fault]
 kind = "intermittent"
 t_start = 10.0
 alpha_end = 0.5
@@ -274,7 +274,7 @@ alpha_end = 0.2
 [corners.front-right.pwm]
 steps = [[0.0, 0.5]]
 )";
-  const sim::Scenario scenario = loadScenario(write(text));
+  const io::Scenario scenario = loadScenario(write(text));
   ASSERT_EQ(scenario.corner_faults.size(), 4u);
   ASSERT_EQ(scenario.corner_pwm.size(), 4u);
   EXPECT_EQ(scenario.corner_faults[vehicle::kFrontLeft].kind, FaultKind::kRamp);
@@ -430,7 +430,7 @@ TEST_F(ScenarioFile, EveryShippedScenarioLoads) {
     if (entry.path().extension() != ".toml") continue;
     ++count;
     SCOPED_TRACE(entry.path().string());
-    const sim::Scenario scenario = loadScenario(entry.path().string());
+    const io::Scenario scenario = loadScenario(entry.path().string());
     EXPECT_TRUE(std::filesystem::is_regular_file(scenario.vehicle));
   }
   EXPECT_GT(count, 0u);

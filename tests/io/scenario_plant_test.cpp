@@ -17,7 +17,7 @@ using ::testing::StartsWith;
 using testing::inputErrorMessage;
 using testing::TemporaryDirectory;
 using testing::writeText;
-using Model = sim::PlantDamperSpec::Model;
+using Model = io::PlantDamperSpec::Model;
 
 const std::string kHeader = R"(duration = 10.0
 dt = 0.001
@@ -31,7 +31,7 @@ class ScenarioPlant : public ::testing::Test {
  protected:
   void SetUp() override { setDataDirectory(LPVFE_SOURCE_DIR); }
   void TearDown() override { setDataDirectory(""); }
-  sim::Scenario load(const std::string& plant_keys) {
+  io::Scenario load(const std::string& plant_keys) {
     return loadScenario(writeText(directory_.file("plant.toml"), kHeader + plant_keys));
   }
   // The message without "<file>: ", checked to start with the file.
@@ -45,7 +45,7 @@ class ScenarioPlant : public ::testing::Test {
 };
 
 TEST_F(ScenarioPlant, AbsentKeysChangeNothing) {
-  const sim::PlantDamperSpec spec = load("").plant_damper;
+  const io::PlantDamperSpec spec = load("").plant_damper;
   EXPECT_EQ(spec.model, Model::kEr);
   EXPECT_EQ(spec.k_nom_scale, 1.0);
   EXPECT_EQ(spec.c_nom_scale, 1.0);
@@ -56,7 +56,7 @@ TEST_F(ScenarioPlant, AbsentKeysChangeNothing) {
 }
 
 TEST_F(ScenarioPlant, ScalesForceMaxAndHysteresisParse) {
-  const sim::PlantDamperSpec spec = load(R"(damper_model = "bouc-wen"
+  const io::PlantDamperSpec spec = load(R"(damper_model = "bouc-wen"
 [plant.damper]
 k_nom_scale = 1.1
 c_nom_scale = 0.85
@@ -85,7 +85,7 @@ gamma = -0.2
 }
 
 TEST_F(ScenarioPlant, ForceMaxNoneIsNoLimitAndHysteresisDefaultsAreTheStandardOnes) {
-  const sim::PlantDamperSpec spec = load("damper_model = \"bouc-wen\"\n[plant.damper]\nforce_max = \"none\"\n").plant_damper;
+  const io::PlantDamperSpec spec = load("damper_model = \"bouc-wen\"\n[plant.damper]\nforce_max = \"none\"\n").plant_damper;
   ASSERT_TRUE(spec.force_max.has_value());
   EXPECT_EQ(*spec.force_max, std::numeric_limits<double>::infinity());
   EXPECT_EQ(spec.hysteresis.x0, 5e-4);
@@ -101,8 +101,8 @@ TEST_F(ScenarioPlant, AFullVehicleTakesTheSameKeys) {
   const std::string path = writeText(directory_.file("full.toml"),
                                      "duration = 10.0\ndt = 0.001\n[road]\nkind = \"sine\"\n[plant]\nmodel = \"full-vehicle\"\n"
                                      "damper_model = \"bouc-wen\"\n" + text);
-  const sim::Scenario scenario = loadScenario(path);
-  EXPECT_EQ(scenario.plant, sim::PlantModel::kFullVehicle);
+  const io::Scenario scenario = loadScenario(path);
+  EXPECT_EQ(scenario.plant, io::PlantModel::kFullVehicle);
   EXPECT_EQ(scenario.plant_damper.model, Model::kBoucWen);
   EXPECT_EQ(scenario.plant_damper.c_nom_scale, 0.5);
 }

@@ -45,13 +45,19 @@ const io::GainsFile& stepGains() {
   return gains;
 }
 
+// The step scenario simulated into `output`, its LPV observer designed by default (stepGains).
+SimulateResult simulateStep(const std::string& output, std::ostream& log) {
+  SimulateOptions options;
+  options.output = output;
+  options.default_design = [](const DefaultDesignRequest&) { return stepGains(); };
+  return simulate(stepScenario(), options, log);
+}
+
 TEST(SimulateWorkflow, RecoversTheSimulatedStepFault) {
   const TemporaryDirectory dir;
-  SimulateOptions options;
-  options.output = (dir.path() / "run.csv").string();
-  options.default_design = [](const DefaultDesignRequest&) { return stepGains(); };
+  const std::string output = (dir.path() / "run.csv").string();
   std::ostringstream log;
-  const SimulateResult result = simulate(stepScenario(), options, log);
+  const SimulateResult result = simulateStep(output, log);
   ASSERT_EQ(result.estimators.size(), 1u);
   EXPECT_EQ(result.estimators[0].label, "lpv");
   EXPECT_LT(result.estimators[0].metrics.rmse, 0.05);
@@ -59,19 +65,15 @@ TEST(SimulateWorkflow, RecoversTheSimulatedStepFault) {
   EXPECT_NEAR(alpha_hat.back(), 0.85, 0.03);
   EXPECT_NE(log.str().find("simulate: designed the LPV observer with the defaults"), std::string::npos);
   // The file written is the series returned.
-  EXPECT_EQ(io::readTimeSeries(options.output).column("alpha_hat_lpv").size(), alpha_hat.size());
+  EXPECT_EQ(io::readTimeSeries(output).column("alpha_hat_lpv").size(), alpha_hat.size());
 }
 
 TEST(EstimateWorkflow, OnTheSimulatedLogRecoversTheFaultAsTheSimulationDid) {
   const TemporaryDirectory dir;
-  SimulateOptions simulate_options;
-  simulate_options.output = (dir.path() / "log.csv").string();
-  simulate_options.default_design = [](const DefaultDesignRequest&) { return stepGains(); };
   std::ostringstream log;
-  const SimulateResult simulated = simulate(stepScenario(), simulate_options, log);
-
   EstimateOptions options;
-  options.data = simulate_options.output;
+  options.data = (dir.path() / "log.csv").string();
+  const SimulateResult simulated = simulateStep(options.data, log);
   options.output = (dir.path() / "estimate.csv").string();
   const EstimateResult result = estimate(stepGains(), options, log);
   ASSERT_EQ(result.run.estimators.size(), 1u);
@@ -86,16 +88,13 @@ TEST(EstimateWorkflow, OnTheSimulatedLogRecoversTheFaultAsTheSimulationDid) {
 
 TEST(EstimateWorkflow, ItsSummaryIsWhatTheCliPrints) {
   const TemporaryDirectory dir;
-  SimulateOptions simulate_options;
-  simulate_options.output = (dir.path() / "log.csv").string();
-  simulate_options.default_design = [](const DefaultDesignRequest&) { return stepGains(); };
   std::ostringstream log;
-  simulate(stepScenario(), simulate_options, log);
+  EstimateOptions options;
+  options.data = (dir.path() / "log.csv").string();
+  simulateStep(options.data, log);
   const std::string gains_path = (dir.path() / "gains.toml").string();
   io::writeGainsFile(stepGains(), gains_path);
 
-  EstimateOptions options;
-  options.data = simulate_options.output;
   options.output = (dir.path() / "workflow.csv").string();
   options.estimators = {"lpv", "smo"};
   const io::Json summary = summaryJson(estimate(io::readGainsFile(gains_path), options, log), options.data);

@@ -36,7 +36,7 @@
 //   [metrics] window = [t0, t1] with 0 <= t0 < t1 <= duration. Default when absent:
 //             [min(5, duration / 4), duration] (the Scenario default [5, 80] for an 80 s run).
 //
-// Anything absent keeps the sim::Scenario default. Keys that do not belong to the chosen kind (a `class` in a
+// Anything absent keeps the io::Scenario default. Keys that do not belong to the chosen kind (a `class` in a
 // sine road) and unknown keys are rejected. Every violation throws lpvfe::InputError naming the file, the
 // dotted key and the bad value.
 //
@@ -47,10 +47,10 @@
 // FaultSpec's horizon is the duration (an intermittent fault's last change is the run's last transition).
 #include <string>
 
-#include "lpvfe/sim/scenario.h"
+#include "lpvfe/io/scenario.h"
 
 namespace lpvfe::io {
 
-sim::Scenario loadScenario(const std::string& path);
+io::Scenario loadScenario(const std::string& path);
 
 }  // namespace lpvfe::io

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "lpvfe/sim/scenario.h"
+#include "lpvfe/io/scenario.h"
 
 namespace lpvfe::io {
 
@@ -35,8 +35,8 @@ struct StressCaseSpec {
   std::string name;
   bool quick = false;
   std::optional<double> decay_rate;  // 1/s: the case's, else the campaign's; empty: the built-in default
-  sim::Scenario drive;        // the drive to estimate on (the case's fault)
-  sim::Scenario calibration;  // the healthy drive of the same plant
+  io::Scenario drive;        // the drive to estimate on (the case's fault)
+  io::Scenario calibration;  // the healthy drive of the same plant
 };
 
 struct StressCampaign {

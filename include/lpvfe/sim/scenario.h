@@ -1,59 +1,16 @@
 #pragma once
-// A simulation scenario: what `lpvfe simulate SCENARIO` reads from a scenario file (docs/interfaces.md).
-// Pure data; io/scenario_file.h parses it from TOML and validates it; sim/ runs it.
-// Units: SI, time in seconds, duty cycles as fractions in [0, 1].
-#include <array>
-
-#include "lpvfe/vehicle/hysteretic_damper.h"
-#include "lpvfe/vehicle/signal_specs.h"
-
-#include <optional>
-#include <string>
-#include <utility>
-#include <vector>
+// The scenario as sim/ runs it: the data type lives in io (io/scenario.h, beside the reader that parses it)
+// so that the dependency runs one way, sim -> io; these names keep sim::Scenario and its parts valid.
+#include "lpvfe/io/scenario.h"
 
 namespace lpvfe::sim {
 
-enum class PlantModel { kQuarterCarLinear, kQuarterCarNonlinear, kFullVehicle };
-
-// How the simulated plant's dampers differ from the vehicle file's damper, which the estimators keep
-// (docs/vehicle-models.md, "Plants that differ from the model"). The defaults change nothing.
-struct PlantDamperSpec {
-  enum class Model { kEr, kBoucWen } model = Model::kEr;  // ErDamper, or HystereticDamper
-  // Factors on the vehicle file's values (every corner's for a full vehicle), > 0.
-  double k_nom_scale = 1.0;
-  double c_nom_scale = 1.0;
-  double tau_scale = 1.0;
-  double beta1_scale = 1.0;
-  double beta2_scale = 1.0;
-  // Replaces the vehicle file's force_max (N; +infinity: no saturation); empty keeps it.
-  std::optional<double> force_max;
-  vehicle::HysteresisParameters hysteresis;  // Model::kBoucWen only
-};
-
+using io::PlantDamperSpec;
+using io::PlantModel;
+using io::Scenario;
 using vehicle::FaultSpec;
 using vehicle::PwmSpec;
 using vehicle::RoadSpec;
 using vehicle::SensorSpec;
-
-struct Scenario {
-  std::string source;        // the file it came from, for messages
-  double duration = 80.0;    // s
-  double dt = 0.001;         // estimator / output sample time, s
-  std::string vehicle = "soben-car";  // built-in vehicle name or a path
-  PlantModel plant = PlantModel::kQuarterCarNonlinear;
-  PlantDamperSpec plant_damper;  // the plant's dampers only; the estimators use the vehicle file's
-  RoadSpec road;
-  PwmSpec pwm;
-  // One fault for a quarter-car; for a full vehicle `corner_faults` may give one per corner
-  // (front-left, front-right, rear-left, rear-right); empty means every corner uses `fault`.
-  FaultSpec fault;
-  std::vector<FaultSpec> corner_faults;
-  std::vector<PwmSpec> corner_pwm;  // same rule as corner_faults
-  SensorSpec sensors;
-  double road_frequency_error = 0.15;  // relative error of the observer's road model frequency
-  std::vector<std::string> estimators = {"lpv"};
-  std::array<double, 2> metrics_window = {5.0, 80.0};  // s
-};
 
 }  // namespace lpvfe::sim

@@ -23,6 +23,7 @@
 #include "lpvfe/lpv/augmented_model.h"
 #include "lpvfe/lpv/observer_synthesis.h"
 #include "lpvfe/sim/metrics.h"
+#include "lpvfe/sim/scenario.h"
 #include "lpvfe/sim/verdict_summary.h"
 #include "lpvfe/vehicle/parameters.h"
 
