@@ -138,7 +138,8 @@ TEST(RunFigures, TheDesignRangeIsShadedAndTheShareBeyondItReported) {
   EXPECT_NE(rho.description.find(expected_inside.str()), std::string::npos) << rho.description;
   EXPECT_NE(rho.description.find("more than 5 %"), std::string::npos) << rho.description;
   // A range the run never leaves: nothing beyond it, and no warning.
-  const report::PlotJob& wide = report::standardRunFigures(run, 2.1, 30.0).jobs[3];
+  const report::RunFigureSet wide_set = report::standardRunFigures(run, 2.1, 30.0);  // owned: jobs[3] is read below
+  const report::PlotJob& wide = wide_set.jobs[3];
   EXPECT_NE(wide.description.find("beyond the design range in 0.0 %"), std::string::npos) << wide.description;
   EXPECT_EQ(wide.description.find("more than 5 %"), std::string::npos);
   EXPECT_NEAR(wide.figure.panels[0].y_range->second, 33.0, 1e-9);  // +-rho_max shown although never reached
