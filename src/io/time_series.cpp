@@ -24,6 +24,8 @@
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/io/csv_reader.h"
 #include "lpvfe/io/csv_writer.h"
+#include "lpvfe/io/mat_reader.h"
+#include "matio_support.h"
 
 namespace lpvfe::io {
 namespace {
@@ -58,33 +60,6 @@ void checkShape(const TimeSeries& series, const std::string& path) {
   }
 }
 
-// matio reports through a global log function (stderr by default). Route its messages into the exception
-// text of the failing call instead; the last message of this thread is kept.
-thread_local std::string matio_last_message;
-void captureMatioLog(int /*level*/, char* message) { matio_last_message = message != nullptr ? message : ""; }
-void installMatioLog() {
-  static std::once_flag once;
-  std::call_once(once, [] { Mat_LogInitFunc("lpvfe", &captureMatioLog); });
-  matio_last_message.clear();
-}
-std::string matioDetail() { return matio_last_message.empty() ? "" : " (matio: " + matio_last_message + ")"; }
-
-std::string matClassName(matio_classes class_type) {
-  switch (class_type) {
-    case MAT_C_CELL: return "a cell array";
-    case MAT_C_STRUCT: return "a struct";
-    case MAT_C_OBJECT: return "an object";
-    case MAT_C_CHAR: return "a char array";
-    case MAT_C_SPARSE: return "a sparse matrix";
-    case MAT_C_SINGLE: return "single precision";
-    case MAT_C_INT8: case MAT_C_UINT8: case MAT_C_INT16: case MAT_C_UINT16:
-    case MAT_C_INT32: case MAT_C_UINT32: case MAT_C_INT64: case MAT_C_UINT64: return "an integer array";
-    case MAT_C_FUNCTION: return "a function handle";
-    case MAT_C_OPAQUE: return "an opaque object";
-    default: return "not a double array";
-  }
-}
-
 bool isMatlabIdentifier(const std::string& name) {
   if (name.empty() || name.size() > 63 || !std::isalpha(static_cast<unsigned char>(name[0]))) return false;
   for (const char c : name) {
@@ -95,9 +70,9 @@ bool isMatlabIdentifier(const std::string& name) {
 
 // Why `path` does not hold exactly `series` as written by writeTimeSeriesMat ("" if it does).
 std::string matFileDiffers(const TimeSeries& series, const std::string& path) {
-  installMatioLog();
+  detail::installMatioLog();
   mat_t* file = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
-  if (file == nullptr) return "matio cannot open it" + matioDetail();
+  if (file == nullptr) return "matio cannot open it" + detail::matioDetail();
   const auto close_file = [](mat_t* handle) { Mat_Close(handle); };
   const std::unique_ptr<mat_t, decltype(close_file)> file_guard(file, close_file);
   const auto free_variable = [](matvar_t* variable) { Mat_VarFree(variable); };
@@ -205,58 +180,14 @@ void writeTimeSeriesStream(const std::string& path, const std::function<void(Row
 }
 
 TimeSeries readTimeSeriesMat(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw InputError(path + ": cannot open the file for reading");
-  installMatioLog();
-  mat_t* file = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
-  if (file == nullptr) throw InputError(path + ": not a MAT file that matio can read" + matioDetail());
-  // Own the handles so every exit path (the throws below included) closes and frees them.
-  const auto close_file = [](mat_t* handle) { Mat_Close(handle); };
-  const std::unique_ptr<mat_t, decltype(close_file)> file_guard(file, close_file);
-  const auto free_variable = [](matvar_t* variable) { Mat_VarFree(variable); };
-
-  // The header first, the data only once its declared size is possible for this file: a corrupt header can
-  // declare terabytes, and matio would try to allocate them. zlib cannot expand more than 1032:1.
-  const std::uintmax_t file_bytes = fs::file_size(path);
+  MatReader reader(path);
   TimeSeries series;
   series.source = path;
-  while (true) {
-    const std::unique_ptr<matvar_t, decltype(free_variable)> variable(Mat_VarReadNextInfo(file), free_variable);
-    if (!variable) break;
-    const std::string name = variable->name != nullptr ? variable->name : "";
-    const std::string label = path + ": variable " + inQuotes(name);
-    if (variable->class_type != MAT_C_DOUBLE) {
-      throw InputError(label + " is " + matClassName(variable->class_type) + "; expected a real double vector");
-    }
-    if (variable->isComplex != 0) throw InputError(label + " is complex; expected a real double vector");
-    if (variable->rank != 2 || (variable->dims[0] != 1 && variable->dims[1] != 1)) {
-      std::string shape;
-      for (int d = 0; d < variable->rank; ++d) shape += (d > 0 ? " x " : "") + std::to_string(variable->dims[d]);
-      throw InputError(label + " is a " + shape + " array; expected a vector (1 x N or N x 1)");
-    }
-    const std::size_t length = variable->dims[0] * variable->dims[1];
-    const std::uintmax_t expansion = variable->compression == MAT_COMPRESSION_NONE ? 1 : 1032;
-    if (variable->dims[0] > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
-        variable->dims[1] > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
-        length / expansion > file_bytes) {  // each element takes at least one byte of the file
-      throw InputError(label + " declares " + std::to_string(variable->dims[0]) + " x " +
-                       std::to_string(variable->dims[1]) + " elements, more than a file of " +
-                       std::to_string(file_bytes) + " bytes can hold: the file is corrupt");
-    }
-    if (!series.columns.empty() && length != series.rows()) {
-      throw InputError(label + " has " + std::to_string(length) + " elements, but " + inQuotes(series.names[0]) +
-                       " has " + std::to_string(series.rows()));
-    }
-    std::vector<double> values(length);
-    if (length > 0) {
-      int start[2] = {0, 0}, stride[2] = {1, 1};
-      int edge[2] = {static_cast<int>(variable->dims[0]), static_cast<int>(variable->dims[1])};
-      if (Mat_VarReadData(file, variable.get(), values.data(), start, stride, edge) != 0) {
-        throw InputError(label + " could not be read as doubles" + matioDetail());
-      }
-    }
-    series.add(name, std::move(values));
+  for (std::size_t c = 0; c < reader.names().size(); ++c) {
+    std::vector<double> values(reader.rows());
+    reader.readRange(c, 0, values.size(), values.data());
+    series.add(reader.names()[c], std::move(values));
   }
-  if (series.names.empty()) throw InputError(path + ": the MAT file holds no variables" + matioDetail());
   return series;
 }
 
@@ -269,9 +200,9 @@ void writeTimeSeriesMat(const TimeSeries& series, const std::string& path) {
     }
   }
   const auto write = [&](const std::string& temporary_path) {
-    installMatioLog();
+    detail::installMatioLog();
     mat_t* file = Mat_CreateVer(temporary_path.c_str(), nullptr, MAT_FT_MAT5);
-    if (file == nullptr) throw std::runtime_error("cannot write '" + path + "': creating the MAT file failed" + matioDetail());
+    if (file == nullptr) throw std::runtime_error("cannot write '" + path + "': creating the MAT file failed" + detail::matioDetail());
     std::string failure;
     for (std::size_t c = 0; c < series.columns.size() && failure.empty(); ++c) {
       std::size_t dims[2] = {series.rows(), 1};
@@ -289,11 +220,11 @@ void writeTimeSeriesMat(const TimeSeries& series, const std::string& path) {
     errno = 0;
     const bool closed = Mat_Close(file) == 0;
     const int close_errno = errno;
-    if (!failure.empty()) throw std::runtime_error("cannot write '" + path + "': " + failure + matioDetail());
+    if (!failure.empty()) throw std::runtime_error("cannot write '" + path + "': " + failure + detail::matioDetail());
     if (!closed) {
       throw std::runtime_error("cannot write '" + path + "': closing the MAT file failed" +
                                (close_errno != 0 ? ": " + std::error_code(close_errno, std::generic_category()).message() : "") +
-                               matioDetail());
+                               detail::matioDetail());
     }
   };
   // matio 1.5 does not check its fwrite calls: on a full disk Mat_VarWrite and Mat_Close succeed over a

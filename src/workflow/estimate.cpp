@@ -1,5 +1,6 @@
 #include "lpvfe/workflow/estimate.h"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -7,6 +8,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/estimator_factory.h"
 #include "lpvfe/io/csv_reader.h"
+#include "lpvfe/io/mat_reader.h"
 #include "lpvfe/io/row_source.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/io/vehicle_file.h"
@@ -18,15 +20,19 @@
 namespace lpvfe::workflow {
 namespace {
 
-// The log as rows: a CSV file is streamed from disk in blocks (constant memory); a MAT file (matio reads
-// variables whole) and a CSV that is not a regular file (a pipe: it cannot be read from its end first,
-// sim/streaming_estimate.h) are loaded into memory first.
+// The log as rows: a CSV file and a MAT file are read from disk in blocks (constant memory; a compressed
+// MAT v7 file is read whole, io/mat_reader.h); a CSV that is not a regular file (a pipe: it cannot be read
+// from its end first, sim/streaming_estimate.h) is loaded into memory first.
 struct LogRows {
   explicit LogRows(const std::string& path) {
     std::error_code error;
-    const bool csv = std::filesystem::path(path).extension() == ".csv" || std::filesystem::path(path).extension() == ".CSV";
-    if (csv && std::filesystem::is_regular_file(path, error)) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool regular = std::filesystem::is_regular_file(path, error);
+    if (extension == ".csv" && regular) {
       rows = std::make_unique<io::CsvReader>(path);
+    } else if (extension == ".mat") {
+      rows = std::make_unique<io::MatReader>(path);
     } else {
       loaded = io::readTimeSeries(path);
       rows = std::make_unique<io::TimeSeriesRows>(loaded);

@@ -8,7 +8,10 @@
 
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/estimator_factory.h"
+#include "lpvfe/io/csv_reader.h"
+#include "lpvfe/io/mat_reader.h"
 #include "lpvfe/io/row_sink.h"
+#include "lpvfe/io/time_series.h"
 #include "lpvfe/io/scenario_file.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/lpv/gains_export.h"
@@ -16,6 +19,7 @@
 #include "lpvfe/sim/plant_simulation.h"
 #include "sim_test_support.h"
 #include "lpvfe/sim/streaming_estimate.h"
+#include "io/io_test_support.h"
 
 namespace lpvfe::sim {
 namespace {
@@ -99,6 +103,35 @@ TEST(StreamingEstimate, GivesTheWholeLogFunctionsNumbersExactly) {
     EXPECT_EQ(e.verdicts.final_verdict, v.final_verdict) << e.label;
     EXPECT_EQ(e.alpha_hat_end, whole.column("alpha_hat_" + e.name).back());
   }
+}
+
+// The same log as a CSV file and as a MAT file, each read from disk as `estimate` reads it (in blocks):
+// every output value and summary figure is the same.
+TEST(StreamingEstimate, AMatLogGivesWhatTheSameLogAsCsvGives) {
+  const io::GainsFile& gains = sobenGains();
+  const std::vector<std::string> names = {"lpv"};
+  io::testing::TemporaryDirectory dir;
+  const io::TimeSeries log = faultyLog();
+  io::writeTimeSeriesCsv(log, dir.file("log.csv"));
+  io::writeTimeSeriesMat(log, dir.file("log.mat"));
+  io::CsvReader csv(dir.file("log.csv"));
+  io::MatReader mat(dir.file("log.mat"));
+  StreamingEstimateSetup csv_setup = setupFor(gains, names), mat_setup = setupFor(gains, names);
+  io::TimeSeriesSink csv_out, mat_out;
+  const StreamedEstimate from_csv = estimateStream(csv, csv_setup, &csv_out);
+  const StreamedEstimate from_mat = estimateStream(mat, mat_setup, &mat_out);
+  ASSERT_EQ(mat_out.series.names, csv_out.series.names);
+  for (std::size_t c = 0; c < csv_out.series.names.size(); ++c) {
+    for (std::size_t k = 0; k < csv_out.series.rows(); ++k) {
+      const double a = csv_out.series.columns[c][k], b = mat_out.series.columns[c][k];
+      ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << csv_out.series.names[c] << " row " << k;
+    }
+  }
+  ASSERT_EQ(from_mat.estimators.size(), 1u);
+  ASSERT_TRUE(from_csv.estimators[0].metrics.has_value() && from_mat.estimators[0].metrics.has_value());
+  EXPECT_EQ(from_mat.estimators[0].metrics->rmse, from_csv.estimators[0].metrics->rmse);
+  EXPECT_EQ(from_mat.estimators[0].verdicts.fraction, from_csv.estimators[0].verdicts.fraction);
+  EXPECT_EQ(from_mat.report.filled.size(), from_csv.report.filled.size());
 }
 
 TEST(StreamingEstimate, ARefusalThatNeedsTheWholeLogComesAfterTheLastRow) {

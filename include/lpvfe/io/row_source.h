@@ -1,7 +1,8 @@
 #pragma once
 // A time series read one row at a time, so that a long log is processed in constant memory
-// (`lpvfe estimate`, docs/interfaces.md "Streaming"). Two kinds: a CSV file read in blocks
-// (io/csv_reader.h) and a TimeSeries already in memory (a MAT file, which matio reads whole; a pipe).
+// (`lpvfe estimate`, docs/interfaces.md "Streaming"). Three kinds: a CSV file read in blocks
+// (io/csv_reader.h), a MAT file read in blocks (io/mat_reader.h), and a TimeSeries already in memory
+// (a CSV from a pipe).
 #include <cstddef>
 #include <optional>
 #include <string>

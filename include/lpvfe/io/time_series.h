@@ -15,7 +15,7 @@
 // '\n' line ends; names containing a comma, a quote or a line break are rejected.
 // MAT (matio; v5, v7 and v7.3 files, whatever the installed matio reads): every variable must be a real,
 // non-sparse double vector (1 x N or N x 1), all of the same length; the column names are the variable names,
-// in file order. Written as MAT v5 (readable by MATLAB, Octave, scipy.io.loadmat), N x 1 columns; names must
+// in file order (read through io::MatReader, which also streams a MAT log in blocks). Written as MAT v5 (readable by MATLAB, Octave, scipy.io.loadmat), N x 1 columns; names must
 // be valid MATLAB identifiers.
 // Every write is atomic (io/atomic_file.h). Errors in the user's data or paths throw lpvfe::InputError
 // naming the file and the column / row.
