@@ -46,6 +46,9 @@ void registerEstimate(CLI::App& app) {
   sub->add_option("--map", options.run.maps, "rename a log column: NAME=COLUMN (repeatable)");
   sub->add_option("--scale", options.run.scales,
                   "multiply a log column into SI units: COLUMN=FACTOR (repeatable), e.g. zs_ddot=9.80665 for g");
+  sub->add_option("--shift", options.run.shifts,
+                  "move a log column in time: COLUMN=SECONDS (repeatable; > 0 delays it, < 0 brings it earlier),\n"
+                  "e.g. zs_ddot=-0.003 for an accelerometer 3 ms late (the sensor-lag warning gives the figure)");
   sub->add_option("--alarm-threshold", options.run.alarm_threshold, "loss 1 - alpha_hat that raises the fault alarm")
       ->capture_default_str();
   sub->add_option("--alarm-persistence", options.run.alarm_persistence, "s the loss must persist before the alarm")

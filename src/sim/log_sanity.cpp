@@ -244,8 +244,7 @@ std::string sensorLagWarning(const SensorLag& lag, const std::string& source, co
        << " (alpha " << numberText(lag.alpha_at_best, 3) << ") with it shifted " << (lag.seconds > 0.0 ? "earlier" : "later")
        << ", " << numberText(lag.residual_as_logged, 2) << " (alpha " << numberText(lag.alpha_as_logged, 3)
        << ") as logged (a scale error of zs_ddot or m_s can shift the best fit too, by under 1 ms for 10 %). The observer takes the two as simultaneous: alpha_hat is biased (about -0.025 per ms on the "
-       << "Appendix-A drive). Align the columns in the log (shift zs_ddot" << suffix << " by " << numberText(-lag.seconds, 2)
-       << " s) before estimating";
+       << "Appendix-A drive). Align them: rerun with --shift zs_ddot" << suffix << "=" << numberText(-lag.seconds, 2);
   return text.str();
 }
 

@@ -106,7 +106,12 @@ struct EstimatorState {
 
 }  // namespace
 
-StreamedEstimate estimateStream(io::RowSource& source, StreamingEstimateSetup& setup, io::RowSink* out) {
+StreamedEstimate estimateStream(io::RowSource& log, StreamingEstimateSetup& setup, io::RowSink* out) {
+  // --shift: the columns realigned before anything reads them (the checks, the sensor-lag check included,
+  // see the aligned log)
+  std::optional<io::ShiftedRows> shifted;
+  if (!setup.shifts.empty()) shifted.emplace(log, setup.shifts);
+  io::RowSource& source = shifted ? static_cast<io::RowSource&>(*shifted) : log;
   const io::GainsFile& gains = *setup.gains;
   const std::vector<std::string>& names = source.names();
   std::vector<CornerState> corners;

@@ -112,6 +112,7 @@ EstimateResult estimate(const io::GainsFile& gains, const EstimateOptions& optio
   applyMaps(source.names(), source.source(), options.maps);
   sim::StreamingEstimateSetup setup;
   setup.scales = parseScales(source.names(), source.source(), options.scales);
+  setup.shifts = parseShifts(source.names(), source.source(), options.shifts, gains.sample_time);
   setup.verdict = verdictOptions(options);
   setup.gains = &gains;
   setup.limits = sim::plausibilityLimits(gains.vehicle);

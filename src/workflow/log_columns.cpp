@@ -47,6 +47,29 @@ std::vector<std::pair<std::string, double>> parseScales(const std::vector<std::s
   return parsed_scales;
 }
 
+std::vector<io::ColumnShift> parseShifts(const std::vector<std::string>& names, const std::string& source,
+                                         const std::vector<std::string>& shifts, double sample_time) {
+  std::vector<io::ColumnShift> parsed_shifts;
+  for (const std::string& shift : shifts) {
+    const auto equals = shift.find('=');
+    double seconds = 0.0;
+    const std::string column = equals == std::string::npos ? shift : shift.substr(0, equals);
+    const std::string value = equals == std::string::npos ? std::string() : shift.substr(equals + 1);
+    const char* end = value.data() + value.size();
+    const char* begin = value.data() + (!value.empty() && value[0] == '+' ? 1 : 0);
+    const auto parsed = std::from_chars(begin, end, seconds);
+    if (column.empty() || parsed.ec != std::errc() || parsed.ptr != end || !std::isfinite(seconds)) {
+      throw InputError(source + ": --shift '" + shift + "' must read COLUMN=SECONDS with a finite time in s (> 0 delays the column, "
+                       "< 0 brings it earlier), e.g. --shift zs_ddot=-0.003 for an accelerometer 3 ms late");
+    }
+    if (std::find(names.begin(), names.end(), column) == names.end()) {
+      throw InputError(source + ": --shift " + shift + ": no column '" + column + "'");
+    }
+    parsed_shifts.push_back({column, seconds / sample_time});
+  }
+  return parsed_shifts;
+}
+
 void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales) {
   for (const auto& [column, factor] : parseScales(log.names, log.source, scales)) {
     auto& values = log.columns[static_cast<std::size_t>(std::find(log.names.begin(), log.names.end(), column) - log.names.begin())];

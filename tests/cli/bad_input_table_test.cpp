@@ -171,6 +171,18 @@ std::vector<Case> cases() {
          }
        },
        0, "column 'zs_ddot' is late against 'z_def' by about 3", true},
+      {"acceleration logged 3 ms late, realigned with --shift", "", "--shift zs_ddot=-0.003",
+       [](io::TimeSeries& l) {
+         for (std::size_t c = 0; c < l.names.size(); ++c) {
+           if (l.names[c] != "zs_ddot") continue;
+           const std::vector<double> original = l.columns[c];
+           for (std::size_t k = 3; k < original.size(); ++k) l.columns[c][k] = original[k - 3];
+         }
+       },
+       0, "wrote", true},
+      {"--shift of the time column", "", "--shift t=0.001", {}, 2, "--shift t: the time column is the reference", false},
+      {"--shift that is not a time in s", "", "--shift zs_ddot=3ms", {}, 2, "must read COLUMN=SECONDS", false},
+      {"--shift of a column the log lacks", "", "--shift acc=0.001", {}, 2, "--shift acc=0.001: no column 'acc'", false},
       {"no zs_ddot column", "", "", {}, 2, "no column 'zs_ddot'", false, "",
        [](std::string& text) { replaceFirst(text, ",zs_ddot,", ",acc,"); }},
       {"a column named twice", "", "", {}, 2, "column name 'z_def' appears twice", false, "",

@@ -134,6 +134,41 @@ TEST(StreamingEstimate, AMatLogGivesWhatTheSameLogAsCsvGives) {
   EXPECT_EQ(from_mat.report.filled.size(), from_csv.report.filled.size());
 }
 
+// An accelerometer logged 3 samples late, realigned by --shift zs_ddot=-3 samples: every output row the
+// aligned log can give (all but the last 3, where the last logged value is held) is the clean log's, bit
+// for bit, and the sensor-lag check finds no delay left. Unaligned, alpha_hat reads low.
+TEST(StreamingEstimate, AShiftedColumnGivesTheAlignedLogsEstimate) {
+  const io::GainsFile& gains = sobenGains();
+  const std::vector<std::string> names = {"lpv"};
+  const io::TimeSeries clean = faultyLog();
+  io::TimeSeries late = clean;
+  for (std::size_t c = 0; c < late.names.size(); ++c) {
+    if (late.names[c] != "zs_ddot") continue;
+    for (std::size_t k = 0; k < late.rows(); ++k) late.columns[c][k] = clean.columns[c][k >= 3 ? k - 3 : 0];
+  }
+  io::TimeSeriesRows clean_rows(clean), late_rows(late), aligned_rows(late);
+  StreamingEstimateSetup clean_setup = setupFor(gains, names), late_setup = setupFor(gains, names),
+                         aligned_setup = setupFor(gains, names);
+  aligned_setup.shifts = {{"zs_ddot", -3.0}};
+  io::TimeSeriesSink clean_out, late_out, aligned_out;
+  const StreamedEstimate from_clean = estimateStream(clean_rows, clean_setup, &clean_out);
+  const StreamedEstimate from_late = estimateStream(late_rows, late_setup, &late_out);
+  const StreamedEstimate from_aligned = estimateStream(aligned_rows, aligned_setup, &aligned_out);
+  const std::vector<double>& reference = clean_out.series.column("alpha_hat_lpv");
+  const std::vector<double>& aligned = aligned_out.series.column("alpha_hat_lpv");
+  ASSERT_EQ(aligned.size(), reference.size());
+  for (std::size_t k = 0; k + 3 < reference.size(); ++k) ASSERT_EQ(aligned[k], reference[k]) << "row " << k;
+  ASSERT_TRUE(from_late.corners[0].sensor_lag.decided && from_aligned.corners[0].sensor_lag.decided);
+  EXPECT_TRUE(from_late.corners[0].sensor_lag.significant());
+  EXPECT_FALSE(from_aligned.corners[0].sensor_lag.significant());
+  EXPECT_EQ(from_aligned.corners[0].sensor_lag.seconds, from_clean.corners[0].sensor_lag.seconds);
+  // the bias the shift removes: the late log's mean estimate over the run's second half is lower
+  double late_mean = 0.0, clean_mean = 0.0;
+  const std::vector<double>& late_alpha = late_out.series.column("alpha_hat_lpv");
+  for (std::size_t k = reference.size() / 2; k < reference.size(); ++k) late_mean += late_alpha[k], clean_mean += reference[k];
+  EXPECT_LT(late_mean, clean_mean);
+}
+
 TEST(StreamingEstimate, ARefusalThatNeedsTheWholeLogComesAfterTheLastRow) {
   const io::GainsFile& gains = sobenGains();
   io::TimeSeries log = faultyLog();

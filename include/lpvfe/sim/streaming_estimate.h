@@ -29,6 +29,7 @@
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/row_sink.h"
 #include "lpvfe/io/row_source.h"
+#include "lpvfe/io/shifted_rows.h"
 #include "lpvfe/sim/log_checks.h"
 #include "lpvfe/sim/log_limits.h"
 #include "lpvfe/sim/log_sanity.h"
@@ -50,6 +51,7 @@ struct StreamingEstimateSetup {
   estimation::VerdictOptions verdict;
   LogLimits limits;
   std::vector<std::pair<std::string, double>> scales;  // --scale COLUMN=FACTOR, applied as rows are read
+  std::vector<io::ColumnShift> shifts;                 // --shift COLUMN=SECONDS in samples (io/shifted_rows.h)
 };
 
 struct StreamedEstimate {

@@ -29,6 +29,7 @@ struct EstimateOptions {
   std::string full_vehicle;         // vehicle file with [full_vehicle]: all four corners, LPV observers coupled
   double alarm_threshold = estimation::AlarmOptions{}.threshold;    // loss 1 - alpha_hat, in (hysteresis, 1)
   double alarm_persistence = estimation::AlarmOptions{}.persistence;  // s, > 0
+  std::vector<std::string> shifts;  // COLUMN=SECONDS: the column realigned in time (io/shifted_rows.h)
 };
 
 struct EstimateResult {
