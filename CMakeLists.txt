@@ -116,7 +116,7 @@ lpvfe_module(control DEPS lpvfe_sim lpvfe_estimation lpvfe_vehicle lpvfe_io)
 # The workflow layer under the CLI (and the Python bindings): the run-time part (estimate a log, run a
 # scenario, identify and calibrate a damper, mimic a fault) is BSD; the design part (design, analyze, the
 # default design, reproduce) links the synthesis side.
-lpvfe_module(workflow DEPS lpvfe_sim lpvfe_ident lpvfe_estimation lpvfe_io lpvfe_vehicle)
+lpvfe_module(workflow DEPS lpvfe_sim lpvfe_ident lpvfe_estimation lpvfe_io lpvfe_vehicle lpvfe_control)
 lpvfe_module(workflow_design FOLDER workflow/design DEPS lpvfe_workflow lpvfe_stress lpvfe_lpv lpvfe_report lpvfe_io
                 tomlplusplus::tomlplusplus)
 # The identification's automatic differentiation (Ceres Jets carried through a recursion over every sample)

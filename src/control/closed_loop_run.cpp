@@ -113,6 +113,10 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const io::GainsFile& 
       r.alpha_hat.push_back(alpha_hat);
       r.alpha_used.push_back(command.alpha_used);
       r.verdict.push_back(static_cast<int>(current));
+      r.z_def_measured.push_back(measured.z_def);
+      r.zs_ddot_measured.push_back(measured.zs_ddot);
+      r.f_er_healthy.push_back(truth.f_er);
+      r.z_r.push_back(z_r);
     }
     result.max_abs_state = std::max({result.max_abs_state, std::abs(x(0)), std::abs(x(2))});
     if (!x.allFinite()) {

@@ -3,6 +3,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "lpvfe/control/closed_loop_run.h"
+#include "lpvfe/control/closed_loop_series.h"
+#include "lpvfe/control/semi_active_controller.h"
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/estimator_factory.h"
 #include "lpvfe/io/output_guard.h"
@@ -73,6 +76,62 @@ std::vector<EstimatorOutcome> runEstimators(const sim::Scenario& scenario, const
   return outcomes;
 }
 
+// The ride metrics of every corner (and the body) of an open-loop series, from its columns
+// (control/series_ride_metrics.h: the tyre force reconstructed from the wheel's equation of motion).
+void addSeriesRide(const sim::Scenario& scenario, SimulateResult& result) {
+  control::SeriesRideOptions options;
+  options.travel_limit = scenario.control ? scenario.control->travel_limit : control::SeriesRideOptions{}.travel_limit;
+  options.window_start = scenario.metrics_window[0];
+  options.window_end = scenario.metrics_window[1];
+  if (scenario.plant == sim::PlantModel::kFullVehicle) {
+    const vehicle::FullVehicleParameters car = io::loadFullVehicle(scenario.vehicle);
+    for (std::size_t c = 0; c < sim::kCornerSuffixes.size(); ++c) {
+      const std::string suffix = sim::kCornerSuffixes[c];
+      result.ride.push_back({suffix.substr(1), control::cornerRideMetrics(result.series, suffix, car.corners[c], options)});
+    }
+    result.body_ride = control::bodyRideMetrics(result.series, vehicle::FullVehicle(car), options);
+    return;
+  }
+  vehicle::VehicleParameters corner = io::loadVehicle(scenario.vehicle);
+  // The linear plant uses the linear spring (vehicle/quarter_car.h).
+  if (scenario.plant == sim::PlantModel::kQuarterCarLinear) corner.spring = vehicle::SpringNonlinearity{};
+  result.ride.push_back({"", control::cornerRideMetrics(result.series, "", corner, options)});
+}
+
+// The closed loop of a scenario with a [control] table: its series, its metrics from the plant's own tyre
+// force, and the controller's outcome.
+void runClosedLoopScenario(const sim::Scenario& scenario, const io::GainsFile& gains, SimulateResult& result, std::ostream& log) {
+  control::ClosedLoopSpec spec = control::closedLoopSpec(scenario);
+  spec.record = true;
+  const control::ClosedLoopResult run = control::runClosedLoop(spec, gains);
+  result.series = control::closedLoopSeries(run, scenario.source);
+  result.ride.push_back({"", run.metrics});
+  ClosedLoopOutcome outcome;
+  outcome.law = control::toString(spec.controller.law);
+  outcome.fault_tolerant = spec.controller.fault_tolerant;
+  outcome.alpha_hat_end = run.alpha_hat_end;
+  outcome.tolerant_share = run.tolerant_share;
+  outcome.saturated_share = run.saturated_share;
+  outcome.max_abs_state = run.max_abs_state;
+  outcome.finite = run.finite;
+  log << "simulate: closed loop, " << outcome.law << (outcome.fault_tolerant ? " (fault-tolerant)" : "") << ": wk_rms "
+      << run.metrics.wk_rms << " m/s^2, tyre_load_ratio " << run.metrics.tyre_load_ratio << ", travel_used "
+      << run.metrics.travel_used << ", alpha_hat_end " << run.alpha_hat_end << "\n";
+  if (!run.finite) log << "simulate: warning: the closed loop diverged (a state became infinite or NaN)\n";
+  result.closed_loop = outcome;
+}
+
+io::Json rideJson(const control::RideMetrics& m) {
+  return {{"wk_rms", m.wk_rms},
+          {"vdv", m.vdv},
+          {"body_rms", m.body_rms},
+          {"tyre_load_ratio", m.tyre_load_ratio},
+          {"travel_used", m.travel_used},
+          {"z_def_rms", m.z_def_rms},
+          {"damper_energy", m.damper_energy},
+          {"damper_energy_returned", m.damper_energy_returned}};
+}
+
 }  // namespace
 
 DefaultDesignRequest defaultDesignRequest(const sim::Scenario& scenario) {
@@ -99,10 +158,22 @@ SimulateResult simulate(const sim::Scenario& scenario, const SimulateOptions& op
     log << "simulate: t = " << t << " / " << scenario.duration << " s (" << since(start) << " s elapsed)\n";
   };
   SimulateResult result;
-  result.series = sim::simulatePlant(scenario, simulation);
+  std::optional<io::GainsFile> gains;
+  if (scenario.control) {
+    if (scenario.plant == sim::PlantModel::kFullVehicle) {
+      throw InputError(scenario.source + ": [control] runs on a quarter-car plant only; the full vehicle's closed loop "
+                       "is not implemented (docs/control.md, \"Not done yet\")");
+    }
+    // The controller's estimator needs its gains before the plant runs.
+    gains = observerGains(scenario, options, log, result.warnings);
+    runClosedLoopScenario(scenario, *gains, result, log);
+  } else {
+    result.series = sim::simulatePlant(scenario, simulation);
+    addSeriesRide(scenario, result);
+  }
   if (!scenario.estimators.empty()) {
-    const io::GainsFile gains = observerGains(scenario, options, log, result.warnings);
-    result.estimators = runEstimators(scenario, gains, result.series, log);
+    if (!gains) gains = observerGains(scenario, options, log, result.warnings);
+    result.estimators = runEstimators(scenario, *gains, result.series, log);
   }
   if (!options.output.empty()) io::writeTimeSeries(result.series, options.output);
   result.wall_time = since(start);
@@ -135,6 +206,25 @@ io::Json summaryJson(const SimulateResult& result, const sim::Scenario& scenario
   summary["wall_time"] = result.wall_time;
   summary["estimators"] = metrics;
   summary["warnings"] = result.warnings;
+  io::Json ride = io::Json::object();
+  for (const CornerRide& corner : result.ride) ride[corner.corner.empty() ? "corner" : corner.corner] = rideJson(corner.metrics);
+  if (result.body_ride) {
+    const control::BodyRideMetrics& b = *result.body_ride;
+    ride["body"] = {{"wk_rms", b.wk_rms}, {"vdv", b.vdv}, {"heave_rms", b.heave_rms}, {"pitch_rms", b.pitch_rms}, {"roll_rms", b.roll_rms}};
+  }
+  summary["ride"] = ride;
+  if (result.closed_loop) {
+    const ClosedLoopOutcome& c = *result.closed_loop;
+    summary["control"] = {{"law", c.law},
+                          {"fault_tolerant", c.fault_tolerant},
+                          {"alpha_hat_end", c.alpha_hat_end},
+                          {"tolerant_share", c.tolerant_share},
+                          {"saturated_share", c.saturated_share},
+                          {"max_abs_state", c.max_abs_state},
+                          {"finite", c.finite}};
+  } else {
+    summary["control"] = nullptr;
+  }
   return summary;
 }
 

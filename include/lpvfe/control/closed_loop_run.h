@@ -41,6 +41,9 @@ struct ClosedLoopSpec {
 struct ClosedLoopTraces {
   std::vector<double> t, d_c, request, z_def_dot_hat, u_f, z_def, z_def_dot, zs_ddot, tyre_force, alpha, alpha_hat, alpha_used;
   std::vector<int> verdict;
+  // The measured (noisy) sensor signals, the healthy damper's force (model state, N) and the road height (m):
+  // with the above, the columns of the plant's time series (closed_loop_series.h).
+  std::vector<double> z_def_measured, zs_ddot_measured, f_er_healthy, z_r;
 };
 
 struct ClosedLoopResult {
