@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace lpvfe::control {
 namespace {
@@ -56,6 +57,57 @@ nlohmann::json ftcJson(const std::vector<FtcRow>& rows) {
                     {"recovered_tyre", number(row.recovered_tyre)}});
   }
   return list;
+}
+
+std::vector<FtcRoad> ftcRoads() {
+  std::vector<FtcRoad> roads;
+  vehicle::RoadSpec bench;  // scenarios/paper-bench.toml's road
+  bench.kind = vehicle::RoadSpec::Kind::kSine;
+  bench.amplitude = 0.002;
+  bench.frequency = 8.0;
+  roads.push_back({"bench", bench});
+  constexpr double kScale = 5.0;  // the Soben-car is a 1/5 model
+  for (const auto& [label, full_speed_kmh] : {std::pair<const char*, double>{"iso-c-30kmh", 30.0},
+                                              std::pair<const char*, double>{"iso-c-60kmh", 60.0}}) {
+    vehicle::RoadSpec iso;
+    iso.kind = vehicle::RoadSpec::Kind::kIso8608;
+    iso.iso_class = 'C';
+    iso.speed = full_speed_kmh / 3.6 / std::sqrt(kScale);
+    iso.iso_geometric_scale = 1.0 / kScale;
+    iso.iso_n_min = 0.011 * kScale;
+    iso.iso_n_max = 2.83 * kScale;
+    iso.seed = 7;
+    roads.push_back({label, iso});
+  }
+  return roads;
+}
+
+std::vector<ControlLaw> ftcLaws() {
+  return {ControlLaw::kSkyhook, ControlLaw::kGroundhook, ControlLaw::kHybrid, ControlLaw::kSkyhookAdd};
+}
+
+std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::GainsFile& gains, double duration) {
+  if (!(duration > 2.0)) throw std::invalid_argument("runFtcExperiment: the duration must exceed the 2 s metrics window");
+  std::vector<FtcRow> rows;
+  for (const FtcRoad& road : ftcRoads()) {
+    for (ControlLaw law : ftcLaws()) {
+      ClosedLoopSpec spec;
+      sim::Scenario& s = spec.scenario;
+      s.source = "ftc experiment (" + road.label + ")";
+      s.duration = duration;
+      s.dt = gains.sample_time;
+      s.vehicle = vehicle_file;
+      s.plant = sim::PlantModel::kQuarterCarNonlinear;
+      s.road = road.road;
+      s.fault.kind = vehicle::FaultSpec::Kind::kStep;
+      s.fault.t_start = 0.0;
+      s.fault.alpha_end = 0.5;
+      s.metrics_window = {duration - 2.0, duration};
+      spec.controller.law = law;
+      rows.push_back(runFtcComparison(road.label, spec, gains));
+    }
+  }
+  return rows;
 }
 
 }  // namespace lpvfe::control

@@ -427,6 +427,39 @@ std::string table3Section(const PaperRun& paper) {
   return body.str();
 }
 
+// Issue 13's table (ftc.json, docs/control.md "The experiment"): per road and controller, the metrics of the
+// healthy, faulty (one damper at 50 %, uncompensated) and fault-tolerant runs and the share won back.
+// Not in the paper (its future work); absent when the run has no ftc.json.
+std::string ftcSection(const PaperRun& paper) {
+  if (!paper.summaries.count("ftc.json")) return "";
+  const io::Json& rows = paper.summary("ftc.json");
+  std::ostringstream body;
+  body << "<h2 id=\"ftc\">Fault-tolerant control: what a damper at 50 % costs and what alpha_hat wins back</h2>\n"
+       << "<p>Not in the paper (its future work; issue 13). The Soben-car corner in closed loop with the LPV estimator "
+          "(gains.toml) and each semi-active law, on the paper's bench road (2 mm, 8 Hz) and ISO 8608 class C at a "
+          "full car's 30 and 60 km/h Froude-scaled to the 1/5 car (3.73 and 7.45 m/s, the road scaled too): healthy (h), "
+          "one damper at 50 % from t = 0 uncompensated (f), and fault-tolerant (t: the duty mapped through alpha_hat). "
+          "Metrics over the last 2 s" << quickNote(paper) << ". Won back = (f - t) / (f - h); n/a when the fault "
+          "degrades the metric by less than 2 %. Target of the issue: at least 0.5 on both, travel_used below 1.</p>\n"
+       << "<table><tr><th>road</th><th>controller</th><th>W_k rms h / f / t (m/s^2)</th><th>tyre load ratio h / f / t</th>"
+          "<th>travel used h / f / t</th><th>won back W_k</th><th>won back tyre</th></tr>\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string row = "/" + std::to_string(i);
+    body << "<tr><td>" << escapeHtml(rows[i].value("road", "")) << "</td><td>" << escapeHtml(rows[i].value("controller", "")) << "</td>";
+    for (const char* metric : {"wk_rms", "tyre_load_ratio", "travel_used"}) {
+      body << "<td><table class=\"inner\"><tr>";
+      for (const char* run : {"healthy", "faulty", "tolerant"}) {
+        body << jsonCell(rows, "ftc.json", row + "/" + run + "/" + metric);
+      }
+      body << "</tr></table></td>";
+    }
+    body << jsonCell(rows, "ftc.json", row + "/recovered_wk") << jsonCell(rows, "ftc.json", row + "/recovered_tyre") << "</tr>\n";
+  }
+  body << "</table>\n<p class=\"files\">Data: <a href=\"ftc.json\">ftc.json</a>; what the numbers mean and why the "
+          "targets are or are not met: docs/control.md.</p>\n";
+  return body.str();
+}
+
 // Each figure beside its caption, with what made it, its numbers and where it differs from the paper.
 std::string figureSections(const std::vector<PaperFigure>& figures) {
   std::ostringstream body;
@@ -489,7 +522,7 @@ io::Json figureListJson(const std::vector<PaperFigure>& figures) {
 }
 
 void writePaperPage(const PaperRun& paper, const std::vector<PaperFigure>& figures, const io::Json& run) {
-  const std::string body = introSection(paper, run) + guaranteesSection(paper) + table3Section(paper) + figureSections(figures);
+  const std::string body = introSection(paper, run) + guaranteesSection(paper) + table3Section(paper) + ftcSection(paper) + figureSections(figures);
   const std::string page = htmlPage("lpvfe reproduce", body);
   io::writeFileAtomically(paper.path("index.html"), [&](std::ostream& o) { o << page; });
 }

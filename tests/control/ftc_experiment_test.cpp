@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "control_test_support.h"
 
@@ -42,6 +44,65 @@ TEST(FtcExperiment, ARowComparesTheThreeRunsAndWritesTheIssuesKeys) {
   EXPECT_TRUE(json[0]["recovered_wk"].is_null());
   healthy.scenario.fault = vehicle::FaultSpec{};
   EXPECT_THROW(runFtcComparison("x", healthy, testing::sobenGains()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lpvfe::control
+
+namespace lpvfe::control {
+namespace {
+
+// The two ISO roads are a full car's 30 and 60 km/h Froude-scaled to the 1/5 car: v / sqrt(5), and the
+// same ratio of road frequency to the car's modes (sqrt 5 higher) as the full car at full speed.
+TEST(FtcExperiment, TheIsoRoadsAreFroudeScaledFromAFullCar) {
+  const std::vector<FtcRoad> roads = ftcRoads();
+  ASSERT_EQ(roads.size(), 3u);
+  EXPECT_EQ(roads[0].road.kind, vehicle::RoadSpec::Kind::kSine);
+  for (const auto& [index, kmh] : {std::pair<std::size_t, double>{1, 30.0}, std::pair<std::size_t, double>{2, 60.0}}) {
+    const vehicle::RoadSpec& r = roads[index].road;
+    EXPECT_EQ(r.iso_class, 'C');
+    const double full_speed = kmh * 1000.0 / 3600.0;
+    EXPECT_NEAR(r.speed * std::sqrt(5.0), full_speed, 1e-9);
+    // The temporal band the small car meets is the full car's at full speed times sqrt 5.
+    EXPECT_NEAR(r.speed * r.iso_n_max, std::sqrt(5.0) * full_speed * 2.83, 1e-9);
+    EXPECT_NEAR(r.speed * r.iso_n_min, std::sqrt(5.0) * full_speed * 0.011, 1e-9);
+    EXPECT_DOUBLE_EQ(r.iso_geometric_scale, 0.2);
+  }
+}
+
+// What `reproduce` writes as ftc.json: a row per road and law, every run bounded, the issue's keys.
+TEST(FtcExperiment, EveryRowOfTheExperimentIsStableAndHasTheIssuesKeys) {
+  const std::vector<FtcRow> rows = runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 3.0);
+  ASSERT_EQ(rows.size(), ftcRoads().size() * ftcLaws().size());
+  for (const FtcRow& r : rows) {
+    SCOPED_TRACE(r.road + " " + r.controller);
+    for (const ClosedLoopResult* run : {&r.healthy, &r.faulty, &r.tolerant}) {
+      EXPECT_TRUE(run->finite);
+      EXPECT_LT(run->max_abs_state, 0.05);  // m: bounded (the road's heights are millimetres)
+      EXPECT_DOUBLE_EQ(run->metrics.duration, 2.0 + 1e-3);  // the last 2 s, both ends counted
+    }
+  }
+  const nlohmann::json json = ftcJson(rows);
+  ASSERT_EQ(json.size(), rows.size());
+  for (const char* key : {"road", "controller", "healthy", "faulty", "tolerant", "recovered_wk", "recovered_tyre"}) {
+    EXPECT_TRUE(json[0].contains(key)) << key;
+  }
+  EXPECT_THROW(runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 2.0), std::invalid_argument);
+}
+
+// The table of docs/control.md ("The experiment"): 6 s runs, as `reproduce` makes them. Not part of the
+// suite (about 2 minutes of simulated time); run with --gtest_also_run_disabled_tests.
+TEST(FtcExperiment, DISABLED_PrintsTheExperimentsTable) {
+  const std::vector<FtcRow> rows = runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 6.0);
+  std::printf("%-12s %-10s | wk h/f/t          | tyre h/f/t        | travel h/f/t      | rec_wk rec_tyre\n", "road", "law");
+  for (const FtcRow& r : rows) {
+    std::printf("%-12s %-10s | %.3f %.3f %.3f | %.3f %.3f %.3f | %.3f %.3f %.3f | %6.2f %6.2f  finite %d%d%d tolerant_share %.2f alpha_hat_end %.2f saturated %.2f\n", r.road.c_str(),
+                r.controller.c_str(), r.healthy.metrics.wk_rms, r.faulty.metrics.wk_rms, r.tolerant.metrics.wk_rms,
+                r.healthy.metrics.tyre_load_ratio, r.faulty.metrics.tyre_load_ratio, r.tolerant.metrics.tyre_load_ratio,
+                r.healthy.metrics.travel_used, r.faulty.metrics.travel_used, r.tolerant.metrics.travel_used, r.recovered_wk,
+                r.recovered_tyre, r.healthy.finite, r.faulty.finite, r.tolerant.finite, r.tolerant.tolerant_share,
+                r.tolerant.alpha_hat_end, r.tolerant.saturated_share);
+  }
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #pragma once
 // One row of issue 13's experiment (what `reproduce` writes as ftc.json, docs/control.md): under one
 // controller on one road, the closed loop healthy, with the fault uncompensated, and fault-tolerant, with the
-// share of the fault's degradation won back. Library only: `reproduce` is not wired to it yet.
+// share of the fault's degradation won back; runFtcExperiment is the table of `reproduce` (ftc.json).
 //
 //   healthy   the base spec with no fault (fault kind none), fault_tolerant false
 //   faulty    the base spec's fault, fault_tolerant false
@@ -14,6 +14,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "lpvfe/vehicle/signal_specs.h"
 
 #include "lpvfe/control/closed_loop_run.h"
 
@@ -32,5 +34,26 @@ FtcRow runFtcComparison(const std::string& road, const ClosedLoopSpec& base, con
 // [{road, controller, healthy: {metrics}, faulty: {...}, tolerant: {...}, recovered_wk, recovered_tyre}],
 // the metrics by their ride_metrics.h names, NaN as null.
 nlohmann::json ftcJson(const std::vector<FtcRow>& rows);
+
+// The roads of issue 13's experiment (docs/control.md, "The experiment"), for the 1/5 Soben-car corner:
+//   bench          the paper's bench road (scenarios/paper-bench.toml: 2 mm, 8 Hz sine) under one corner
+//   iso-c-30kmh    ISO 8608 class C at 3.73 m/s, iso-c-60kmh at 7.45 m/s: a full car's 30 and 60 km/h
+//                  Froude-scaled to the 1/5 car (v / sqrt 5); the road geometrically scaled too: PSD x 0.2
+//                  (heights / 5 over spatial frequencies x 5, for an n^-2 road) and the band
+//                  0.011..2.83 cycles/m x 5 (0.055..14.15), so the car meets the frequencies a full car
+//                  meets at the full speed, times sqrt 5 (its own modes' ratio).
+struct FtcRoad {
+  std::string label;
+  vehicle::RoadSpec road;
+};
+std::vector<FtcRoad> ftcRoads();
+
+// The controllers compared: skyhook, groundhook, hybrid, sh_add (their default gains).
+std::vector<ControlLaw> ftcLaws();
+
+// Every law on every road: the vehicle file's corner (quarter-car, nonlinear), dt = the gains' sample time,
+// the default sensors, one damper at 50 % from t = 0, `duration` s (> 2), metrics over the last 2 s (the
+// estimate converges and the verdict reads degraded in about 2.5 s). Row order: road by road, law by law.
+std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::GainsFile& gains, double duration);
 
 }  // namespace lpvfe::control

@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "lpvfe/control/ftc_experiment.h"
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/io/scenario_file.h"
 #include "lpvfe/report/gnuplot.h"
@@ -335,6 +336,26 @@ void runScenarioStages(Reproduction& r, const StageInputs& in, bool quick) {
   }
 }
 
+// Issue 13's experiment (docs/control.md, "The experiment"): every controller on the bench road and ISO 8608
+// class C at a full car's 30 and 60 km/h (Froude-scaled), healthy, with one damper at 50 % uncompensated, and
+// fault-tolerant, written as ftc.json and shown as a table on the page. A step inside the scenario stages
+// (it does not change the stage count); 6 s runs, 4.5 s with --quick (the verdict reads degraded after about
+// 2.5 s: the 2 s metrics window then sees the tolerant mode at work).
+void runFtcExperimentStep(Reproduction& r, const StageInputs& in, bool quick) {
+  const auto step_start = std::chrono::steady_clock::now();
+  std::ofstream step_log(r.path("logs/ftc-experiment.log"));
+  step_log << "$ (library) control::runFtcExperiment with gains.toml\n";
+  const io::GainsFile gains = loadGains(r.path("gains.toml"), false, "reproduce", step_log, nullptr);
+  const std::string vehicle = io::loadScenario(in.scenario.at("paper-sim")).vehicle;  // the corner the paper simulates
+  const std::vector<control::FtcRow> rows = control::runFtcExperiment(vehicle, gains, quick ? 4.5 : 6.0);
+  const io::Json table = control::ftcJson(rows);
+  io::writeFileAtomically(r.path("ftc.json"), [&](std::ostream& o) { o << table.dump(2) << "\n"; });
+  r.paper().summaries["ftc.json"] = table;
+  step_log << rows.size() << " rows written to ftc.json\n";
+  r.record("ftc experiment", "control::runFtcExperiment (gains.toml) -> ftc.json", since(step_start));
+  r.paper().stages.back().log = "logs/ftc-experiment.log";
+}
+
 // reproduce.json: the mode, every stage and figure; what the page reads its stage times from.
 io::Json reproduceJson(const report::PaperRun& paper, const std::vector<report::PaperFigure>& figures,
                        const ReproduceOptions& options, double seconds_before_report) {
@@ -382,6 +403,7 @@ io::Json reproduce(const ReproduceOptions& options, std::ostream& log) {
   const StageInputs inputs = writeInputs(r, options);
   runDesignStages(r, inputs, options.quick);
   runScenarioStages(r, inputs, options.quick);
+  runFtcExperimentStep(r, inputs, options.quick);
 
   // 11: figures.
   r.progress("figures");
