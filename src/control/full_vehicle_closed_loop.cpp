@@ -81,6 +81,18 @@ FullVehicleClosedLoopResult runFullVehicleClosedLoop(const FullVehicleClosedLoop
   std::array<estimation::Verdict, 4> current{};
   current.fill(estimation::Verdict::kNotExcited);
   std::size_t window_count = 0, tail_count = 0, allocated_count = 0;
+  // The recorded columns, per corner in the plant series' order, then the controller's.
+  static constexpr std::array<const char*, 13> kColumns = {"z_def", "zs_ddot", "d_c", "F_ER", "F_ER_healthy", "alpha",
+                                                           "z_def_true", "z_def_dot_true", "zs_ddot_true", "z_r",
+                                                           "u_request", "alpha_hat_control", "alpha_used"};
+  std::vector<double> time;
+  std::array<std::array<std::vector<double>, kColumns.size()>, 4> columns;
+  if (spec.record) {
+    time.reserve(n);
+    for (auto& corner : columns) {
+      for (auto& c : corner) c.reserve(n);
+    }
+  }
   using State = vehicle::FullVehicle::State;
   State x = State::Zero();
   const double soft = spec.controller.soft_duty, hard = spec.controller.hard_duty;
@@ -120,6 +132,15 @@ FullVehicleClosedLoopResult runFullVehicleClosedLoop(const FullVehicleClosedLoop
                                      command[i].alpha_used, soft, hard).d_c;
       }
     }
+    if (spec.record) {
+      time.push_back(t);
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double row[kColumns.size()] = {measured[i].z_def, measured[i].zs_ddot, held.d_c[i], truth[i].u_f, truth[i].f_er,
+                                             held.alpha[i], truth[i].z_def, truth[i].z_def_dot, truth[i].zs_ddot, held.z_r[i],
+                                             command[i].request, alpha_hat[i], command[i].alpha_used};
+        for (std::size_t c = 0; c < kColumns.size(); ++c) columns[i][c].push_back(row[c]);
+      }
+    }
     std::array<estimation::SensorSample, 4> samples{};
     for (std::size_t i = 0; i < 4; ++i) samples[i] = {measured[i].z_def, measured[i].zs_ddot, held.d_c[i]};
     const std::array<estimation::EstimatorOutput, 4> estimates = observers.step(samples);
@@ -156,6 +177,15 @@ FullVehicleClosedLoopResult runFullVehicleClosedLoop(const FullVehicleClosedLoop
       ds = plant.derivative(s, now);
     };
     if (k + 1 < n) vehicle::advance(x, t, scenario.dt, rhs, spec.integration);
+  }
+  if (spec.record) {
+    result.series.source = scenario.source;
+    result.series.add("t", std::move(time));
+    for (std::size_t i = 0; i < 4; ++i) {
+      for (std::size_t c = 0; c < kColumns.size(); ++c) {
+        result.series.add(std::string(kColumns[c]) + sim::kCornerSuffixes[i], std::move(columns[i][c]));
+      }
+    }
   }
   for (std::size_t i = 0; i < 4; ++i) {
     result.corners[i] = metrics[i].finish();

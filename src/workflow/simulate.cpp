@@ -1,10 +1,12 @@
 #include "lpvfe/workflow/simulate.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "lpvfe/control/closed_loop_run.h"
 #include "lpvfe/control/closed_loop_series.h"
+#include "lpvfe/control/full_vehicle_closed_loop.h"
 #include "lpvfe/control/semi_active_controller.h"
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/estimator_factory.h"
@@ -121,6 +123,32 @@ void runClosedLoopScenario(const sim::Scenario& scenario, const io::GainsFile& g
   result.closed_loop = outcome;
 }
 
+// The full vehicle's closed loop (per corner laws, coupled estimators, the allocation when fault-tolerant).
+void runFullVehicleClosedLoopScenario(const sim::Scenario& scenario, const io::GainsFile& gains, SimulateResult& result,
+                                      std::ostream& log) {
+  control::FullVehicleClosedLoopSpec spec;
+  spec.scenario = scenario;
+  spec.controller = *scenario.control;
+  spec.record = true;
+  control::FullVehicleClosedLoopResult run = control::runFullVehicleClosedLoop(spec, gains);
+  result.series = std::move(run.series);
+  for (std::size_t c = 0; c < sim::kCornerSuffixes.size(); ++c) {
+    result.ride.push_back({std::string(sim::kCornerSuffixes[c]).substr(1), run.corners[c]});
+  }
+  result.body_ride = run.body;
+  ClosedLoopOutcome outcome;
+  outcome.law = control::toString(spec.controller.law);
+  outcome.fault_tolerant = spec.controller.fault_tolerant;
+  outcome.alpha_hat_end = *std::min_element(run.alpha_hat_end.begin(), run.alpha_hat_end.end());
+  outcome.tolerant_share = run.allocated_share;
+  outcome.max_abs_state = run.max_abs_state;
+  outcome.finite = run.finite;
+  log << "simulate: full-vehicle closed loop, " << outcome.law << (outcome.fault_tolerant ? " (fault-tolerant, allocation)" : "")
+      << ": body wk_rms " << run.body.wk_rms << " m/s^2, lowest alpha_hat_end " << outcome.alpha_hat_end << "\n";
+  if (!run.finite) log << "simulate: warning: the closed loop diverged (a state became infinite or NaN)\n";
+  result.closed_loop = outcome;
+}
+
 io::Json rideJson(const control::RideMetrics& m) {
   return {{"wk_rms", m.wk_rms},
           {"vdv", m.vdv},
@@ -160,13 +188,13 @@ SimulateResult simulate(const sim::Scenario& scenario, const SimulateOptions& op
   SimulateResult result;
   std::optional<io::GainsFile> gains;
   if (scenario.control) {
-    if (scenario.plant == sim::PlantModel::kFullVehicle) {
-      throw InputError(scenario.source + ": [control] runs on a quarter-car plant only; the full vehicle's closed loop "
-                       "is not implemented (docs/control.md, \"Not done yet\")");
-    }
     // The controller's estimator needs its gains before the plant runs.
     gains = observerGains(scenario, options, log, result.warnings);
-    runClosedLoopScenario(scenario, *gains, result, log);
+    if (scenario.plant == sim::PlantModel::kFullVehicle) {
+      runFullVehicleClosedLoopScenario(scenario, *gains, result, log);
+    } else {
+      runClosedLoopScenario(scenario, *gains, result, log);
+    }
   } else {
     result.series = sim::simulatePlant(scenario, simulation);
     addSeriesRide(scenario, result);

@@ -77,17 +77,23 @@ TEST(ControlSimulateCli, OpenLoopSummariesHaveTheRideMetricsPerCornerAndForTheBo
   EXPECT_GT(f["ride"]["body"]["roll_rms"].get<double>(), 0.0);
 }
 
-TEST(ControlSimulateCli, AClosedLoopOnTheFullVehicleIsRefusedNamingTheFile) {
+TEST(ControlSimulateCli, AFullVehicleWithAControlTableRunsTheClosedLoopPerCorner) {
   TemporaryDirectory scratch;
   const auto full = scratch.write("full-control.toml",
-                                  "duration = 0.5\ndt = 0.001\nvehicle = \"soben-car-full\"\n[plant]\nmodel = \"full-vehicle\"\n"
-                                  "[road]\nkind = \"sine\"\namplitude = 0.002\nfrequency = 8.0\n"
-                                  "[fault]\nkind = \"none\"\n[control]\nlaw = \"skyhook\"\n[metrics]\nwindow = [0.0, 0.5]\n");
-  const CommandResult result =
-      runCli("simulate '" + full.string() + "' -o '" + (scratch.path() / "x.csv").string() + "'", scratch);
-  EXPECT_EQ(result.exit_code, 2) << result.err;
-  EXPECT_NE(result.err.find("full-control.toml"), std::string::npos) << result.err;
-  EXPECT_FALSE(std::filesystem::exists(scratch.path() / "x.csv"));
+                                  "duration = 1.0\ndt = 0.001\nvehicle = \"soben-car-full\"\n[plant]\nmodel = \"full-vehicle\"\n"
+                                  "[road]\nkind = \"iso8608\"\nclass = \"A\"\nspeed = 14.9\ngeometric_scale = 0.2\n"
+                                  "[fault]\nkind = \"none\"\n[corners.front-left.fault]\nkind = \"step\"\nt_start = 0.0\n"
+                                  "alpha_end = 0.5\n[control]\nlaw = \"skyhook\"\nfault_tolerant = true\n"
+                                  "[metrics]\nwindow = [0.5, 1.0]\n");
+  const nlohmann::json summary = simulateJson(full.string(), scratch, "full.csv");
+  for (const char* corner : {"fl", "fr", "rl", "rr"}) expectRideKeys(summary["ride"][corner], corner);
+  EXPECT_TRUE(summary["ride"]["body"]["wk_rms"].is_number());
+  EXPECT_EQ(summary["control"]["law"], "skyhook");
+  EXPECT_TRUE(summary["control"]["finite"].get<bool>());
+  const io::TimeSeries series = io::readTimeSeries((scratch.path() / "full.csv").string());
+  for (const char* name : {"z_def_fl", "d_c_rr", "alpha_fl", "u_request_fr", "alpha_used_fl"}) EXPECT_TRUE(series.has(name)) << name;
+  EXPECT_DOUBLE_EQ(series.column("alpha_fl").back(), 0.5);
+  EXPECT_DOUBLE_EQ(series.column("alpha_fr").back(), 1.0);
 }
 
 }  // namespace

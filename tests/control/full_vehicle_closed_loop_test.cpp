@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "control_test_support.h"
+#include "lpvfe/sim/plant_simulation.h"
 
 namespace lpvfe::control {
 namespace {
@@ -98,6 +99,31 @@ TEST(FullVehicleClosedLoop, StaysBoundedWithTheEstimateOffByPointTwo) {
       EXPECT_LT(run.corners[i].travel_used, 1.0) << offset << " corner " << i;
     }
   }
+}
+
+// The recorded series gives the run's own metrics back through series_ride_metrics.h (the tyre force
+// reconstructed from each wheel's equation of motion, the body from the four corners' accelerations).
+TEST(FullVehicleClosedLoop, TheRecordedSeriesGivesTheRunsMetricsBack) {
+  FullVehicleClosedLoopSpec spec = fullVehicleRun(0.5, true, true);
+  spec.scenario.duration = 1.5;
+  spec.scenario.metrics_window = {0.5, 1.5};
+  spec.record = true;
+  const FullVehicleClosedLoopResult run = runFullVehicleClosedLoop(spec, testing::sobenGains());
+  ASSERT_EQ(run.series.rows(), 1501u);
+  const vehicle::FullVehicleParameters car = io::loadFullVehicle(spec.scenario.vehicle);
+  SeriesRideOptions options;
+  options.travel_limit = spec.controller.travel_limit;
+  options.window_start = 0.5;
+  options.window_end = 1.5;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const RideMetrics m = cornerRideMetrics(run.series, sim::kCornerSuffixes[i], car.corners[i], options);
+    EXPECT_NEAR(m.tyre_load_ratio, run.corners[i].tyre_load_ratio, 0.03 * run.corners[i].tyre_load_ratio) << i;
+    EXPECT_NEAR(m.wk_rms, run.corners[i].wk_rms, 1e-9 * run.corners[i].wk_rms) << i;
+    EXPECT_NEAR(m.damper_energy, run.corners[i].damper_energy, 1e-9 * std::abs(run.corners[i].damper_energy)) << i;
+  }
+  const BodyRideMetrics body = bodyRideMetrics(run.series, vehicle::FullVehicle(car), options);
+  EXPECT_NEAR(body.wk_rms, run.body.wk_rms, 1e-9 * run.body.wk_rms);
+  EXPECT_NEAR(body.roll_rms, run.body.roll_rms, 1e-9 * run.body.roll_rms);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "lpvfe/estimation/fault_verdict.h"
 #include "lpvfe/estimation/lpv_observer.h"
 #include "lpvfe/io/gains_file.h"
+#include "lpvfe/io/time_series.h"
 #include "lpvfe/sim/scenario.h"
 #include "lpvfe/vehicle/time_integration.h"
 
@@ -32,6 +33,7 @@ struct FullVehicleClosedLoopSpec {
   estimation::LpvObserverOptions observer;
   estimation::VerdictOptions verdict;
   vehicle::IntegrationSettings integration;
+  bool record = false;  // keep the run's time series (FullVehicleClosedLoopResult::series)
 };
 
 struct FullVehicleClosedLoopResult {
@@ -41,6 +43,10 @@ struct FullVehicleClosedLoopResult {
   double allocated_share = 0.0;  // share of the window's samples that went through the allocation
   double max_abs_state = 0.0;    // max |z|, |z_us,i| over the run, m
   bool finite = true;
+  // When spec.record: the plant series' columns with the corner suffixes _fl .. _rr (sim/plant_simulation.h;
+  // F_ER without force-sensor noise), then per corner u_request, alpha_hat_control, alpha_used (as
+  // closed_loop_series.h), d_c being the applied (allocated) duty.
+  io::TimeSeries series;
 };
 
 // Throws lpvfe::InputError for a plant that is not the full vehicle, a gains file whose sample time is not

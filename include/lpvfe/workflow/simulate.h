@@ -60,8 +60,11 @@ struct ClosedLoopOutcome {
   std::string law;
   bool fault_tolerant = false;
   double alpha_hat_end = 1.0;    // mean alpha_hat of the controller's estimator over the window's last fifth
-  double tolerant_share = 0.0;   // share of the window's samples mapped with alpha_used < 1
+                                 // (full vehicle: the lowest corner's)
+  double tolerant_share = 0.0;   // share of the window's samples mapped with alpha_used < 1 (full vehicle:
+                                 // that went through the allocation)
   double saturated_share = 0.0;  // share of the window's samples whose request the duty range could not meet
+                                 // (quarter car only; 0 on the full vehicle)
   double max_abs_state = 0.0;    // m: bounded means stable
   bool finite = true;
 };
@@ -85,9 +88,9 @@ void refuseUnsafeOutput(const sim::Scenario& scenario, const std::string& scenar
                         const std::string& output_name, bool overwrite_input);
 
 // Runs `scenario`: open loop with the [pwm] duty, or, when the scenario has a [control] table, the closed
-// loop of plant, sensors, LPV estimator and semi-active controller (control/closed_loop_run.h; quarter car
-// only, the observer's gains as for the estimators), whose series has the plant's columns plus the
-// controller's (control/closed_loop_series.h). Progress ("simulate: t = ..."), the designed
+// loop of plant, sensors, LPV estimator and semi-active controller (control/closed_loop_run.h, or
+// control/full_vehicle_closed_loop.h on a full vehicle; the observer's gains as for the estimators), whose
+// series has the plant's columns plus the controller's (control/closed_loop_series.h). Progress ("simulate: t = ..."), the designed
 // observer, each estimator's metrics, the verdicts' warnings and the written file go to `log`. InputError
 // for a gains file whose sample time differs from the scenario's dt, or an unknown estimator.
 SimulateResult simulate(const sim::Scenario& scenario, const SimulateOptions& options, std::ostream& log);
