@@ -1,6 +1,8 @@
 // Healthy / faulty / fault-tolerant comparison rows. See ftc_experiment.h.
 #include "lpvfe/control/ftc_experiment.h"
 
+#include "lpvfe/control/full_vehicle_closed_loop.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -86,11 +88,66 @@ std::vector<ControlLaw> ftcLaws() {
   return {ControlLaw::kSkyhook, ControlLaw::kGroundhook, ControlLaw::kHybrid, ControlLaw::kSkyhookAdd};
 }
 
-std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::GainsFile& gains, double duration) {
+namespace {
+
+// A full-vehicle run seen as one row's run: the body's comfort, the weak corner's road holding and travel.
+ClosedLoopResult asRowRun(const FullVehicleClosedLoopResult& run, std::size_t weak) {
+  ClosedLoopResult r;
+  r.metrics = run.corners[weak];
+  r.metrics.wk_rms = run.body.wk_rms;
+  r.metrics.vdv = run.body.vdv;
+  r.metrics.body_rms = run.body.heave_rms;
+  r.alpha_hat_end = run.alpha_hat_end[weak];
+  r.tolerant_share = run.allocated_share;
+  r.max_abs_state = run.max_abs_state;
+  r.finite = run.finite;
+  return r;
+}
+
+FtcRow fullVehicleRow(const FtcRoad& road, ControlLaw law, const std::string& full_vehicle_file, const io::GainsFile& gains,
+                      double duration) {
+  FullVehicleClosedLoopSpec spec;
+  sim::Scenario& s = spec.scenario;
+  s.source = "ftc experiment (" + road.label + ", full vehicle)";
+  s.duration = duration;
+  s.dt = gains.sample_time;
+  s.vehicle = full_vehicle_file;
+  s.plant = sim::PlantModel::kFullVehicle;
+  s.road = road.road;
+  s.road.speed = 14.9;  // scenarios/paper-bench.toml
+  s.road.right_track_scale = 0.9;
+  s.road.right_track_delay = 0.005;
+  s.metrics_window = {duration - 2.0, duration};
+  spec.controller.law = law;
+  FtcRow row;
+  row.road = road.label;
+  row.controller = toString(law);
+  row.healthy = asRowRun(runFullVehicleClosedLoop(spec, gains), 0);
+  s.corner_faults.assign(4, vehicle::FaultSpec{});
+  s.corner_faults[0].kind = vehicle::FaultSpec::Kind::kStep;
+  s.corner_faults[0].t_start = 0.0;
+  s.corner_faults[0].alpha_end = 0.5;
+  row.faulty = asRowRun(runFullVehicleClosedLoop(spec, gains), 0);
+  spec.controller.fault_tolerant = true;
+  row.tolerant = asRowRun(runFullVehicleClosedLoop(spec, gains), 0);
+  row.recovered_wk = recoveredShare(row.healthy.metrics.wk_rms, row.faulty.metrics.wk_rms, row.tolerant.metrics.wk_rms);
+  row.recovered_tyre = recoveredShare(row.healthy.metrics.tyre_load_ratio, row.faulty.metrics.tyre_load_ratio,
+                                      row.tolerant.metrics.tyre_load_ratio);
+  return row;
+}
+
+}  // namespace
+
+std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::GainsFile& gains, double duration,
+                                     const std::string& full_vehicle_file) {
   if (!(duration > 2.0)) throw std::invalid_argument("runFtcExperiment: the duration must exceed the 2 s metrics window");
   std::vector<FtcRow> rows;
   for (const FtcRoad& road : ftcRoads()) {
     for (ControlLaw law : ftcLaws()) {
+      if (road.label == "bench" && !full_vehicle_file.empty()) {
+        rows.push_back(fullVehicleRow(road, law, full_vehicle_file, gains, duration));
+        continue;
+      }
       ClosedLoopSpec spec;
       sim::Scenario& s = spec.scenario;
       s.source = "ftc experiment (" + road.label + ")";

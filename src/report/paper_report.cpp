@@ -435,8 +435,9 @@ std::string ftcSection(const PaperRun& paper) {
   const io::Json& rows = paper.summary("ftc.json");
   std::ostringstream body;
   body << "<h2 id=\"ftc\">Fault-tolerant control: what a damper at 50 % costs and what alpha_hat wins back</h2>\n"
-       << "<p>Not in the paper (its future work; issue 13). The Soben-car corner in closed loop with the LPV estimator "
-          "(gains.toml) and each semi-active law, on the paper's bench road (2 mm, 8 Hz) and ISO 8608 class C at a "
+       << "<p>Not in the paper (its future work; issue 13). The Soben-car in closed loop with the LPV estimator "
+          "(gains.toml) and each semi-active law, on the paper's bench scenario (the full vehicle, front-left damper; "
+          "W_k of the body's heave, tyre load and travel of the front-left corner) and ISO 8608 class C at a "
           "full car's 30 and 60 km/h Froude-scaled to the 1/5 car (3.73 and 7.45 m/s, the road scaled too): healthy (h), "
           "one damper at 50 % from t = 0 uncompensated (f), and fault-tolerant (t: the duty mapped through alpha_hat). "
           "Metrics over the last 2 s" << quickNote(paper) << ". Won back = (f - t) / (f - h); n/a when the fault "

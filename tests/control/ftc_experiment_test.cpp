@@ -72,7 +72,8 @@ TEST(FtcExperiment, TheIsoRoadsAreFroudeScaledFromAFullCar) {
 
 // What `reproduce` writes as ftc.json: a row per road and law, every run bounded, the issue's keys.
 TEST(FtcExperiment, EveryRowOfTheExperimentIsStableAndHasTheIssuesKeys) {
-  const std::vector<FtcRow> rows = runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 3.0);
+  const std::vector<FtcRow> rows = runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 3.0,
+                                                    std::string(LPVFE_SOURCE_DIR) + "/vehicles/soben-car-full.toml");
   ASSERT_EQ(rows.size(), ftcRoads().size() * ftcLaws().size());
   for (const FtcRow& r : rows) {
     SCOPED_TRACE(r.road + " " + r.controller);
@@ -93,7 +94,8 @@ TEST(FtcExperiment, EveryRowOfTheExperimentIsStableAndHasTheIssuesKeys) {
 // The table of docs/control.md ("The experiment"): 6 s runs, as `reproduce` makes them. Not part of the
 // suite (about 2 minutes of simulated time); run with --gtest_also_run_disabled_tests.
 TEST(FtcExperiment, DISABLED_PrintsTheExperimentsTable) {
-  const std::vector<FtcRow> rows = runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 6.0);
+  const std::vector<FtcRow> rows = runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 6.0,
+                                                    std::string(LPVFE_SOURCE_DIR) + "/vehicles/soben-car-full.toml");
   std::printf("%-12s %-10s | wk h/f/t          | tyre h/f/t        | travel h/f/t      | rec_wk rec_tyre\n", "road", "law");
   for (const FtcRow& r : rows) {
     std::printf("%-12s %-10s | %.3f %.3f %.3f | %.3f %.3f %.3f | %.3f %.3f %.3f | %6.2f %6.2f  finite %d%d%d tolerant_share %.2f alpha_hat_end %.2f saturated %.2f\n", r.road.c_str(),

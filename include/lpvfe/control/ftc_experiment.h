@@ -54,6 +54,11 @@ std::vector<ControlLaw> ftcLaws();
 // Every law on every road: the vehicle file's corner (quarter-car, nonlinear), dt = the gains' sample time,
 // the default sensors, one damper at 50 % from t = 0, `duration` s (> 2), metrics over the last 2 s (the
 // estimate converges and the verdict reads degraded in about 2.5 s). Row order: road by road, law by law.
-std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::GainsFile& gains, double duration);
+// With a `full_vehicle_file`, the bench road runs as the paper's bench does, on the full vehicle
+// (full_vehicle_closed_loop.h: right track x 0.9 and 5 ms later, 14.9 m/s, the front-left damper at 50 %,
+// the tolerant mode with the allocation), and its row's wk_rms, vdv and body_rms are the body's (heave at
+// the centre of gravity) while the other metrics are the front-left corner's.
+std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::GainsFile& gains, double duration,
+                                     const std::string& full_vehicle_file = "");
 
 }  // namespace lpvfe::control

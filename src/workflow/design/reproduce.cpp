@@ -336,7 +336,7 @@ void runScenarioStages(Reproduction& r, const StageInputs& in, bool quick) {
   }
 }
 
-// Issue 13's experiment (docs/control.md, "The experiment"): every controller on the bench road and ISO 8608
+// Issue 13's experiment (docs/control.md, "The experiment"): every controller on the bench scenario (full vehicle) and ISO 8608
 // class C at a full car's 30 and 60 km/h (Froude-scaled), healthy, with one damper at 50 % uncompensated, and
 // fault-tolerant, written as ftc.json and shown as a table on the page. A step inside the scenario stages
 // (it does not change the stage count); 6 s runs, 4.5 s with --quick (the verdict reads degraded after about
@@ -347,7 +347,8 @@ void runFtcExperimentStep(Reproduction& r, const StageInputs& in, bool quick) {
   step_log << "$ (library) control::runFtcExperiment with gains.toml\n";
   const io::GainsFile gains = loadGains(r.path("gains.toml"), false, "reproduce", step_log, nullptr);
   const std::string vehicle = io::loadScenario(in.scenario.at("paper-sim")).vehicle;  // the corner the paper simulates
-  const std::vector<control::FtcRow> rows = control::runFtcExperiment(vehicle, gains, quick ? 4.5 : 6.0);
+  const std::string bench_vehicle = io::loadScenario(in.scenario.at("paper-bench")).vehicle;  // the bench's full vehicle
+  const std::vector<control::FtcRow> rows = control::runFtcExperiment(vehicle, gains, quick ? 4.5 : 6.0, bench_vehicle);
   const io::Json table = control::ftcJson(rows);
   io::writeFileAtomically(r.path("ftc.json"), [&](std::ostream& o) { o << table.dump(2) << "\n"; });
   r.paper().summaries["ftc.json"] = table;
