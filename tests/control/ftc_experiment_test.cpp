@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <utility>
 
 #include "control_test_support.h"
@@ -89,22 +88,6 @@ TEST(FtcExperiment, EveryRowOfTheExperimentIsStableAndHasTheIssuesKeys) {
     EXPECT_TRUE(json[0].contains(key)) << key;
   }
   EXPECT_THROW(runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 2.0), std::invalid_argument);
-}
-
-// The table of docs/control.md ("The experiment"): 6 s runs, as `reproduce` makes them. Not part of the
-// suite (about 2 minutes of simulated time); run with --gtest_also_run_disabled_tests.
-TEST(FtcExperiment, DISABLED_PrintsTheExperimentsTable) {
-  const std::vector<FtcRow> rows = runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 6.0,
-                                                    std::string(LPVFE_SOURCE_DIR) + "/vehicles/soben-car-full.toml");
-  std::printf("%-12s %-10s | wk h/f/t          | tyre h/f/t        | travel h/f/t      | rec_wk rec_tyre\n", "road", "law");
-  for (const FtcRow& r : rows) {
-    std::printf("%-12s %-10s | %.3f %.3f %.3f | %.3f %.3f %.3f | %.3f %.3f %.3f | %6.2f %6.2f  finite %d%d%d tolerant_share %.2f alpha_hat_end %.2f saturated %.2f\n", r.road.c_str(),
-                r.controller.c_str(), r.healthy.metrics.wk_rms, r.faulty.metrics.wk_rms, r.tolerant.metrics.wk_rms,
-                r.healthy.metrics.tyre_load_ratio, r.faulty.metrics.tyre_load_ratio, r.tolerant.metrics.tyre_load_ratio,
-                r.healthy.metrics.travel_used, r.faulty.metrics.travel_used, r.tolerant.metrics.travel_used, r.recovered_wk,
-                r.recovered_tyre, r.healthy.finite, r.faulty.finite, r.tolerant.finite, r.tolerant.tolerant_share,
-                r.tolerant.alpha_hat_end, r.tolerant.saturated_share);
-  }
 }
 
 }  // namespace
