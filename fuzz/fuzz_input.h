@@ -62,6 +62,10 @@ inline const std::filesystem::path& workDirectory() {
 // Writes the input to `relative` under the work directory and returns its path.
 inline std::string writeInput(const std::uint8_t* data, std::size_t size, const std::string& relative) {
   const std::filesystem::path path = workDirectory() / relative;
+  // A long run outlives some /tmp cleaners (a 1 M-execution run lost its directory after 12 minutes on a shared
+  // machine): recreate the directory rather than report the harness's own loss as a finding.
+  std::error_code ignored;
+  std::filesystem::create_directories(path.parent_path(), ignored);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   out.close();
