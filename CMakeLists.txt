@@ -52,6 +52,18 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_library(SLICOT_LIBRARY slicot REQUIRED)
 find_library(CSDP_LIBRARY sdp REQUIRED)
 find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
+# Python bindings (python/, docs/python.md): the module `lpvfe` on pybind11 and numpy from Debian, built
+# whenever CMake finds pybind11 (pybind11-dev). Its extension links the static module libraries into a
+# shared object, so they are compiled position-independent.
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 CONFIG QUIET)
+option(LPVFE_PYTHON "Build the Python module lpvfe (pybind11, numpy)" ${pybind11_FOUND})
+if(LPVFE_PYTHON)
+  if(NOT pybind11_FOUND OR NOT Python3_FOUND)
+    message(FATAL_ERROR "LPVFE_PYTHON=ON needs pybind11 and Python 3 (install pybind11-dev python3-dev), or -DLPVFE_PYTHON=OFF")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Generated version header: every file the tool writes carries it.
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/lpvfe/version.h @ONLY)
@@ -183,4 +195,7 @@ if(LPVFE_BUILD_TESTS)
 endif()
 if(LPVFE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(LPVFE_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -10,9 +10,12 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   clang-14 libclang-rt-14-dev qemu-system-arm
   chromium
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 # gcc-arm-none-eabi, qemu-system-arm: the generated estimator on an emulated Cortex-M4 (docs/embedded.md);
-# clang-14: the fuzzers (docs/fuzzing.md); chromium: the test that renders the report page (docs/report.md).
+# clang-14: the fuzzers (docs/fuzzing.md); chromium: the test that renders the report page (docs/report.md);
+# pybind11-dev, python3-dev, python3-numpy: the Python module; python3-pytest: its tests; python3-matplotlib: its
+# example (docs/python.md).
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -36,20 +36,6 @@ struct LogRows {
   std::unique_ptr<io::RowSource> rows;
 };
 
-estimation::VerdictOptions verdictOptions(const EstimateOptions& options) {
-  estimation::VerdictOptions verdict = defaultVerdict();
-  verdict.alarm.threshold = options.alarm_threshold;
-  verdict.alarm.persistence = options.alarm_persistence;
-  if (!(verdict.alarm.threshold > verdict.alarm.hysteresis && verdict.alarm.threshold < 1.0)) {
-    throw InputError("--alarm-threshold " + numberText(options.alarm_threshold) + " must lie in (" +
-                     numberText(verdict.alarm.hysteresis) + ", 1): the loss 1 - alpha_hat that counts as a fault");
-  }
-  if (!(verdict.alarm.persistence > 0.0) || !std::isfinite(verdict.alarm.persistence)) {
-    throw InputError("--alarm-persistence " + numberText(options.alarm_persistence) + " must be a positive time in s");
-  }
-  return verdict;
-}
-
 // The estimators of every corner; on a full vehicle the LPV observers run coupled through the body.
 void addEstimators(sim::StreamingEstimateSetup& setup, const io::GainsFile& gains, const EstimateOptions& options) {
   const bool full = !options.full_vehicle.empty();
@@ -97,12 +83,8 @@ void collectWarnings(EstimateResult& result, const io::GainsFile& gains, const s
   }
 }
 
-}  // namespace
-
-EstimateResult estimate(const io::GainsFile& gains, const EstimateOptions& options, std::ostream& log,
-                        std::vector<std::string> warnings) {
-  LogRows rows(options.data);
-  io::RowSource& source = *rows.rows;
+// The run's set-up from the options, checked before any work (and before the output's directory is made).
+sim::StreamingEstimateSetup prepareSetup(const io::GainsFile& gains, io::RowSource& source, const EstimateOptions& options) {
   applyMaps(source.names(), source.source(), options.maps);
   sim::StreamingEstimateSetup setup;
   setup.scales = parseScales(source.names(), source.source(), options.scales);
@@ -110,6 +92,46 @@ EstimateResult estimate(const io::GainsFile& gains, const EstimateOptions& optio
   setup.gains = &gains;
   setup.limits = sim::plausibilityLimits(gains.vehicle);
   addEstimators(setup, gains, options);
+  return setup;
+}
+
+// What the run found, to `log` and into the result's warnings (`data` names the log in the messages).
+void reportRun(EstimateResult& result, const io::GainsFile& gains, const std::string& data, std::ostream& log) {
+  for (const std::string& column : result.run.replaced) {
+    log << "estimate: replacing the log's column '" << column << "' with this run's\n";
+  }
+  collectWarnings(result, gains, data, log);
+  log << "estimate: " << result.run.report.rows << " samples at " << result.run.report.sample_time << " s";
+  if (!result.output.empty()) log << "; wrote " << result.output;
+  log << "\n";
+  for (const auto& estimator : result.run.estimators) {
+    for (const std::string& w : sim::verdictWarnings(estimator.verdicts, estimator.label, gains.rho_max)) result.warnings.push_back(w);
+    log << "estimate: " << estimator.label << ": " << estimatorEntry(estimator).dump() << "\n";
+  }
+  for (const std::string& w : result.warnings) log << "estimate: warning: " << w << "\n";
+}
+
+}  // namespace
+
+estimation::VerdictOptions verdictOptions(const EstimateOptions& options) {
+  estimation::VerdictOptions verdict = defaultVerdict();
+  verdict.alarm.threshold = options.alarm_threshold;
+  verdict.alarm.persistence = options.alarm_persistence;
+  if (!(verdict.alarm.threshold > verdict.alarm.hysteresis && verdict.alarm.threshold < 1.0)) {
+    throw InputError("--alarm-threshold " + numberText(options.alarm_threshold) + " must lie in (" +
+                     numberText(verdict.alarm.hysteresis) + ", 1): the loss 1 - alpha_hat that counts as a fault");
+  }
+  if (!(verdict.alarm.persistence > 0.0) || !std::isfinite(verdict.alarm.persistence)) {
+    throw InputError("--alarm-persistence " + numberText(options.alarm_persistence) + " must be a positive time in s");
+  }
+  return verdict;
+}
+
+EstimateResult estimate(const io::GainsFile& gains, const EstimateOptions& options, std::ostream& log,
+                        std::vector<std::string> warnings) {
+  LogRows rows(options.data);
+  io::RowSource& source = *rows.rows;
+  sim::StreamingEstimateSetup setup = prepareSetup(gains, source, options);
 
   EstimateResult result;
   result.warnings = std::move(warnings);
@@ -122,17 +144,18 @@ EstimateResult estimate(const io::GainsFile& gains, const EstimateOptions& optio
   // Read, checked, estimated and written row by row into the output's temporary file: a refusal found late
   // in the log (sim/streaming_estimate.h) leaves no output.
   io::writeTimeSeriesStream(result.output, [&](io::RowSink& out) { result.run = sim::estimateStream(source, setup, &out); });
-  for (const std::string& column : result.run.replaced) {
-    log << "estimate: replacing the log's column '" << column << "' with this run's\n";
-  }
-  collectWarnings(result, gains, options.data, log);
-  log << "estimate: " << result.run.report.rows << " samples at " << result.run.report.sample_time << " s; wrote "
-      << result.output << "\n";
-  for (const auto& estimator : result.run.estimators) {
-    for (const std::string& w : sim::verdictWarnings(estimator.verdicts, estimator.label, gains.rho_max)) result.warnings.push_back(w);
-    log << "estimate: " << estimator.label << ": " << estimatorEntry(estimator).dump() << "\n";
-  }
-  for (const std::string& w : result.warnings) log << "estimate: warning: " << w << "\n";
+  reportRun(result, gains, options.data, log);
+  return result;
+}
+
+EstimateResult estimateRows(const io::GainsFile& gains, io::RowSource& source, io::RowSink* out, const EstimateOptions& options,
+                            std::ostream& log, std::vector<std::string> warnings) {
+  sim::StreamingEstimateSetup setup = prepareSetup(gains, source, options);
+  EstimateResult result;
+  result.warnings = std::move(warnings);
+  result.limits = setup.limits;
+  result.run = sim::estimateStream(source, setup, out);
+  reportRun(result, gains, source.source(), log);
   return result;
 }
 

@@ -12,8 +12,11 @@
 #include <vector>
 
 #include "lpvfe/estimation/fault_alarm.h"
+#include "lpvfe/estimation/fault_verdict.h"
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/json.h"
+#include "lpvfe/io/row_sink.h"
+#include "lpvfe/io/row_source.h"
 #include "lpvfe/sim/log_limits.h"
 #include "lpvfe/sim/streaming_estimate.h"
 
@@ -42,6 +45,16 @@ struct EstimateResult {
 // to `log` the replaced columns, the held samples, each estimator's summary entry and every warning.
 EstimateResult estimate(const io::GainsFile& gains, const EstimateOptions& options, std::ostream& log,
                         std::vector<std::string> warnings = {});
+
+// The alarm and verdict settings of a run: the defaults with options' alarm threshold and persistence.
+// InputError (naming --alarm-threshold / --alarm-persistence) when they are out of range.
+estimation::VerdictOptions verdictOptions(const EstimateOptions& options);
+
+// The same run on rows already open (the Python bindings' numpy arrays): `source`'s rows are estimated and
+// the output rows handed to `out` (nullptr: none). options.data and options.output are not used: the
+// messages name source.source(), and the result's output is "".
+EstimateResult estimateRows(const io::GainsFile& gains, io::RowSource& source, io::RowSink* out, const EstimateOptions& options,
+                            std::ostream& log, std::vector<std::string> warnings = {});
 
 // The JSON summary of `lpvfe estimate --json`: data, output, samples, held_samples, plausibility_limits,
 // estimators (alpha_hat_end, the verdict figures, and the metrics with an alpha column), sensor_noise,
