@@ -119,12 +119,12 @@ class StreamingEstimator {
       if (column->size() != n) throw py::value_error("step_many: z_def, zs_ddot, d_c (and z_def_dot) must have the same length");
     }
     if (z_def_dot && z_def_dot->size() != n) throw py::value_error("step_many: z_def_dot must have the length of z_def");
-    py::array_t<double> alpha_hat(n), alarm(n), rho(n), updating(n), verdict(n);
+    py::array_t<double> alpha_hat(n), alarm_column(n), rho(n), updating(n), verdict_column(n);
     double* alpha_out = alpha_hat.mutable_data();
-    double* alarm_out = alarm.mutable_data();
+    double* alarm_out = alarm_column.mutable_data();
     double* rho_out = rho.mutable_data();
     double* updating_out = updating.mutable_data();
-    double* verdict_out = verdict.mutable_data();
+    double* verdict_out = verdict_column.mutable_data();
     const double* z = z_def.data();
     const double* a = zs_ddot.data();
     const double* d = d_c.data();
@@ -133,7 +133,7 @@ class StreamingEstimator {
       py::gil_scoped_release release;
       for (py::ssize_t k = 0; k < n; ++k) {
         alpha_out[k] = step(z[k], a[k], d[k], r != nullptr ? r[k] : std::numeric_limits<double>::quiet_NaN());
-        alarm_out[k] = alarm() ? 1.0 : 0.0;
+        alarm_out[k] = state_.alarm.active ? 1.0 : 0.0;
         rho_out[k] = output_.rho;
         updating_out[k] = output_.alpha_updating ? 1.0 : 0.0;
         verdict_out[k] = static_cast<double>(static_cast<int>(state_.verdict));
@@ -141,10 +141,10 @@ class StreamingEstimator {
     }
     py::dict out;
     out["alpha_hat"] = alpha_hat;
-    out["alarm"] = alarm;
+    out["alarm"] = alarm_column;
     out["rho"] = rho;
     out["updating"] = updating;
-    out["verdict"] = verdict;
+    out["verdict"] = verdict_column;
     return out;
   }
 

@@ -30,9 +30,13 @@ def test_the_gains_arrays_are_consistent_and_survive_a_toml_round_trip(gains, sc
     assert gains.phi.shape == (len(grid), n, n)
     assert gains.gamma.shape == (len(grid), n, 3) and gains.gamma_ramp.shape == (len(grid), n, 3)
     assert gains.vertex_gain.shape == (len(gains.vertex_rho), n, 2)
-    assert np.all(np.diff(grid) > 0) and grid[0] <= -gains.rho_max and grid[-1] >= gains.rho_max
-    # A stable discrete observer at every grid point (spectral radius < 1).
-    assert max(np.abs(np.linalg.eigvals(phi)).max() for phi in gains.phi) < 1.0
+    # Ascending over [-rho_max, rho_max]; a band edge appears twice (the two segments meeting there).
+    assert np.all(np.diff(grid) >= 0) and grid[0] <= -gains.rho_max and grid[-1] >= gains.rho_max
+    # A stable discrete observer outside the frozen band (spectral radius < 1); inside it alpha is held
+    # (an eigenvalue at 1), the other modes still decay.
+    radius = np.array([np.abs(np.linalg.eigvals(phi)).max() for phi in gains.phi])
+    outside = np.abs(grid) > gains.rho_eps * (1 + 1e-9)
+    assert outside.any() and np.all(radius[outside] < 1.0) and np.all(radius <= 1.0 + 1e-12)
     copy_path = scratch / "copy.toml"
     gains.to_toml(copy_path)
     copy = lpvfe.load_gains(copy_path)
@@ -46,7 +50,9 @@ def test_a_design_carries_its_verification_table(scratch):
     config.write_text("[verification]\npoints = 51\n")
     designed = lpvfe.design(config=config)
     table = designed.verification["table"]
-    assert len(table["rho"]) == designed.verification["points"] == 51
+    # 51 points asked; the grid always holds 0, +-rho_eps and +-rho_max too (lpv/verification.h).
+    assert len(table["rho"]) == designed.verification["points"] >= 51
+    assert np.all(np.diff(table["rho"]) > 0)
     # The guarantee holds: every in-scope point passes, and the file's count says the same.
     assert table["ok"][table["in_scope"]].all()
     assert designed.verification["failures_in_scope"] == 0
