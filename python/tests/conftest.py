@@ -72,11 +72,17 @@ def scratch(tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
-def gains_path(scratch):
-    """The default design, made once per session through the Python API and written as a file."""
-    path = scratch / "gains.toml"
-    lpvfe.design(output=path)
-    return path
+def designed(scratch):
+    """The one design of the session, through the Python API, written as gains.toml: the built-in defaults
+    but verified on 101 frozen rho values instead of 1001 (the sanitizer build is slow)."""
+    config = scratch / "design.toml"
+    config.write_text("[verification]\npoints = 101\n")
+    return lpvfe.design(config=config, output=scratch / "gains.toml")
+
+
+@pytest.fixture(scope="session")
+def gains_path(designed, scratch):
+    return scratch / "gains.toml"
 
 
 @pytest.fixture(scope="session")

@@ -45,18 +45,18 @@ def test_the_gains_arrays_are_consistent_and_survive_a_toml_round_trip(gains, sc
     assert copy.digest == gains.digest
 
 
-def test_a_design_carries_its_verification_table(scratch):
-    config = scratch / "coarse.toml"
-    config.write_text("[verification]\npoints = 51\n")
-    designed = lpvfe.design(config=config)
+def test_a_design_carries_its_verification_table(designed, gains):
     table = designed.verification["table"]
-    # 51 points asked; the grid always holds 0, +-rho_eps and +-rho_max too (lpv/verification.h).
-    assert len(table["rho"]) == designed.verification["points"] >= 51
+    # 101 points asked; the grid always holds 0, +-rho_eps and +-rho_max too (lpv/verification.h).
+    assert len(table["rho"]) == designed.verification["points"] >= 101
     assert np.all(np.diff(table["rho"]) > 0)
     # The guarantee holds: every in-scope point passes, and the file's count says the same.
     assert table["ok"][table["in_scope"]].all()
-    assert designed.verification["failures_in_scope"] == 0
-    assert designed.design_summary is not None and designed.source == ""
+    assert designed.verification["failures_in_scope"] == 0 == gains.verification["failures_in_scope"]
+    assert designed.design_summary is not None and gains.design_summary is None
+    # The design's Gains is what its file reads back as.
+    for name in ("phi", "gamma", "rho_grid", "vertex_gain"):
+        assert same_bits(getattr(designed, name), getattr(gains, name)), name
 
 
 def test_codegen_writes_the_five_files(gains, scratch):
