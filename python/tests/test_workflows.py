@@ -1,4 +1,7 @@
-"""analyze and identify give the CLI's --json figures."""
+"""analyze, identify and a campaign give the CLI's figures and tables."""
+import os
+import pathlib
+
 import lpvfe
 from conftest import cli_json
 
@@ -24,3 +27,14 @@ def test_identify_equals_the_cli(cli, log_csv, scratch):
     assert summary["estimates"] == expected["estimates"]
     assert summary["fit_percent"] == expected["fit_percent"]
     assert (scratch / "damper-py.toml").exists()
+
+
+def test_a_campaign_writes_the_cli_tables(cli, scratch):
+    campaign = pathlib.Path(os.environ.get("LPVFE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2])) / "campaigns" / "quick.toml"
+    subprocess_result = cli.run(["campaign", campaign, "--out", scratch / "camp-cli", "--jobs", "1", "--only", "0",
+                                 "--no-page", "--quiet"], scratch)
+    assert subprocess_result.returncode == 0, subprocess_result.stderr
+    summary = lpvfe.run_campaign(campaign, scratch / "camp-py", jobs=1, only=[0])
+    assert summary["completed"] == 1 and summary["failed"] == 0
+    for table in ("cases.csv", "roc.csv"):
+        assert (scratch / "camp-py" / table).read_bytes() == (scratch / "camp-cli" / table).read_bytes(), table
