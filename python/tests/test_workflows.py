@@ -1,0 +1,40 @@
+"""analyze, identify and a campaign give the CLI's figures and tables."""
+import os
+import pathlib
+
+import lpvfe
+from conftest import cli_json
+
+
+def without_paths(summary, *keys):
+    return {k: v for k, v in summary.items() if k not in keys + ("log",)}
+
+
+def test_analyze_equals_the_cli(cli, gains_path, scratch):
+    expected = cli_json(cli.run(["analyze", gains_path, "--out", scratch / "an-cli", "--points", "51", "--json"],
+                                scratch))
+    analysis = lpvfe.analyze(gains_path, out=scratch / "an-py", points=51)
+    assert without_paths(analysis["summary"], "out") == without_paths(expected, "out")
+    assert analysis["guarantee_holds"]
+    assert len(analysis["verification"]["rho"]) == expected["verification"]["points"]
+    curve = next(c for c in analysis["road_error"] if c["status"] == "ok")
+    assert len(curve["sigma"]) == len(analysis["omega_road_error"]) and max(curve["sigma"]) == curve["peak"]
+
+
+def test_identify_equals_the_cli(cli, log_csv, scratch):
+    expected = cli_json(cli.run(["identify", "--data", log_csv, "-o", scratch / "damper-cli.toml", "--json"], scratch))
+    summary = lpvfe.identify(log_csv, scratch / "damper-py.toml")
+    assert summary["estimates"] == expected["estimates"]
+    assert summary["fit_percent"] == expected["fit_percent"]
+    assert (scratch / "damper-py.toml").exists()
+
+
+def test_a_campaign_writes_the_cli_tables(cli, scratch):
+    campaign = pathlib.Path(os.environ.get("LPVFE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2])) / "campaigns" / "quick.toml"
+    subprocess_result = cli.run(["campaign", campaign, "--out", scratch / "camp-cli", "--jobs", "1", "--only", "0",
+                                 "--no-page", "--quiet"], scratch)
+    assert subprocess_result.returncode == 0, subprocess_result.stderr
+    summary = lpvfe.run_campaign(campaign, scratch / "camp-py", jobs=1, only=[0])
+    assert summary["completed"] == 1 and summary["failed"] == 0
+    for table in ("cases.csv", "roc.csv"):
+        assert (scratch / "camp-py" / table).read_bytes() == (scratch / "camp-cli" / table).read_bytes(), table
