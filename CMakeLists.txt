@@ -21,6 +21,11 @@ if(LPVFE_MPI AND NOT MPI_CXX_FOUND)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# No binary or library embeds the source or build directory (assert's __FILE__, debug info; docs/install.md):
+# both map to ".", the build directory last because it may lie inside the source tree.
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}=. -ffile-prefix-map=${PROJECT_BINARY_DIR}=.)
+# Static libraries that a shared object can link (the Python module of the bindings links them).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(LPVFE_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -39,6 +44,7 @@ if(LPVFE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR and the rest of the install layout (docs/install.md)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
@@ -68,14 +74,19 @@ function(lpvfe_module name)
                     ${PROJECT_SOURCE_DIR}/src/${ARG_FOLDER}/*.f)
   if(sources)
     add_library(lpvfe_${name} STATIC ${sources})
-    target_include_directories(lpvfe_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated
+    target_include_directories(lpvfe_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                     $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                               PRIVATE ${PROJECT_SOURCE_DIR}/src ${ARG_INCLUDES})
     target_link_libraries(lpvfe_${name} PUBLIC ${ARG_DEPS})
   else()  # header-only so far
     add_library(lpvfe_${name} INTERFACE)
-    target_include_directories(lpvfe_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated)
+    target_include_directories(lpvfe_${name} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                        $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+                                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(lpvfe_${name} INTERFACE ${ARG_DEPS})
   endif()
+  set_target_properties(lpvfe_${name} PROPERTIES EXPORT_NAME ${name})  # lpvfe::<module> in the installed package
 endfunction()
 
 # BSD-clean modules (no GPL dependency): LPVFE_BSD_MODULES below, checked by tests/licensing.
@@ -83,7 +94,8 @@ lpvfe_module(vehicle DEPS Eigen3::Eigen Boost::headers)
 # The run-time estimator's C99 kernel (docs/architecture.md, "The kernel"): estimation wraps it, codegen copies
 # it. Its lpvfe_config.h (double, libm, the library's array bounds) sits beside it; codegen writes another.
 lpvfe_module(kernel)
-target_include_directories(lpvfe_kernel PUBLIC ${PROJECT_SOURCE_DIR}/src/kernel)
+target_include_directories(lpvfe_kernel PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/kernel>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lpvfe/kernel>)
 set_target_properties(lpvfe_kernel PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(lpvfe_kernel PUBLIC m)
 # The kernel's two files as byte arrays for codegen, so that the lpvfe binary stands alone and emits exactly
@@ -184,3 +196,9 @@ endif()
 if(LPVFE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# ---- Install, exported package, relocatable data, Debian package (issue 14; docs/install.md) ----------------
+# The shipped data where the executable finds it (io/data_directory.h): <build>/share/lpvfe links to the
+# source folders, as <prefix>/share/lpvfe holds their copies; the lpvfe binary never reads the source path.
+# Then the install rules, the lpvfe::runtime / lpvfe::synthesis package, lpvfe-runtime.pc and CPack.
+include(cmake/lpvfe_install.cmake)

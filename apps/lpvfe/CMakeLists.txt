@@ -1,6 +1,5 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(lpvfe ${sources})
 target_link_libraries(lpvfe PRIVATE lpvfe_workflow_design lpvfe_workflow lpvfe_campaign lpvfe_stress lpvfe_sim lpvfe_lpv lpvfe_ident lpvfe_report lpvfe_io CLI11::CLI11)
-target_compile_definitions(lpvfe PRIVATE LPVFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lpvfe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(lpvfe PRIVATE lpvfe_codegen)

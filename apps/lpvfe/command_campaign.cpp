@@ -9,6 +9,7 @@
 #include "lpvfe/campaign/campaign_file.h"
 #include "lpvfe/campaign/campaign_runner.h"
 #include "lpvfe/error.h"
+#include "lpvfe/io/data_directory.h"
 #include "lpvfe/io/json.h"
 #include "lpvfe/number_text.h"
 #include "lpvfe/report/campaign_page.h"
@@ -31,7 +32,7 @@ struct CampaignCommandOptions {
 
 int runCampaignCommand(const CampaignCommandOptions& options) {
   // The whole file is checked (and every case built) before any case runs: a bad file exits 2 at once.
-  const campaign::Campaign c = campaign::loadCampaign(options.campaign);
+  const campaign::Campaign c = campaign::loadCampaign(io::resolveDataFile("campaigns", options.campaign, "campaign"));
   campaign::RunOptions run;
   run.out = options.out;
   if (options.jobs < 0) throw InputError("--jobs " + std::to_string(options.jobs) + " must be >= 0 (0: the core count)");

@@ -11,7 +11,6 @@ namespace lpvfe::cli {
 void registerReproduce(CLI::App& app) {
   static workflow::ReproduceOptions options;
   static bool json = false;
-  options.source_dir = LPVFE_SOURCE_DIR;
   auto* sub = app.add_subcommand("reproduce", "Every figure and table of the paper: plots, data and an HTML report");
   sub->add_option("--out", options.out, "output directory (replaced as a whole at the end)")->capture_default_str();
   sub->add_flag("--quick", options.quick, "shortened scenarios and a coarse verification grid: a fast look");

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "lpvfe/io/data_directory.h"
 #include "lpvfe/io/scenario_file.h"
 #include "lpvfe/workflow/design/default_design.h"
 #include "lpvfe/workflow/simulate.h"
@@ -21,11 +22,13 @@ struct SimulateCommandOptions {
 };
 
 int runSimulate(const SimulateCommandOptions& options) {
-  const sim::Scenario scenario = io::loadScenario(options.scenario);
+  // A built-in name ("paper-sim") is a scenario of the data directories; the summary records it as given.
+  const std::string scenario_path = io::resolveDataFile("scenarios", options.scenario, "scenario");
+  const sim::Scenario scenario = io::loadScenario(scenario_path);
   workflow::SimulateOptions run = options.run;
   const bool named = !run.output.empty();
   if (!named) run.output = (std::filesystem::path("out") / (std::filesystem::path(options.scenario).stem().string() + ".csv")).string();
-  workflow::refuseUnsafeOutput(scenario, options.scenario, run, named ? "-o" : "the default output", options.overwrite_input);
+  workflow::refuseUnsafeOutput(scenario, scenario_path, run, named ? "-o" : "the default output", options.overwrite_input);
   // The default out/ directory is created; a directory the user names must exist (a typo is bad input).
   if (!named) std::filesystem::create_directories(std::filesystem::path(run.output).parent_path());
   run.default_design = [](const workflow::DefaultDesignRequest& request) { return workflow::defaultDesign(request); };
@@ -39,7 +42,7 @@ int runSimulate(const SimulateCommandOptions& options) {
 void registerSimulate(CLI::App& app) {
   static SimulateCommandOptions options;
   auto* sub = app.add_subcommand("simulate", "Simulate a scenario file and write the time series (CSV or MAT)");
-  sub->add_option("SCENARIO", options.scenario, "scenario file (TOML), e.g. scenarios/paper-sim.toml")->required();
+  sub->add_option("SCENARIO", options.scenario, "scenario file (TOML), or a built-in scenario's name (paper-sim)")->required();
   sub->add_option("--gains", options.run.gains, "gains file for the LPV observer (default: designed with the defaults)");
   sub->add_option("-o,--output", options.run.output, "output time series, .csv or .mat (default out/<scenario>.csv)");
   addAllowEditedGainsFlag(sub, options.run.allow_edited_gains);

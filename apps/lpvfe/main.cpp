@@ -7,16 +7,17 @@
 
 #include "commands.h"
 #include "error_json.h"
+#include "lpvfe/io/data_directory.h"
 #include "lpvfe/io/temporary_registry.h"
-#include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"lpvfe: fault estimation for electro-rheological dampers (LPV observer)"};
   app.set_version_flag("--version", lpvfe::kVersion);
   app.require_subcommand(1);
-  // Built-in vehicles (vehicles/*.toml) are found in the source tree; $LPVFE_DATA_DIR comes first.
-  lpvfe::io::setDataDirectory(LPVFE_SOURCE_DIR);
+  // The built-in vehicles, designs, scenarios and campaigns: <prefix>/share/lpvfe beside an installed binary,
+  // <build>/share/lpvfe beside a built one (io/data_directory.h); $LPVFE_DATA_DIR comes first.
+  lpvfe::io::setDataDirectory(lpvfe::io::executableDataDirectory());
   // SIGINT/SIGTERM remove the temporaries of the outputs being written (io/temporary_registry.h).
   lpvfe::io::installSignalCleanup();
   lpvfe::cli::registerCommands(app);

@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <mutex>
 #include <limits>
 #include <optional>
 #include <string_view>
 
 #include "io/toml_document.h"
 #include "lpvfe/error.h"
+#include "lpvfe/io/data_directory.h"
 
 namespace lpvfe::io {
 namespace {
@@ -142,15 +142,6 @@ VehicleFile parseVehicleFile(const std::string& path) {
   return file;
 }
 
-std::mutex& dataDirectoryMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-std::string& defaultDataDirectory() {
-  static std::string directory;
-  return directory;
-}
-
 std::string joinedWithCommas(const std::vector<std::string>& words) {
   std::string text;
   for (const auto& word : words) text += (text.empty() ? "" : ", ") + word;
@@ -162,28 +153,6 @@ std::string joinedWithCommas(const std::vector<std::string>& words) {
 vehicle::VehicleParameters loadVehicle(const std::string& path) { return parseVehicleFile(path).base; }
 
 vehicle::FullVehicleParameters loadFullVehicle(const std::string& path) { return parseVehicleFile(path).full; }
-
-void setDataDirectory(std::string directory) {
-  const std::lock_guard lock(dataDirectoryMutex());
-  defaultDataDirectory() = std::move(directory);
-}
-
-std::vector<std::string> dataDirectories() {
-  std::vector<std::string> directories;
-  if (const char* environment = std::getenv("LPVFE_DATA_DIR")) {
-    std::string_view list(environment);
-    while (!list.empty()) {
-      const std::size_t colon = list.find(':');
-      const std::string_view entry = list.substr(0, colon);
-      if (!entry.empty()) directories.emplace_back(entry);
-      if (colon == std::string_view::npos) break;
-      list.remove_prefix(colon + 1);
-    }
-  }
-  const std::lock_guard lock(dataDirectoryMutex());
-  if (!defaultDataDirectory().empty()) directories.push_back(defaultDataDirectory());
-  return directories;
-}
 
 std::string resolveVehicle(const std::string& name_or_path, const std::string& relative_to) {
   if (name_or_path.empty()) throw InputError("the vehicle name is empty; give a built-in name or a path");
@@ -216,7 +185,7 @@ std::string resolveVehicle(const std::string& name_or_path, const std::string& r
   available.erase(std::unique(available.begin(), available.end()), available.end());
   std::string message = "unknown vehicle '" + name_or_path + "': ";
   if (directories.empty()) {
-    message += "no data directory is set (set LPVFE_DATA_DIR)";
+    message += std::string("no data directory was found (") + dataDirectorySearchText() + ")";
   } else {
     message += "no vehicles/" + name_or_path + ".toml in " + joinedWithCommas(directories);
   }

@@ -47,7 +47,7 @@ std::string calibratedTable(const ident::CalibrationResult& calibration, const s
       << " without a force sensor:\n"
       << "# F_damper = -(m_s zs_ddot + F_spring(z_def)) with m_s = " << shortNumber(calibration.m_s, 6)
       << " kg and the spring (k_s = " << shortNumber(calibration.k_s, 6) << " N/m"
-      << (calibration.nonlinear_spring ? ", nonlinear [spring]" : "") << ") of " << oneLine(vehicle_path)
+      << (calibration.nonlinear_spring ? ", nonlinear [spring]" : "") << ") of " << oneLine(io::dataFileLabel(vehicle_path))
       << ", alpha = 1,\n"
       << "# fitted by the damper identification (ident/damper_identification.h). A common scale error of m_s and\n"
       << "# k_s scales k_nom, c_nom, beta1, force_max alike (absorbed); a k_s error alone goes into k_nom.\n"
@@ -82,7 +82,7 @@ ident::CalibrationOptions calibrationOptions(const CalibrateOptions& options, co
   // Not given: the defaults for the rate (the option checks refuse a given value outside the range).
   if (options.max_relative_error > 0.0) fit.max_relative_standard_error = options.max_relative_error;
   if (options.uncertain_sign >= 0.0) fit.uncertain_sign_threshold = options.uncertain_sign;
-  fit.prior_source = vehicle_path;
+  fit.prior_source = io::dataFileLabel(vehicle_path);
   fit.force_limit = ident::parseForceLimitMode(options.force_limit);
   calibration_options.log.derivative_cutoff_hz = options.derivative_cutoff;
   return calibration_options;
@@ -137,7 +137,7 @@ CalibrateResult calibrate(const CalibrateOptions& options, std::ostream& log) {
                               {{"--data", options.data}, {"--vehicle", vehicle_path}, {"-o", result.output}}, false);
 
   log << "calibrate: deriving the damper force from " << series.rows() << " samples of " << options.data
-      << " with m_s = " << vehicle.corner.m_s << " kg, k_s = " << vehicle.corner.k_s << " N/m of " << vehicle_path << "\n";
+      << " with m_s = " << vehicle.corner.m_s << " kg, k_s = " << vehicle.corner.k_s << " N/m of " << io::dataFileLabel(vehicle_path) << "\n";
   result.calibration = ident::calibrateDamper(series, vehicle, calibration_options);
   const ident::CalibrationResult& calibration = result.calibration;
   const ident::IdentificationResult& fit = calibration.identification;
@@ -168,7 +168,7 @@ io::Json summaryJson(const CalibrateResult& result, const std::string& data) {
   const ident::CalibrationResult& calibration = result.calibration;
   io::Json summary;
   summary["data"] = data;
-  summary["vehicle"] = result.vehicle_path;
+  summary["vehicle"] = io::dataFileLabel(result.vehicle_path);
   summary["output"] = result.output;
   summary["m_s"] = calibration.m_s;
   summary["k_s"] = calibration.k_s;

@@ -25,7 +25,7 @@ std::string vehicleText(const ident::IdentificationResult& result, const vehicle
       << shortNumber(result.rmse) << " N; loss " << result.loss << " (scale " << shortNumber(result.loss_scale)
       << " N); " << result.iterations << " Ceres iterations.\n"
       << "# Ceres: " << oneLine(result.brief_report) << "\n"
-      << "# [vehicle] and the rest are copied from the prior " << oneLine(prior_path) << "; force_max: "
+      << "# [vehicle] and the rest are copied from the prior " << oneLine(io::dataFileLabel(prior_path)) << "; force_max: "
       << oneLine(forceLimitText(result.force_limit)) << ".\n"
       << "# Units: SI throughout. kg, N/m, N.s/m, s, N.\n\n";
   out << "[vehicle]\n"
@@ -52,7 +52,7 @@ ident::IdentificationOptions fitOptions(const IdentifyOptions& options, const st
   fit.loss_scale = options.loss_scale;
   if (!(options.max_relative_error > 0.0)) throw InputError("--max-relative-error must be > 0");
   fit.max_relative_standard_error = options.max_relative_error;
-  fit.prior_source = options.prior.empty() ? "built-in soben-car, Table 2" : prior_path;
+  fit.prior_source = options.prior.empty() ? "built-in soben-car, Table 2" : io::dataFileLabel(prior_path);
   fit.force_limit = ident::parseForceLimitMode(options.force_limit);
   return fit;
 }
@@ -96,7 +96,7 @@ io::Json summaryJson(const IdentifyResult& result, const std::string& data) {
   io::Json summary;
   summary["data"] = data;
   summary["output"] = result.output;
-  summary["prior"] = result.prior_path;
+  summary["prior"] = io::dataFileLabel(result.prior_path);
   addIdentificationJson(result.identification, summary);
   return summary;
 }

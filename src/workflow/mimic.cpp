@@ -100,7 +100,7 @@ MimicResult mimic(const MimicOptions& options, std::ostream& log) {
   io::writeTimeSeries(mimicSeries(result, output), output);
   const std::size_t n = result.t.size();
   const double share = n > 0 ? static_cast<double>(result.infeasible) / static_cast<double>(n) : 0.0;
-  log << "mimic: " << n << " samples of " << options.data << ", damper of " << vehicle_path << "; z_def_dot "
+  log << "mimic: " << n << " samples of " << options.data << ", damper of " << io::dataFileLabel(vehicle_path) << "; z_def_dot "
       << damper_log.rate_source << "\n";
   log << "mimic: " << result.infeasible << " infeasible samples (" << 100.0 * share
       << " %): wrong sign " << result.wrong_sign << ", saturation " << result.saturation << ", no motion "
@@ -126,7 +126,7 @@ io::Json summaryJson(const MimicResult& run, const std::string& data) {
   io::Json summary;
   summary["data"] = data;
   summary["output"] = run.output;
-  summary["vehicle"] = run.vehicle_path;
+  summary["vehicle"] = io::dataFileLabel(run.vehicle_path);
   summary["samples"] = n;
   summary["infeasible"] = result.infeasible;
   summary["infeasible_fraction"] = share;

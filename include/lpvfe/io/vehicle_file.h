@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "lpvfe/io/data_directory.h"
+
 #include "lpvfe/vehicle/full_vehicle_parameters.h"
 #include "lpvfe/vehicle/parameters.h"
 
@@ -35,11 +37,8 @@ vehicle::VehicleParameters loadVehicle(const std::string& path);
 // from [full_vehicle], or the FullVehicleParameters defaults (the 1/5-scale Soben-car) if it is absent.
 vehicle::FullVehicleParameters loadFullVehicle(const std::string& path);
 
-// Where to find built-in vehicles (and other shipped data). The search order is every directory in
-// $LPVFE_DATA_DIR (a ':'-separated list, like PATH), then the default set by setDataDirectory (the
-// application sets it to its install or source tree). Empty entries are skipped.
-void setDataDirectory(std::string directory);
-std::vector<std::string> dataDirectories();
+// Where built-in vehicles (and the other shipped data) are found: setDataDirectory, dataDirectories in
+// data_directory.h (included here for the callers that set it).
 
 // Resolves what a scenario's `vehicle = ...` (or --vehicle) names to an existing file path:
 //   - a path (it contains '/' or ends in ".toml"): absolute as is; relative paths are taken relative to the

@@ -78,10 +78,10 @@ lpv::ObserverDesign synthesize(const io::DesignConfig& config, DesignResult& res
   if (settings.rho_max > result.vehicle.damper.force_max) {
     throw InputError((config.source.empty() ? std::string("design") : config.source) + ": key 'synthesis.rho_max' (" +
                      std::to_string(settings.rho_max) + " N) exceeds the damper's force_max (" +
-                     std::to_string(result.vehicle.damper.force_max) + " N in " + result.vehicle_file + ")");
+                     std::to_string(result.vehicle.damper.force_max) + " N in " + io::dataFileLabel(result.vehicle_file) + ")");
   }
   checkSettings(config, settings, vehicle::forceRange(result.vehicle.damper));
-  log << "design: " << result.vehicle.name << " (" << result.vehicle_file << "), " << lpv::toString(settings.scheduling)
+  log << "design: " << result.vehicle.name << " (" << io::dataFileLabel(result.vehicle_file) << "), " << lpv::toString(settings.scheduling)
       << " scheduling, " << lpv::toString(settings.objective) << ", road model " << road.name << "\n";
   if (!options.export_sdp.empty()) {
     const std::filesystem::path parent = std::filesystem::path(options.export_sdp).parent_path();
@@ -139,7 +139,7 @@ DesignResult design(const DesignOptions& options, std::ostream& log) {
   DesignResult result;
   result.vehicle_file = io::resolveVehicle(options.vehicle, "");
   result.vehicle = io::loadVehicle(result.vehicle_file);
-  const io::DesignConfig config = options.config.empty() ? io::DesignConfig{} : io::loadDesignConfig(options.config);
+  const io::DesignConfig config = options.config.empty() ? io::DesignConfig{} : io::loadDesignConfig(io::resolveDataFile("designs", options.config, "design configuration"));
   result.settings = synthesisSettings(config);
   result.design = synthesize(config, result, options, log);
   const lpv::ObserverDesign& design = result.design;
@@ -153,7 +153,7 @@ DesignResult design(const DesignOptions& options, std::ostream& log) {
   result.report = lpv::verifyDesign(design, config.verification_points);
   lpv::GainsExportOptions export_options;
   export_options.sample_time = config.sample_time;
-  export_options.vehicle_file = result.vehicle_file;
+  export_options.vehicle_file = io::dataFileLabel(result.vehicle_file);  // a built-in vehicle by its name
   result.gains = lpv::toGainsFile(design, result.report, result.vehicle, export_options);
   logBounds(result, log);
   if (!result.report.guaranteeHolds()) {

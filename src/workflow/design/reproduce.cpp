@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "lpvfe/io/atomic_file.h"
+#include "lpvfe/io/data_directory.h"
 #include "lpvfe/io/scenario_file.h"
 #include "lpvfe/report/gnuplot.h"
 #include "lpvfe/report/html.h"
@@ -238,7 +239,7 @@ StageOutcome simulateStage(const std::string& scenario_path, const std::string& 
   options.default_design = defaultDesign;
   refuseUnsafeOutput(scenario, scenario_path, options, "-o", false);
   const SimulateResult result = simulate(scenario, options, log);
-  return {0, summaryJson(result, scenario, scenario_path, output)};
+  return {0, summaryJson(result, scenario, io::dataFileLabel(scenario_path), output)};
 }
 
 // The files the stages read: the shipped scenarios and designs, or in quick mode their compressed variants
@@ -249,11 +250,15 @@ struct StageInputs {
 };
 
 StageInputs writeInputs(Reproduction& r, const ReproduceOptions& options) {
-  const auto sourcePath = [&](const std::string& relative) { return (fs::path(options.source_dir) / relative).string(); };
+  // A shipped file by its folder and name, from the data directories (never the source tree).
+  const auto shippedPath = [&](const std::string& folder, const std::string& name) {
+    if (!options.data_dir.empty()) return (fs::path(options.data_dir) / folder / (name + ".toml")).string();
+    return io::resolveDataFile(folder, name, folder == "scenarios" ? "scenario" : "design configuration");
+  };
   const fs::path dir = r.paper().dir;
   StageInputs in;
   for (const char* name : {"bench-identification", "paper-sim", "paper-appendix-a", "paper-bench"}) {
-    const std::string shipped = sourcePath(std::string("scenarios/") + name + ".toml");
+    const std::string shipped = shippedPath("scenarios", name);
     if (options.quick) {
       fs::create_directories(dir / "inputs");
       const std::string text = quickScenario(shipped);
@@ -268,10 +273,10 @@ StageInputs writeInputs(Reproduction& r, const ReproduceOptions& options) {
   }
   const int points = options.quick ? kQuickPoints : 0;
   fs::create_directories(dir / "inputs");
-  in.vertex_config = sourcePath("designs/paper-vertex.toml");
+  in.vertex_config = shippedPath("designs", "paper-vertex");
   in.vertex_shown = "designs/paper-vertex.toml";
   if (options.quick) {
-    const std::string a = designConfig(sourcePath("designs/default.toml"), points, 0.0, "the default design, coarse verification grid (--quick)");
+    const std::string a = designConfig(shippedPath("designs", "default"), points, 0.0, "the default design, coarse verification grid (--quick)");
     const std::string b = designConfig(in.vertex_config, points, 0.0, "the paper's vertex design, coarse verification grid (--quick)");
     io::writeFileAtomically(r.path("inputs/design-default.toml"), [&](std::ostream& o) { o << a; });
     io::writeFileAtomically(r.path("inputs/design-paper-vertex.toml"), [&](std::ostream& o) { o << b; });
@@ -284,7 +289,7 @@ StageInputs writeInputs(Reproduction& r, const ReproduceOptions& options) {
   const double bench_model_hz = bench["road"]["frequency"].value<double>().value_or(0.0) *
                                 (1.0 + bench["observer"]["road_frequency_error"].value<double>().value_or(0.0));
   in.bench_vehicle = bench["vehicle"].value<std::string>().value_or("soben-car");
-  const std::string bench_text = designConfig(sourcePath("designs/default.toml"), points, bench_model_hz,
+  const std::string bench_text = designConfig(shippedPath("designs", "default"), points, bench_model_hz,
                                               "the default design with the road model of " + r.paper().shown["paper-bench"]);
   io::writeFileAtomically(r.path("inputs/design-bench.toml"), [&](std::ostream& o) { o << bench_text; });
   return in;

@@ -99,9 +99,7 @@ StressCampaignResult runStressCampaign(const StressCampaignOptions& options, std
   StressCampaignResult result;
   result.campaign = options.campaign;
   if (result.campaign.empty()) {
-    const std::vector<std::string> directories = io::dataDirectories();
-    if (directories.empty()) throw InputError("no data directory to find scenarios/stress/stress.toml in: name the campaign file");
-    result.campaign = directories.front() + "/scenarios/stress/stress.toml";
+    result.campaign = io::resolveDataFile("scenarios/stress", "stress", "stress campaign");
   }
   const io::StressCampaign campaign = io::loadStressCampaign(result.campaign);
   const std::vector<io::StressCaseSpec> cases = selectedCases(campaign, result.campaign, options);
@@ -130,7 +128,7 @@ StressCampaignResult runStressCampaign(const StressCampaignOptions& options, std
 io::Json summaryJson(const StressCampaignResult& result) {
   const stress::TargetReport& targets = result.targets;
   io::Json summary;
-  summary["campaign"] = result.campaign;
+  summary["campaign"] = io::dataFileLabel(result.campaign);
   summary["table"] = result.table;
   summary["cases"] = result.results.size();
   summary["targets_met"] = targets.met();

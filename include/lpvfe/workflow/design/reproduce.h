@@ -23,7 +23,9 @@ inline constexpr double kQuickCutoff = 100.0;  // Hz: identify's z_def_dot filte
 struct ReproduceOptions {
   std::string out = "out/paper";  // the report directory (replaced as a whole at the end)
   bool quick = false;
-  std::string source_dir;  // where scenarios/ and designs/ are read from (the source tree)
+  // A data directory to read the shipped scenarios/ and designs/ from; empty: the first data directory that has
+  // each file (io/data_directory.h: $LPVFE_DATA_DIR, then the executable's share/lpvfe).
+  std::string data_dir;
 };
 
 // Progress ("reproduce: [k/12] stage"), a failed stage's log tail and the closing table go to `log`.
