@@ -46,3 +46,4 @@ lpvfe_module_tests(licensing)  # reads the source tree and the configure-time li
 if(TARGET licensing_tests)
   target_compile_definitions(licensing_tests PRIVATE LPVFE_BUILD_DIR="${CMAKE_BINARY_DIR}")
 endif()
+add_subdirectory(install)  # cmake --install, the moved prefix, examples/consumer (docs/install.md)

@@ -124,7 +124,8 @@ std::string resolveDataFile(std::string_view folder, const std::string& name_or_
   if (directories.empty()) {
     message << "no data directory was found (" << dataDirectorySearchText() << ")";
   } else {
-    message << "no " << folder << "/" << name_or_path << ".toml in " << joined(directories, ", ");
+    message << "no " << folder << "/" << name_or_path << ".toml in " << joined(directories, ", ")
+            << " (LPVFE_DATA_DIR puts other data directories first)";
   }
   if (!available.empty()) message << "; built-in: " << joined(available, ", ");
   message << "; or give the path of a file";
