@@ -88,7 +88,7 @@ std::string quickScenario(const std::string& path) {
     root["metrics"].as_table()->insert_or_assign("window", toml::array{a * k, b * k});
   }
   std::ostringstream text;
-  text << "# Quick variant of " << path << " written by lpvfe reproduce --quick: every time scaled by " << k
+  text << "# Quick variant of " << io::dataFileLabel(path) << " written by lpvfe reproduce --quick: every time scaled by " << k
        << " (time constants kept).\n"
        << root << "\n";
   return text.str();
@@ -108,7 +108,7 @@ std::string designConfig(const std::string& base, int points, double road_freque
     root["road_model"].as_table()->insert_or_assign("frequency", road_frequency_hz);
   }
   std::ostringstream text;
-  text << "# Written by lpvfe reproduce: " << why << (base.empty() ? std::string() : " (from " + base + ")") << ".\n" << root << "\n";
+  text << "# Written by lpvfe reproduce: " << why << (base.empty() ? std::string() : " (from " + io::dataFileLabel(base) + ")") << ".\n" << root << "\n";
   return text.str();
 }
 
