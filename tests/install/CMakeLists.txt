@@ -7,5 +7,5 @@ endif()
 add_test(NAME install_relocated_prefix
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  $<IF:$<BOOL:${LPVFE_SANITIZE}>,ON,OFF> ${CMAKE_CXX_COMPILER} "${lpvfe_cxx_launcher}")
-# The consumer's compile is most of it (about a minute under the sanitizers).
+# The consumer's compile is most of it (11-15 s in Release with ccache; longer under the sanitizers).
 set_tests_properties(install_relocated_prefix PROPERTIES TIMEOUT 300)
