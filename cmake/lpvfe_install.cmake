@@ -69,7 +69,6 @@ set(CPACK_PACKAGE_NAME lpvfe)
 set(CPACK_PACKAGE_VENDOR "the lpvfe authors")
 set(CPACK_PACKAGE_CONTACT "the lpvfe authors <lpvfe@invalid>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Fault estimation for electro-rheological dampers with an LPV observer")
-set(CPACK_PACKAGE_INSTALL_DIRECTORY /usr)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # lpvfe_<version>_<arch>.deb
