@@ -146,7 +146,7 @@ def _as_list(items):
 def estimate(gains, data=None, *, t=None, z_def=None, zs_ddot=None, d_c=None, z_def_dot=None, alpha=None,
              estimators=("lpv",), maps=(), scales=(), corner="", full_vehicle="",
              alarm_threshold=DEFAULT_ALARM_THRESHOLD, alarm_persistence=DEFAULT_ALARM_PERSISTENCE,
-             source="<arrays>", allow_edited=False):
+             source="<arrays>", allow_edited=False, shifts=()):
     """Runs the fault estimators on a log held in numpy arrays, exactly as `lpvfe estimate` -> Run.
 
     gains: Gains or a gains file path.
@@ -155,7 +155,9 @@ def estimate(gains, data=None, *, t=None, z_def=None, zs_ddot=None, d_c=None, z_
     t: s, uniformly sampled at the gains' sample_time; z_def: m; zs_ddot: m/s^2; d_c: duty fraction;
     z_def_dot: m/s, a measured rate (optional); alpha: the true factor (optional: then the metrics).
     estimators: names among lpv, smo, ekf, lti (a list or "lpv,smo").
-    maps: ["NAME=COLUMN", ...] reads COLUMN as NAME; scales: ["COLUMN=FACTOR", ...] converts to SI.
+    maps: ["NAME=COLUMN", ...] reads COLUMN as NAME; scales: ["COLUMN=FACTOR", ...] converts to SI;
+    shifts: ["COLUMN=SECONDS", ...] realigns a lagging sensor (> 0 delays the column, < 0 brings it
+      earlier; e.g. "zs_ddot=-0.003" for an accelerometer 3 ms late: the sensor-lag warning gives the figure).
     corner: fl, fr, rl or rr (the _<corner> columns of a full-vehicle log); full_vehicle: a vehicle file
       with [full_vehicle] to run all four corners coupled.
     alarm_threshold: loss 1 - alpha_hat of the fault alarm; alarm_persistence: s.
@@ -173,13 +175,13 @@ def estimate(gains, data=None, *, t=None, z_def=None, zs_ddot=None, d_c=None, z_
     names = [str(name) for name in columns]
     out, summary, log = _lpvfe.estimate_arrays(
         gains, names, list(columns.values()), source, _as_list(estimators), _as_list(maps), _as_list(scales), corner,
-        _os.fspath(full_vehicle), float(alarm_threshold), float(alarm_persistence), allow_edited)
+        _os.fspath(full_vehicle), float(alarm_threshold), float(alarm_persistence), allow_edited, _as_list(shifts))
     return Run(out, summary, log)
 
 
 def estimate_file(gains, data, output=None, *, estimators=("lpv",), maps=(), scales=(), corner="", full_vehicle="",
                   alarm_threshold=DEFAULT_ALARM_THRESHOLD, alarm_persistence=DEFAULT_ALARM_PERSISTENCE,
-                  allow_edited=False, overwrite_input=False):
+                  allow_edited=False, overwrite_input=False, shifts=()):
     """Runs `lpvfe estimate --gains GAINS --data DATA [-o OUTPUT]` in process -> Run.
 
     data: a .csv (streamed in constant memory) or .mat log. output: the file written (None: the CLI's
@@ -187,7 +189,8 @@ def estimate_file(gains, data, output=None, *, estimators=("lpv",), maps=(), sca
     output's columns, the --json summary and the log lines."""
     written, summary, log = _lpvfe.estimate_file(
         gains, data, _optional_path(output), _as_list(estimators), _as_list(maps), _as_list(scales), corner,
-        _os.fspath(full_vehicle), float(alarm_threshold), float(alarm_persistence), allow_edited, overwrite_input)
+        _os.fspath(full_vehicle), float(alarm_threshold), float(alarm_persistence), allow_edited, overwrite_input,
+        _as_list(shifts))
     return Run(_lpvfe.read_log(written), summary, log)
 
 

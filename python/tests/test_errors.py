@@ -74,3 +74,12 @@ def test_a_bad_alarm_threshold(cli, gains, gains_path, log_csv, scratch):
 def test_an_unknown_estimator_is_a_value_error(gains):
     with pytest.raises(ValueError, match="nosuch"):
         lpvfe.Estimator(gains, estimator="nosuch")
+
+
+def test_a_shift_of_the_time_column(cli, gains, gains_path, log_csv, scratch):
+    expected = cli.error_message(
+        "estimate", ["--gains", gains_path, "--data", log_csv, "-o", scratch / "s.csv", "--shift", "t=0.001"], scratch)
+    assert "time column" in expected
+    with pytest.raises(ValueError) as error:
+        lpvfe.estimate(gains, numpy_columns(log_csv), source=str(log_csv), shifts=["t=0.001"])
+    assert str(error.value) == expected

@@ -30,6 +30,15 @@ def test_keyword_columns_equal_a_mapping(gains, log_csv):
     assert same_bits(by_keywords["alpha_hat_lpv"], by_mapping["alpha_hat_lpv"])
 
 
+def test_a_shifted_column_equals_the_clis_shift(cli, gains, gains_path, log_csv, scratch):
+    cli_out = scratch / "cli-shifted.csv"
+    cli_json(cli.run(["estimate", "--gains", gains_path, "--data", log_csv, "-o", cli_out, "--shift", "zs_ddot=-0.0025",
+                      "--json"], scratch))
+    run = lpvfe.estimate(gains, numpy_columns(log_csv), shifts=["zs_ddot=-0.0025"])
+    assert same_bits(run["alpha_hat_lpv"], numpy_columns(cli_out)["alpha_hat_lpv"])
+    assert not same_bits(run["alpha_hat_lpv"], lpvfe.estimate(gains, numpy_columns(log_csv))["alpha_hat_lpv"])
+
+
 def test_estimate_file_writes_what_the_cli_writes(cli, gains_path, log_csv, scratch):
     cli_out = scratch / "cli-file.csv"
     cli_json(cli.run(["estimate", "--gains", gains_path, "--data", log_csv, "-o", cli_out, "--json"], scratch))
