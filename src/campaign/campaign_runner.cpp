@@ -20,6 +20,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/fault_alarm.h"
 #include "lpvfe/io/atomic_file.h"
+#include "lpvfe/io/data_directory.h"
 #include "lpvfe/lpv/default_design.h"
 #include "lpvfe/sim/plant_simulation.h"
 #include "lpvfe/stress/stress_case.h"
@@ -218,7 +219,7 @@ io::Json runCaseWith(const Campaign& c, const CampaignCase& k, DesignCache& desi
   j["campaign"] = c.fingerprint;
   j["case"] = k.index;
   j["name"] = k.name;
-  j["base"] = k.base;
+  j["base"] = io::dataFileLabel(k.base);  // a shipped scenario by its built-in name, not this machine's path
   j["factors"] = factorsJson(k);
   j["error"] = r.error;
   if (r.error.empty()) {
@@ -366,7 +367,7 @@ io::Json distribution(const std::vector<double>& values) {
 
 io::Json summarize(const Campaign& c, const std::vector<std::optional<io::Json>>& records, const RunOptions& options) {
   io::Json s;
-  s["campaign"] = c.source;
+  s["campaign"] = io::dataFileLabel(c.source);
   s["out"] = options.out;
   s["cases"] = c.cases.size();
   s["detection_window"] = c.detection_window;
@@ -389,7 +390,10 @@ io::Json summarize(const Campaign& c, const std::vector<std::optional<io::Json>>
                    {"false_alarms_per_hour", number(p.false_alarms_per_hour)}});
   }
   s["roc"] = roc;
-  const std::string rerun = options.command.empty() ? "lpvfe campaign " + c.source : options.command;
+  // A shipped campaign reruns by its name (`lpvfe campaign quick`), any other by the path it was given.
+  const std::string label = io::dataFileLabel(c.source);
+  const std::string rerun = options.command.empty() ? "lpvfe campaign " + (label.find('/') == std::string::npos ? label : c.source)
+                                                    : options.command;
   io::Json per_estimator = io::Json::object();
   for (const std::string& estimator : c.estimators) {
     std::map<std::string, std::vector<double>> delays;  // by the fault's loss, as text

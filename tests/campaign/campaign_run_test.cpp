@@ -227,8 +227,11 @@ TEST(CampaignRun, MpiTwoRanksEqualTheLocalRun) {
   // Compared with the in-process run on 1 thread (the CLI calls the same runCampaign). --allow-run-as-root:
   // Open MPI refuses root without it (CI containers run as root); --oversubscribe: 2 ranks even where fewer
   // slots are free. LeakSanitizer is off for the ranks: Open MPI keeps memory to exit.
-  const std::string run_mpi = "ASAN_OPTIONS=detect_leaks=0 " + std::string(LPVFE_MPIRUN) +
-                              " --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 2 " + cli + " campaign " + kTiny +
+  // LPVFE_DATA_DIR: the ranks find the shipped scenarios where the in-process run does, so both record them
+  // by the same built-in names.
+  const std::string run_mpi = "ASAN_OPTIONS=detect_leaks=0 LPVFE_DATA_DIR=" + std::string(LPVFE_SOURCE_DIR) + " " +
+                              std::string(LPVFE_MPIRUN) + " --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -x LPVFE_DATA_DIR -n 2 " +
+                              cli + " campaign " + kTiny +
                               " --quiet --json --out " + mpi.string() + " > " + (mpi.string() + ".json");
   ASSERT_EQ(std::system(run_mpi.c_str()), 0) << run_mpi;
   const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));  // exactly one object: rank 0's
