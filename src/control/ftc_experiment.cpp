@@ -148,23 +148,82 @@ std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::
         rows.push_back(fullVehicleRow(road, law, full_vehicle_file, gains, duration));
         continue;
       }
-      ClosedLoopSpec spec;
-      sim::Scenario& s = spec.scenario;
-      s.source = "ftc experiment (" + road.label + ")";
-      s.duration = duration;
-      s.dt = gains.sample_time;
-      s.vehicle = vehicle_file;
-      s.plant = sim::PlantModel::kQuarterCarNonlinear;
-      s.road = road.road;
-      s.fault.kind = vehicle::FaultSpec::Kind::kStep;
-      s.fault.t_start = 0.0;
-      s.fault.alpha_end = 0.5;
-      s.metrics_window = {duration - 2.0, duration};
-      spec.controller.law = law;
+      const ClosedLoopSpec spec = ftcQuarterCarSpec(road, law, vehicle_file, gains, duration);
       rows.push_back(runFtcComparison(road.label, spec, gains));
     }
   }
   return rows;
+}
+
+ClosedLoopSpec ftcQuarterCarSpec(const FtcRoad& road, ControlLaw law, const std::string& vehicle_file,
+                                 const io::GainsFile& gains, double duration) {
+  ClosedLoopSpec spec;
+  sim::Scenario& s = spec.scenario;
+  s.source = "ftc experiment (" + road.label + ")";
+  s.duration = duration;
+  s.dt = gains.sample_time;
+  s.vehicle = vehicle_file;
+  s.plant = sim::PlantModel::kQuarterCarNonlinear;
+  s.road = road.road;
+  s.fault.kind = vehicle::FaultSpec::Kind::kStep;
+  s.fault.t_start = 0.0;
+  s.fault.alpha_end = 0.5;
+  s.metrics_window = {duration - 2.0, duration};
+  spec.controller.law = law;
+  return spec;
+}
+
+FtcTraces runFtcTraces(const ClosedLoopSpec& base, const io::GainsFile& gains) {
+  if (base.scenario.fault.kind == vehicle::FaultSpec::Kind::kNone) {
+    throw std::invalid_argument("runFtcTraces: the base spec has no fault to compare with");
+  }
+  // The same three runs as runFtcComparison, recorded: the figure shows the runs the table measures.
+  FtcTraces traces;
+  ClosedLoopSpec spec = base;
+  spec.record = true;
+  spec.controller.fault_tolerant = false;
+  traces.faulty = runClosedLoop(spec, gains);
+  spec.controller.fault_tolerant = true;
+  traces.tolerant = runClosedLoop(spec, gains);
+  spec.controller.fault_tolerant = false;
+  spec.scenario.fault = vehicle::FaultSpec{};
+  traces.healthy = runClosedLoop(spec, gains);
+  return traces;
+}
+
+io::TimeSeries ftcTraceSeries(const FtcTraces& traces, const std::string& source, std::size_t stride) {
+  if (stride == 0) throw std::invalid_argument("ftcTraceSeries: stride must be at least 1");
+  const ClosedLoopTraces& h = traces.healthy.traces;
+  const ClosedLoopTraces& f = traces.faulty.traces;
+  const ClosedLoopTraces& t = traces.tolerant.traces;
+  const std::size_t n = h.t.size();
+  if (n == 0 || f.t.size() != n || t.t.size() != n) {
+    throw std::invalid_argument("ftcTraceSeries: the three runs must be recorded and of one length");
+  }
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < n; i += stride) rows.push_back(i);
+  if (rows.back() != n - 1) rows.push_back(n - 1);  // the end of the run, where the metrics window closes
+  const auto pick = [&](const std::vector<double>& values) {
+    std::vector<double> out;
+    out.reserve(rows.size());
+    for (std::size_t i : rows) out.push_back(values[i]);
+    return out;
+  };
+  io::TimeSeries series;
+  series.source = source;
+  series.add("t", pick(h.t));
+  series.add("tyre_force_h", pick(h.tyre_force));
+  series.add("tyre_force_f", pick(f.tyre_force));
+  series.add("tyre_force_t", pick(t.tyre_force));
+  series.add("zs_ddot_h", pick(h.zs_ddot));
+  series.add("zs_ddot_f", pick(f.zs_ddot));
+  series.add("zs_ddot_t", pick(t.zs_ddot));
+  series.add("alpha_hat_f", pick(f.alpha_hat));
+  series.add("alpha_hat_t", pick(t.alpha_hat));
+  series.add("alpha_used_f", pick(f.alpha_used));
+  series.add("alpha_used_t", pick(t.alpha_used));
+  series.add("alpha", pick(f.alpha));
+  return series;
 }
 
 }  // namespace lpvfe::control

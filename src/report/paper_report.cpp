@@ -326,6 +326,62 @@ void figs12to15(const PaperRun& run, const PaperSeries& series, std::vector<Figu
                          estimatorTable(b, "paper-bench.json"), bench_differs, ""}});
 }
 
+// Not in the paper: issue 13's experiment over time, one case (ftc-iso-c-30.csv, written by reproduce's ftc
+// step beside ftc.json): healthy, faulty and fault-tolerant runs overlaid. Absent when the run has no such file.
+void figFtc(const PaperRun& run, std::vector<FigureJob>& plots) {
+  if (!run.summaries.count("ftc.json")) return;
+  const io::TimeSeries traces = io::readTimeSeries(run.path("ftc-iso-c-30.csv"));
+  PlotJob job;
+  job.figure.name = "figFTC";
+  job.figure.title = "Fault-tolerant control: ISO 8608 class C at 30 km/h (Froude-scaled), skyhook, damper at 50 %";
+  job.data = pickColumns(traces,
+                         {{"tyre_force_h", "tyre_force_h", 1.0}, {"tyre_force_f", "tyre_force_f", 1.0}, {"tyre_force_t", "tyre_force_t", 1.0},
+                          {"zs_ddot_h", "zs_ddot_h", 1.0}, {"zs_ddot_f", "zs_ddot_f", 1.0}, {"zs_ddot_t", "zs_ddot_t", 1.0},
+                          {"alpha", "alpha", 1.0}, {"alpha_hat_t", "alpha_hat_t", 1.0}, {"alpha_used_t", "alpha_used_t", 1.0}},
+                         kMaxPlotRows);
+  // Faulty and tolerant first (they differ), healthy thin on top as the reference.
+  job.figure.panels = {
+      makePanel("dynamic tyre force (N)", {{"tyre_force_f", "faulty", Curve::Style::kSignal},
+                                           {"tyre_force_t", "tolerant", Curve::Style::kSignal},
+                                           {"tyre_force_h", "healthy", Curve::Style::kThin}}),
+      makePanel("body acceleration z_s'' (m/s^2)", {{"zs_ddot_f", "faulty", Curve::Style::kSignal},
+                                                     {"zs_ddot_t", "tolerant", Curve::Style::kSignal},
+                                                     {"zs_ddot_h", "healthy", Curve::Style::kThin}}),
+      makePanel("alpha, tolerant run (-)", {{"alpha", "alpha (true)", Curve::Style::kTruth},
+                                            {"alpha_hat_t", "alpha_hat", Curve::Style::kSignal},
+                                            {"alpha_used_t", "alpha_used", Curve::Style::kSteps}})};
+  job.figure.panels.back().y_range = std::pair<double, double>{0.0, 1.2};
+  const io::Json& rows = run.summary("ftc.json");
+  std::string metrics = "<p>The table of the experiment, this case's row included: <a href=\"#ftc\">above</a>.</p>\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].value("road", "") != "iso-c-30kmh" || rows[i].value("controller", "") != "skyhook") continue;
+    std::ostringstream m;
+    const std::string row = "/" + std::to_string(i);
+    m << "<table><tr><th>metric (last 2 s)</th><th>healthy</th><th>faulty</th><th>tolerant</th></tr>\n";
+    for (const char* metric : {"wk_rms", "tyre_load_ratio", "travel_used"}) {
+      m << "<tr><td>" << metric << "</td>";
+      for (const char* which : {"healthy", "faulty", "tolerant"}) m << jsonCell(rows, "ftc.json", row + "/" + which + "/" + metric);
+      m << "</tr>\n";
+    }
+    m << "<tr><td>won back W_k / tyre</td><td></td>" << jsonCell(rows, "ftc.json", row + "/recovered_wk")
+      << jsonCell(rows, "ftc.json", row + "/recovered_tyre") << "</tr>\n</table>\n";
+    metrics = m.str();
+  }
+  plots.push_back(
+      {job,
+       {"figFTC", "Fig. FTC", "(not in the paper: issue 13's fault-tolerant control experiment)", "Issue 13",
+        "One case of the experiment's table (ISO 8608 class C at a full car's 30 km/h Froude-scaled, skyhook, the "
+        "damper at 50 % from t = 0): the healthy run, the faulty run uncompensated and the fault-tolerant run overlaid. "
+        "Top: the corner's dynamic tyre force; middle: the body's acceleration; bottom: the true alpha, the "
+        "controller's estimate alpha_hat and the alpha its duty mapping divides by (1 until the verdict reads "
+        "degraded). The metrics are taken over the last 2 s" + quickNote(run) + ".",
+        {run.stages[0].command, "(library) control::runFtcExperiment with gains.toml -> ftc.json, ftc-iso-c-30.csv"},
+        metrics,
+        "Not in the paper: fault-tolerant control is its future work. The closed loop, the laws and the roads are "
+        "lpvfe's (docs/control.md, \"The experiment\").",
+        ""}});
+}
+
 // Figs A.16-A.18: the comparison with the sliding-mode reconstruction.
 void figsA16toA18(const PaperRun& run, const PaperSeries& series, std::vector<FigureJob>& plots) {
   const io::TimeSeries& appendix = series.appendix;
@@ -493,6 +549,7 @@ std::vector<PaperFigure> drawPaperFigures(const PaperRun& run, const std::string
   figs08to11(run, series, plots);
   figs12to15(run, series, plots);
   figsA16toA18(run, series, plots);
+  figFtc(run, plots);
   std::vector<PaperFigure> figures;
   for (auto& [job, entry] : plots) {
     if (job.figure.panels.empty()) throw std::runtime_error(entry.label + ": the run has none of the columns it draws");

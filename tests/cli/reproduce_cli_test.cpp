@@ -32,6 +32,9 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kFigures = {
     {"figA16", {"t", "F_ER_healthy", "F_ER"}},
     {"figA17", {"t", "z_def_mm", "zs_ddot", "z_def_dot_mm_s"}},
     {"figA18", {"t", "alpha", "alpha_hat_lpv", "alpha_hat_smo"}},
+    // Not in the paper: issue 13's experiment, one case healthy / faulty / tolerant (ftc-iso-c-30.csv).
+    {"figFTC", {"t", "tyre_force_h", "tyre_force_f", "tyre_force_t", "zs_ddot_h", "zs_ddot_f", "zs_ddot_t", "alpha",
+                "alpha_hat_t", "alpha_used_t"}},
 };
 
 const std::vector<std::string> kTopFiles = {
@@ -39,7 +42,8 @@ const std::vector<std::string> kTopFiles = {
     "design-bench.json", "analysis.json",        "analysis-paper-vertex.json", "bench-identification.json", "identify.json",
     "paper-sim.json",  "paper-appendix-a.json",  "paper-bench.json",     "gains.toml",         "gains-paper-vertex.toml",
     "gains-bench.toml", "paper-sim.csv",         "paper-bench.csv",      "paper-appendix-a.csv", "identify-fit.csv",
-    "analysis/sigma_road_error.csv", "analysis/sigma_noise.csv", "logs/design.log"};
+    "analysis/sigma_road_error.csv", "analysis/sigma_noise.csv", "logs/design.log", "ftc.json",
+    "ftc-iso-c-30.csv"};
 
 CommandResult runShell(const std::string& command, const TemporaryDirectory& scratch) {
   const auto out = scratch.path() / "stdout.txt";

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -88,6 +89,44 @@ TEST(FtcExperiment, EveryRowOfTheExperimentIsStableAndHasTheIssuesKeys) {
     EXPECT_TRUE(json[0].contains(key)) << key;
   }
   EXPECT_THROW(runFtcExperiment(testing::sobenPath(), testing::sobenGains(), 2.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lpvfe::control
+
+namespace lpvfe::control {
+namespace {
+
+// The figure's traces are the table's runs: recorded, their metrics those runFtcComparison reports, and the
+// series' columns the three runs' samples side by side, every stride-th with the last kept.
+TEST(FtcExperiment, TheTracesAreTheComparisonsRunsSideBySide) {
+  ClosedLoopSpec base;
+  base.scenario = testing::sineScenario(3.0, 0.5);
+  base.controller.law = ControlLaw::kSkyhook;
+  const FtcTraces traces = runFtcTraces(base, testing::sobenGains());
+  const FtcRow row = runFtcComparison("sine", base, testing::sobenGains());
+  EXPECT_DOUBLE_EQ(traces.healthy.metrics.wk_rms, row.healthy.metrics.wk_rms);
+  EXPECT_DOUBLE_EQ(traces.faulty.metrics.tyre_load_ratio, row.faulty.metrics.tyre_load_ratio);
+  EXPECT_DOUBLE_EQ(traces.tolerant.metrics.tyre_load_ratio, row.tolerant.metrics.tyre_load_ratio);
+  const std::size_t n = traces.healthy.traces.t.size();
+  ASSERT_GT(n, 100u);
+  const io::TimeSeries series = ftcTraceSeries(traces, "test", 7);
+  EXPECT_EQ(series.rows(), (n - 1) / 7 + 1 + ((n - 1) % 7 == 0 ? 0 : 1));
+  EXPECT_DOUBLE_EQ(series.column("t").back(), traces.healthy.traces.t.back());
+  EXPECT_DOUBLE_EQ(series.column("t")[3], traces.healthy.traces.t[21]);
+  EXPECT_DOUBLE_EQ(series.column("tyre_force_f")[3], traces.faulty.traces.tyre_force[21]);
+  EXPECT_DOUBLE_EQ(series.column("zs_ddot_t")[3], traces.tolerant.traces.zs_ddot[21]);
+  // The healthy run has no fault; the faulty one is not compensated, the tolerant one is (once degraded).
+  const auto& alpha = series.column("alpha");
+  EXPECT_DOUBLE_EQ(alpha.back(), 0.5);
+  const auto& used_f = series.column("alpha_used_f");
+  EXPECT_TRUE(std::all_of(used_f.begin(), used_f.end(), [](double a) { return a == 1.0; }));
+  const auto& used_t = series.column("alpha_used_t");
+  EXPECT_TRUE(std::any_of(used_t.begin(), used_t.end(), [](double a) { return a < 1.0; }));
+  ClosedLoopSpec healthy = base;
+  healthy.scenario.fault = vehicle::FaultSpec{};
+  EXPECT_THROW(runFtcTraces(healthy, testing::sobenGains()), std::invalid_argument);
+  EXPECT_THROW(ftcTraceSeries(traces, "test", 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -10,11 +10,13 @@
 //                                 (closed_loop_run.h; NaN, null in JSON, when the fault degrades the metric
 //                                 by less than 2 %)
 // Units: those of ride_metrics.h (SI); the shares are dimensionless (1: all of the degradation won back).
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "lpvfe/io/time_series.h"
 #include "lpvfe/vehicle/signal_specs.h"
 
 #include "lpvfe/control/closed_loop_run.h"
@@ -60,5 +62,23 @@ std::vector<ControlLaw> ftcLaws();
 // the centre of gravity) while the other metrics are the front-left corner's.
 std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::GainsFile& gains, double duration,
                                      const std::string& full_vehicle_file = "");
+
+// The quarter-car spec runFtcExperiment runs for one (ISO) road and law: its faulty base (the damper at 50 %
+// from t = 0, not tolerant), as runFtcComparison takes it.
+ClosedLoopSpec ftcQuarterCarSpec(const FtcRoad& road, ControlLaw law, const std::string& vehicle_file,
+                                 const io::GainsFile& gains, double duration);
+
+// One case's three runs with their per-sample traces (the report's figure of the experiment), and their
+// columns side by side: t, then for h (healthy), f (faulty) and t (tolerant)
+//   tyre_force_{h,f,t}   the corner's dynamic tyre force, N
+//   zs_ddot_{h,f,t}      the body's acceleration (true, not the noisy sensor), m/s^2
+//   alpha_hat_{f,t}, alpha_used_{f,t}  the controller's estimate and the alpha its duty mapping divided by
+//   alpha                the true damper factor of the faulty runs
+// every `stride`-th sample (stride >= 1; the last sample kept). The three runs share t (one spec, one dt).
+struct FtcTraces {
+  ClosedLoopResult healthy, faulty, tolerant;
+};
+FtcTraces runFtcTraces(const ClosedLoopSpec& base, const io::GainsFile& gains);
+io::TimeSeries ftcTraceSeries(const FtcTraces& traces, const std::string& source, std::size_t stride = 1);
 
 }  // namespace lpvfe::control

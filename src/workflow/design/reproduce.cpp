@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "lpvfe/control/ftc_experiment.h"
 #include "lpvfe/io/atomic_file.h"
@@ -353,7 +354,20 @@ void runFtcExperimentStep(Reproduction& r, const StageInputs& in, bool quick) {
   io::writeFileAtomically(r.path("ftc.json"), [&](std::ostream& o) { o << table.dump(2) << "\n"; });
   r.paper().summaries["ftc.json"] = table;
   step_log << rows.size() << " rows written to ftc.json\n";
-  r.record("ftc experiment", "control::runFtcExperiment (gains.toml) -> ftc.json", since(step_start));
+  // The report's figure of the experiment (figFTC): one case's three runs over time. ISO class C at 30 km/h
+  // under skyhook: the road where the fault costs road holding and the tolerant mode has something to win
+  // back (docs/control.md). Every 2nd sample (500 Hz still resolves the ~15 Hz wheel hop; half the file).
+  const auto roads = control::ftcRoads();
+  const auto iso30 = std::find_if(roads.begin(), roads.end(), [](const control::FtcRoad& road) { return road.label == "iso-c-30kmh"; });
+  if (iso30 == roads.end()) throw std::logic_error("reproduce: control::ftcRoads has no iso-c-30kmh road");
+  const control::ClosedLoopSpec spec =
+      control::ftcQuarterCarSpec(*iso30, control::ControlLaw::kSkyhook, vehicle, gains, quick ? 4.5 : 6.0);
+  const io::TimeSeries traces =
+      control::ftcTraceSeries(control::runFtcTraces(spec, gains), "ftc experiment (iso-c-30kmh, skyhook)", 2);
+  io::writeTimeSeries(traces, r.path("ftc-iso-c-30.csv"));
+  step_log << "iso-c-30kmh / skyhook: healthy, faulty and tolerant traces written to ftc-iso-c-30.csv ("
+           << traces.rows() << " rows)\n";
+  r.record("ftc experiment", "control::runFtcExperiment (gains.toml) -> ftc.json, ftc-iso-c-30.csv", since(step_start));
   r.paper().stages.back().log = "logs/ftc-experiment.log";
 }
 
