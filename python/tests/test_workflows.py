@@ -1,9 +1,9 @@
-"""analyze, identify and a campaign give the CLI's figures and tables."""
+"""analyze, identify, calibrate and a campaign give the CLI's figures and tables."""
 import os
 import pathlib
 
 import lpvfe
-from conftest import cli_json
+from conftest import SCENARIO, cli_json
 
 
 def without_paths(summary, *keys):
@@ -27,6 +27,24 @@ def test_identify_equals_the_cli(cli, log_csv, scratch):
     assert summary["estimates"] == expected["estimates"]
     assert summary["fit_percent"] == expected["fit_percent"]
     assert (scratch / "damper-py.toml").exists()
+
+
+def test_calibrate_equals_the_cli(cli, gains, scratch):
+    # A healthy drive of the session's car (calibration needs a known-healthy damper).
+    scenario = scratch / "healthy.toml"
+    scenario.write_text(SCENARIO.replace('kind = "step"\nt_start = 4.0\nalpha_end = 0.6', 'kind = "none"'))
+    assert 'kind = "none"' in scenario.read_text()
+    healthy = scratch / "healthy.csv"
+    lpvfe.simulate(scenario, gains=gains, output=healthy)
+    expected = cli_json(cli.run(["calibrate", "--vehicle", "soben-car", "--data", healthy, "-o", scratch / "car-cli.toml",
+                                 "--json"], scratch))
+    summary = lpvfe.calibrate("soben-car", healthy, scratch / "car-py.toml")
+    assert summary["estimates"] == expected["estimates"]
+    assert summary["fit_percent"] == expected["fit_percent"] and summary["fit_percent"] > 50.0
+    # the vehicle files differ only in the line that names where they were written, if any
+    cli_lines = (scratch / "car-cli.toml").read_text().splitlines()
+    py_lines = (scratch / "car-py.toml").read_text().splitlines()
+    assert [l for l in cli_lines if "car-cli" not in l] == [l for l in py_lines if "car-py" not in l]
 
 
 def test_a_campaign_writes_the_cli_tables(cli, scratch):

@@ -5,7 +5,9 @@
 #   2. no installed file contains the source or the build directory;
 #   3. examples/consumer builds against the moved prefix and its alpha_hat equals `lpvfe estimate`'s;
 #   4. lpvfe::runtime's link interface (lpvfeTargets.cmake) names nothing of the synthesis side, nor does the
-#      consumer's executable.
+#      consumer's executable;
+#   5. with the Python module built: `import lpvfe` from the moved prefix finds its data there (not in the
+#      source tree) and its estimate equals the installed CLI's, bit for bit.
 # Usage: install_test.sh BUILD_DIR SOURCE_DIR SANITIZE(ON|OFF) CXX_COMPILER [COMPILER_LAUNCHER]
 set -euo pipefail
 build=$(cd "$1" && pwd -P)
@@ -76,7 +78,10 @@ found=$(grep -r -a -l -F "${scan_text[@]}" "$prefix" || true)
 if [ -n "$found" ] && [ "$sanitize" = ON ]; then
   # GCC 12 writes the compiled file's path as given into the AddressSanitizer and UndefinedBehaviorSanitizer
   # data, ignoring -ffile-prefix-map: in a sanitizer build, only the object code may hold the source path.
-  found=$(for f in $found; do head -c 8 "$f" | grep -q -a -e $'\x7fELF' -e '!<arch>' || echo "$f"; done)
+  found=$(for f in $found; do
+    magic=$(head -c 7 "$f" | tr -d '\0')  # read whole by tr: no early exit, so no SIGPIPE under pipefail
+    [[ $magic == $'\x7fELF'* || $magic == '!<arch>'* ]] || echo "$f"
+  done)
   grep -r -a -l -F -e "$build/" "$prefix" > /dev/null && found="$found $(grep -r -a -l -F -e "$build/" "$prefix")"
   step "(sanitizer build: the binaries' source file names are not checked, GCC 12 keeps them)"
 fi
@@ -114,14 +119,51 @@ step "lpvfe::runtime's link interface"
 targets=$(cat "$prefix"/lib/cmake/lpvfe/lpvfeTargets*.cmake)
 runtime_modules="runtime kernel vehicle estimation io ident sim codegen report control workflow"
 for module in $runtime_modules; do
-  block=$(printf '%s\n' "$targets" | awk -v t="set_target_properties(lpvfe::$module PROPERTIES" 'index($0, t) == 1 {on = 1} on {print} on && /^\)/ {exit}')
+  # Here-strings, not pipes into early-exiting readers: under `set -o pipefail` a writer killed by SIGPIPE
+  # (awk's exit, grep -q's first match) failed the assignment and ended the test silently, now and then.
+  block=$(awk -v t="set_target_properties(lpvfe::$module PROPERTIES" 'index($0, t) == 1 {on = 1} on {print} on && /^\)/ {on = 0}' <<< "$targets")
   [ -n "$block" ] || fail "lpvfe::$module is not exported"
   links=$(printf '%s\n' "$block" | grep 'INTERFACE_LINK_LIBRARIES' || true)
-  if printf '%s\n' "$links" | grep -q -i -E 'slicot|libsdp|csdp|lpvfe::(lti|lmi|lpv|stress|workflow_design|campaign)([^a-z_]|$)'; then
+  if grep -q -i -E 'slicot|libsdp|csdp|lpvfe::(lti|lmi|lpv|stress|workflow_design|campaign)([^a-z_]|$)' <<< "$links"; then
     fail "lpvfe::$module links the synthesis side: $links"
   fi
 done
-if ldd "$work/consumer/lpvfe_consumer" | grep -q -i -E 'slicot|libsdp'; then
+consumer_libraries=$(ldd "$work/consumer/lpvfe_consumer")
+if grep -q -i -E 'slicot|libsdp' <<< "$consumer_libraries"; then
   fail "the consumer loads SLICOT or CSDP: $(ldd "$work/consumer/lpvfe_consumer" | grep -i -E 'slicot|libsdp')"
+fi
+step "pkg-config lpvfe-runtime from the moved prefix"
+pc=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs lpvfe-runtime) || fail "pkg-config lpvfe-runtime"
+include_dir=""
+for word in $pc; do
+  if [[ $word == -I* ]]; then include_dir=${word#-I}; break; fi
+done
+[ "$(cd "$include_dir" && pwd -P)" = "$(cd "$prefix/include" && pwd -P)" ] || fail "lpvfe-runtime.pc's -I is $include_dir, not the moved prefix's"
+if grep -q -i -E 'slicot|-lsdp|lpvfe_(lti|lmi|lpv|stress|workflow_design|campaign)' <<< "$pc"; then
+  fail "lpvfe-runtime.pc names the synthesis side: $pc"
+fi
+
+# 5. The Python module from the moved prefix.
+package=$prefix/lib/python3/dist-packages
+if [ -d "$package/lpvfe" ]; then
+  step "import lpvfe from $package"
+  python_env=(PYTHONPATH="$package")
+  if [ "$sanitize" = ON ]; then  # the extension is instrumented: python3 needs the runtimes first
+    python_env+=(LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" ASAN_OPTIONS=detect_leaks=0)
+  fi
+  env "${python_env[@]}" /usr/bin/python3 - "$prefix" gains.toml run.csv cli-estimate.csv <<'PY' || fail "the installed Python module"
+import os, sys
+import numpy as np
+import lpvfe
+prefix, gains, log, cli = sys.argv[1:]
+assert os.path.realpath(lpvfe.__file__).startswith(os.path.realpath(prefix)), lpvfe.__file__
+dirs = [os.path.realpath(d) for d in lpvfe.data_dirs()]
+assert os.path.realpath(os.path.join(prefix, "share", "lpvfe")) in dirs, dirs
+run = lpvfe.estimate(gains, lpvfe.read_log(log))
+expected = lpvfe.read_log(cli)["alpha_hat_lpv"]
+same = np.array_equal(run["alpha_hat_lpv"].view(np.uint64), expected.view(np.uint64))
+print(f"install test: the installed module's alpha_hat_lpv equals the CLI's: {same} ({len(expected)} samples)")
+sys.exit(0 if same else 1)
+PY
 fi
 step "passed"
