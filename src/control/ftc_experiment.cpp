@@ -23,24 +23,35 @@ nlohmann::json metricsJson(const RideMetrics& m) {
           {"damper_energy_returned", number(m.damper_energy_returned)}};
 }
 
+// The healthy, faulty (one damper at `base`'s fault, uncompensated) and fault-tolerant runs of one case,
+// with their per-sample traces when `record`: the one place both the table and the figure run them.
+FtcTraces runHealthyFaultyTolerant(const ClosedLoopSpec& base, const io::GainsFile& gains, bool record, const char* caller) {
+  if (base.scenario.fault.kind == vehicle::FaultSpec::Kind::kNone) {
+    throw std::invalid_argument(std::string(caller) + ": the base spec has no fault to compare with");
+  }
+  FtcTraces runs;
+  ClosedLoopSpec spec = base;
+  spec.record = record;
+  spec.controller.fault_tolerant = false;
+  runs.faulty = runClosedLoop(spec, gains);
+  spec.controller.fault_tolerant = true;
+  runs.tolerant = runClosedLoop(spec, gains);
+  spec.controller.fault_tolerant = false;
+  spec.scenario.fault = vehicle::FaultSpec{};
+  runs.healthy = runClosedLoop(spec, gains);
+  return runs;
+}
+
 }  // namespace
 
 FtcRow runFtcComparison(const std::string& road, const ClosedLoopSpec& base, const io::GainsFile& gains) {
-  if (base.scenario.fault.kind == vehicle::FaultSpec::Kind::kNone) {
-    throw std::invalid_argument("runFtcComparison: the base spec has no fault to compare with");
-  }
+  FtcTraces runs = runHealthyFaultyTolerant(base, gains, false, "runFtcComparison");
   FtcRow row;
   row.road = road;
   row.controller = toString(base.controller.law);
-  ClosedLoopSpec spec = base;
-  spec.record = false;
-  spec.controller.fault_tolerant = false;
-  row.faulty = runClosedLoop(spec, gains);
-  spec.controller.fault_tolerant = true;
-  row.tolerant = runClosedLoop(spec, gains);
-  spec.controller.fault_tolerant = false;
-  spec.scenario.fault = vehicle::FaultSpec{};
-  row.healthy = runClosedLoop(spec, gains);
+  row.healthy = std::move(runs.healthy);
+  row.faulty = std::move(runs.faulty);
+  row.tolerant = std::move(runs.tolerant);
   row.recovered_wk = recoveredShare(row.healthy.metrics.wk_rms, row.faulty.metrics.wk_rms, row.tolerant.metrics.wk_rms);
   row.recovered_tyre = recoveredShare(row.healthy.metrics.tyre_load_ratio, row.faulty.metrics.tyre_load_ratio,
                                       row.tolerant.metrics.tyre_load_ratio);
@@ -174,21 +185,8 @@ ClosedLoopSpec ftcQuarterCarSpec(const FtcRoad& road, ControlLaw law, const std:
 }
 
 FtcTraces runFtcTraces(const ClosedLoopSpec& base, const io::GainsFile& gains) {
-  if (base.scenario.fault.kind == vehicle::FaultSpec::Kind::kNone) {
-    throw std::invalid_argument("runFtcTraces: the base spec has no fault to compare with");
-  }
   // The same three runs as runFtcComparison, recorded: the figure shows the runs the table measures.
-  FtcTraces traces;
-  ClosedLoopSpec spec = base;
-  spec.record = true;
-  spec.controller.fault_tolerant = false;
-  traces.faulty = runClosedLoop(spec, gains);
-  spec.controller.fault_tolerant = true;
-  traces.tolerant = runClosedLoop(spec, gains);
-  spec.controller.fault_tolerant = false;
-  spec.scenario.fault = vehicle::FaultSpec{};
-  traces.healthy = runClosedLoop(spec, gains);
-  return traces;
+  return runHealthyFaultyTolerant(base, gains, true, "runFtcTraces");
 }
 
 io::TimeSeries ftcTraceSeries(const FtcTraces& traces, const std::string& source, std::size_t stride) {
