@@ -1,4 +1,5 @@
-// lpvfe calibrate --vehicle V --data HEALTHY_LOG [-o V_CALIBRATED] [--fit-csv F] [--map NAME=COLUMN] [--json]:
+// lpvfe calibrate --vehicle V --data HEALTHY_LOG [-o V_CALIBRATED] [--fit-csv F] [--map NAME=COLUMN]
+// [--scale COLUMN=FACTOR] [--shift COLUMN=SECONDS] [--json]:
 // the ER damper's parameters from a drive with a healthy damper, measured with the car's own sensors only
 // (t, z_def, zs_ddot, d_c, optionally z_def_dot): the force balance gives the damper force,
 // F = -(m_s zs_ddot + F_spring(z_def)) with m_s and the spring of V, and the identification fits it
@@ -38,6 +39,11 @@ void registerCalibrate(CLI::App& app) {
                   "the calibrated vehicle file to write (default out/<vehicle>-calibrated.toml)");
   sub->add_option("--fit-csv", options.run.fit_csv, "write t, F_derived, F_model here");
   sub->add_option("--map", options.run.maps, "rename a log column: NAME=COLUMN (repeatable)");
+  sub->add_option("--scale", options.run.scales,
+                  "multiply a log column into SI units: COLUMN=FACTOR (repeatable), e.g. zs_ddot=9.80665 for g");
+  sub->add_option("--shift", options.run.shifts,
+                  "move a log column in time: COLUMN=SECONDS (repeatable; > 0 delays it, < 0 brings it earlier),\n"
+                  "e.g. zs_ddot=-0.003 for an accelerometer 3 ms late");
   sub->add_option("--loss", options.run.loss, "robust loss: huber (default), cauchy or squared");
   sub->add_option("--loss-scale", options.run.loss_scale, "robust loss scale, N (default: from a MAD of the initial fit)");
   sub->add_option("--rate", options.run.rate,

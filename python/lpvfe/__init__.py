@@ -221,19 +221,22 @@ def identify(data, output=None, *, prior=None, fit_csv=None, loss="huber", loss_
     return summary
 
 
-def calibrate(vehicle, data, output=None, *, fit_csv=None, maps=(), loss="huber", loss_scale=0.0,
+def calibrate(vehicle, data, output=None, *, fit_csv=None, maps=(), scales=(), shifts=(), loss="huber", loss_scale=0.0,
               derivative_cutoff=0.0, max_relative_error=0.0, force_limit="identify", rate="estimator",
               uncertain_sign=-1.0):
     """Calibrates the damper from a healthy drive (car sensors only), as `lpvfe calibrate` -> summary dict.
 
     vehicle: vehicle file or built-in name (m_s, the spring; rewritten with the calibrated [damper]).
-    data: log with t, z_def, zs_ddot, d_c. output: None = out/<vehicle stem>-calibrated.toml."""
+    data: log with t, z_def, zs_ddot, d_c. output: None = out/<vehicle stem>-calibrated.toml.
+    maps, scales, shifts: as estimate_file's ("NAME=COLUMN", "COLUMN=FACTOR", "COLUMN=SECONDS")."""
     options = _lpvfe.CalibrateOptions()
     options.vehicle = _os.fspath(vehicle)
     options.data = _os.fspath(data)
     options.output = _optional_path(output) or ""
     options.fit_csv = _optional_path(fit_csv) or ""
     options.maps = _as_list(maps)
+    options.scales = _as_list(scales)
+    options.shifts = _as_list(shifts)
     options.loss = loss
     options.loss_scale = float(loss_scale)
     options.derivative_cutoff = float(derivative_cutoff)

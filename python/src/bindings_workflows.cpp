@@ -203,6 +203,8 @@ void registerWorkflows(py::module_& module) {
       .def_readwrite("output", &workflow::CalibrateOptions::output)
       .def_readwrite("fit_csv", &workflow::CalibrateOptions::fit_csv)
       .def_readwrite("maps", &workflow::CalibrateOptions::maps)
+      .def_readwrite("scales", &workflow::CalibrateOptions::scales)
+      .def_readwrite("shifts", &workflow::CalibrateOptions::shifts)
       .def_readwrite("loss", &workflow::CalibrateOptions::loss)
       .def_readwrite("loss_scale", &workflow::CalibrateOptions::loss_scale)
       .def_readwrite("derivative_cutoff", &workflow::CalibrateOptions::derivative_cutoff)

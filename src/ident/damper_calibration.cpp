@@ -107,7 +107,7 @@ void checkUnitsAgainstThePrior(const io::TimeSeries& series, const vehicle::Vehi
   view.add("d_c", series.column(options.log.duty_column));
   if (series.has("z_def_dot")) view.add("z_def_dot", series.column("z_def_dot"));
   const double sample_time = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-  sim::checkUnits(view, sim::UnitCheckModel{vehicle, sample_time, 0.1 * vehicle.damper.beta1, options.identification.prior_source, ""});
+  sim::checkUnits(view, sim::UnitCheckModel{vehicle, sample_time, 0.1 * vehicle.damper.beta1, options.identification.prior_source, options.fix_command});
 }
 
 }  // namespace

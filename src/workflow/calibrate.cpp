@@ -74,6 +74,7 @@ ident::CalibrationOptions calibrationOptions(const CalibrateOptions& options, co
     throw InputError("--rate '" + options.rate + "': expected estimator or filter");
   }
   calibration_options.estimator_rate = options.rate == "estimator";
+  calibration_options.fix_command = "lpvfe calibrate";  // it has --scale (log_columns.h)
   calibration_options.identification = ident::calibrationIdentificationDefaults(calibration_options.estimator_rate);
   ident::IdentificationOptions& fit = calibration_options.identification;
   fit.loss = ident::parseRobustLoss(options.loss);
@@ -125,6 +126,8 @@ CalibrateResult calibrate(const CalibrateOptions& options, std::ostream& log) {
   const std::string original = readText(vehicle_path);
   io::TimeSeries series = io::readTimeSeries(options.data);
   applyMaps(series, options.maps);
+  applyScales(series, options.scales);
+  applyShifts(series, options.shifts);
   const ident::CalibrationOptions calibration_options = calibrationOptions(options, vehicle_path);
   // The damper table can only be replaced in place if the file has one (checked before the fit).
   ident::replaceDamperTable(original, "[damper]\n", vehicle_path);

@@ -77,4 +77,23 @@ void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales) {
   }
 }
 
+void applyShifts(io::TimeSeries& log, const std::vector<std::string>& shifts) {
+  if (shifts.empty()) return;
+  const auto t = std::find(log.names.begin(), log.names.end(), "t");
+  if (t == log.names.end()) throw InputError(log.source + ": --shift needs the time column 't'");
+  const std::vector<double>& time = log.columns[static_cast<std::size_t>(t - log.names.begin())];
+  const double span = time.size() < 2 ? 0.0 : time.back() - time.front();
+  if (!(span > 0.0) || !std::isfinite(span)) {
+    throw InputError(log.source + ": --shift needs at least two samples with increasing, finite times in 't'");
+  }
+  const double sample_time = span / static_cast<double>(time.size() - 1);
+  const io::TimeSeries logged = log;  // the shifted rows are read from an unchanged copy
+  io::TimeSeriesRows rows(logged);
+  io::ShiftedRows shifted(rows, parseShifts(logged.names, logged.source, shifts, sample_time));
+  std::vector<double> values(logged.names.size());
+  for (std::size_t r = 0; shifted.next(values.data()); ++r) {
+    for (std::size_t c = 0; c < values.size(); ++c) log.columns[c][r] = values[c];
+  }
+}
+
 }  // namespace lpvfe::workflow

@@ -3,6 +3,7 @@
 // io::loadVehicle reads back, prints the JSON keys, and refuses a log without zs_ddot naming the column.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -129,6 +130,61 @@ TEST(CalibrateCli, AMissingColumnExitsWith2AndNamesIt) {
   EXPECT_EQ(onto_log.exit_code, 2);
   EXPECT_NE(onto_log.err.find("--data"), std::string::npos) << onto_log.err;
   EXPECT_EQ(readWhole(log), before);
+}
+
+// A log in g whose accelerometer is 3 samples late is refused (exit 2) with the fix named; calibrate's own
+// --scale and --shift apply that fix, and the calibration then equals the clean log's: the shift copies whole
+// samples (the last 3 rows hold the last value), the scale undoes the division to rounding.
+TEST(CalibrateCli, ScaleAndShiftRepairALogInGWithALateAccelerometer) {
+  TemporaryDirectory scratch;
+  const auto scenario = scratch.write("healthy.toml", healthyScenario());
+  const auto clean = scratch.path() / "clean.csv";
+  const CommandResult sim = runCli(join({"simulate ", quoted(scenario), " -o ", quoted(clean)}), scratch);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  io::TimeSeries repaired_input = io::readTimeSeries(clean.string());
+  const std::size_t column = static_cast<std::size_t>(
+      std::find(repaired_input.names.begin(), repaired_input.names.end(), "zs_ddot") - repaired_input.names.begin());
+  ASSERT_LT(column, repaired_input.names.size());
+  std::vector<double>& accel = repaired_input.columns[column];
+  const std::vector<double> logged = accel;
+  for (std::size_t k = 0; k < accel.size(); ++k) accel[k] = (k < 3 ? logged[0] : logged[k - 3]) / 9.80665;
+  const auto broken = scratch.path() / "broken.csv";
+  io::writeTimeSeriesCsv(repaired_input, broken.string());
+
+  const CommandResult refused = runCli(join({"calibrate --vehicle ", quoted(sobenCar()), " --data ", quoted(broken), " -o ",
+                                             quoted(scratch.path() / "refused.toml")}),
+                                       scratch);
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("--scale zs_ddot=9.80665"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(scratch.path() / "refused.toml"));
+
+  const auto calibrateJson = [&](const std::filesystem::path& log, const std::string& options, const std::string& name) {
+    const CommandResult run = runCli(join({"calibrate --vehicle ", quoted(sobenCar()), " --data ", quoted(log), " -o ",
+                                           quoted(scratch.path() / name), options, " --json"}),
+                                     scratch);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    return run.exit_code == 0 ? nlohmann::json::parse(run.out) : nlohmann::json();
+  };
+  const nlohmann::json reference = calibrateJson(clean, "", "clean.toml");
+  const nlohmann::json repaired =
+      calibrateJson(broken, " --scale zs_ddot=9.80665 --shift zs_ddot=-0.003", "repaired.toml");
+  ASSERT_TRUE(reference.contains("estimates") && repaired.contains("estimates"));
+  for (const char* name : {"k_nom", "c_nom", "beta1", "tau"}) {
+    SCOPED_TRACE(name);
+    const double expected = reference["estimates"][name].get<double>();
+    EXPECT_NEAR(repaired["estimates"][name].get<double>(), expected, 1e-3 * std::abs(expected) + 1e-9);
+  }
+  // Without the shift the late accelerometer moves the fit (the test would not see a no-op --shift).
+  const nlohmann::json scaled_only = calibrateJson(broken, " --scale zs_ddot=9.80665", "scaled.toml");
+  ASSERT_TRUE(scaled_only.contains("estimates"));
+  EXPECT_GT(std::abs(scaled_only["estimates"]["tau"].get<double>() - reference["estimates"]["tau"].get<double>()),
+            1e-2 * reference["estimates"]["tau"].get<double>());
+
+  const CommandResult bad_shift = runCli(join({"calibrate --vehicle ", quoted(sobenCar()), " --data ", quoted(broken),
+                                               " --shift nothing=0.001 -o ", quoted(scratch.path() / "bad.toml")}),
+                                         scratch);
+  EXPECT_EQ(bad_shift.exit_code, 2);
+  EXPECT_NE(bad_shift.err.find("'nothing'"), std::string::npos) << bad_shift.err;
 }
 
 }  // namespace

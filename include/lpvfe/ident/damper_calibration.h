@@ -87,6 +87,9 @@ struct CalibrationOptions {
   // of the derived force the model explains, 100 (1 - nrmse)) is refused rather than written as a calibration.
   bool check_units = true;
   double min_fit_percent = 50.0;
+  // The command whose --scale the unit check's message offers as the fix ("lpvfe calibrate"); "" names the
+  // factor instead ("zs_ddot x 9.80665"), for a caller without that option.
+  std::string fix_command;
 };
 
 struct CalibrationResult {

@@ -18,7 +18,9 @@ struct CalibrateOptions {
   std::string data;     // the healthy drive's log, .csv or .mat
   std::string output;   // "" = out/<vehicle stem>-calibrated.toml, out/ created
   std::string fit_csv;  // t, F_derived, F_model written here too; "" = not
-  std::vector<std::string> maps;  // NAME=COLUMN (log_columns.h)
+  std::vector<std::string> maps;    // NAME=COLUMN (log_columns.h)
+  std::vector<std::string> scales;  // COLUMN=FACTOR, after the maps (log_columns.h)
+  std::vector<std::string> shifts;  // COLUMN=SECONDS, after the scales (log_columns.h)
   std::string loss = "huber";
   double loss_scale = 0.0;         // N, >= 0; 0 = automatic
   double derivative_cutoff = 0.0;  // Hz (rate = "filter"); 0 = chosen by the fit

@@ -1,6 +1,6 @@
 #pragma once
 // The column options shared by the commands that read a user's log (estimate, calibrate): --map renames a
-// column, --scale converts one into SI units, --shift (estimate) realigns one in time. lpvfe::InputError naming the option and the column.
+// column, --scale converts one into SI units, --shift realigns one in time. lpvfe::InputError naming the option and the column.
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,5 +27,10 @@ std::vector<io::ColumnShift> parseShifts(const std::vector<std::string>& names, 
 
 // --scale COLUMN=FACTOR: the column is multiplied by FACTOR (finite, nonzero), e.g. zs_ddot=9.80665 for g.
 void applyScales(io::TimeSeries& log, const std::vector<std::string>& scales);
+
+// --shift COLUMN=SECONDS on a log in memory (calibrate): the columns realigned as io::ShiftedRows does for a
+// streamed log, in samples of the log's mean sample time (t's span over its rows - 1). InputError naming the
+// log and --shift for a bad value, an unknown column, or a log without a usable 't' column.
+void applyShifts(io::TimeSeries& log, const std::vector<std::string>& shifts);
 
 }  // namespace lpvfe::workflow
