@@ -1,7 +1,6 @@
 // Time series: the TimeSeries container, CSV and MAT reading and writing. See time_series.h.
 #include "lpvfe/io/time_series.h"
 
-#include <matio.h>
 
 #include <array>
 #include <cerrno>
@@ -25,7 +24,7 @@
 #include "lpvfe/io/csv_reader.h"
 #include "lpvfe/io/csv_writer.h"
 #include "lpvfe/io/mat_reader.h"
-#include "matio_support.h"
+#include "lpvfe/io/mat_writer.h"
 
 namespace lpvfe::io {
 namespace {
@@ -58,37 +57,6 @@ void checkShape(const TimeSeries& series, const std::string& path) {
                                   "' has " + std::to_string(series.rows()));
     }
   }
-}
-
-bool isMatlabIdentifier(const std::string& name) {
-  if (name.empty() || name.size() > 63 || !std::isalpha(static_cast<unsigned char>(name[0]))) return false;
-  for (const char c : name) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
-  }
-  return true;
-}
-
-// Why `path` does not hold exactly `series` as written by writeTimeSeriesMat ("" if it does).
-std::string matFileDiffers(const TimeSeries& series, const std::string& path) {
-  detail::installMatioLog();
-  mat_t* file = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
-  if (file == nullptr) return "matio cannot open it" + detail::matioDetail();
-  const auto close_file = [](mat_t* handle) { Mat_Close(handle); };
-  const std::unique_ptr<mat_t, decltype(close_file)> file_guard(file, close_file);
-  const auto free_variable = [](matvar_t* variable) { Mat_VarFree(variable); };
-  for (std::size_t c = 0; c < series.columns.size(); ++c) {
-    const std::unique_ptr<matvar_t, decltype(free_variable)> variable(Mat_VarReadNext(file), free_variable);
-    const std::string label = "variable '" + series.names[c] + "'";
-    if (!variable) return label + " is missing";
-    if (variable->name == nullptr || series.names[c] != variable->name) return label + " has another name";
-    const std::size_t length = variable->rank == 2 ? variable->dims[0] * variable->dims[1] : 0;
-    if (variable->class_type != MAT_C_DOUBLE || length != series.rows()) return label + " has another type or length";
-    if (length > 0 && (variable->data == nullptr ||
-                       std::memcmp(variable->data, series.columns[c].data(), length * sizeof(double)) != 0)) {
-      return label + " holds other values";
-    }
-  }
-  return "";
 }
 
 }  // namespace
@@ -171,10 +139,10 @@ void writeTimeSeriesStream(const std::string& path, const std::function<void(Row
     return;
   }
   if (extension == ".mat") {
-    TimeSeriesSink sink;
-    produce(sink);
-    sink.series.source = path;
-    return writeTimeSeriesMat(sink.series, path);
+    MatFileWriter writer(path);  // rows spilled to disk until each variable's length is known
+    produce(writer);
+    writer.finish();
+    return;
   }
   throw InputError(path + ": unsupported time-series file extension '" + extension + "'; expected .csv or .mat");
 }
@@ -193,52 +161,13 @@ TimeSeries readTimeSeriesMat(const std::string& path) {
 
 void writeTimeSeriesMat(const TimeSeries& series, const std::string& path) {
   checkShape(series, path);
-  for (const auto& name : series.names) {
-    if (!isMatlabIdentifier(name)) {
-      throw InputError("cannot write '" + path + "': column name " + inQuotes(name) +
-                       " is not a valid MATLAB variable name (a letter, then letters, digits or '_', at most 63)");
-    }
-  }
-  const auto write = [&](const std::string& temporary_path) {
-    detail::installMatioLog();
-    mat_t* file = Mat_CreateVer(temporary_path.c_str(), nullptr, MAT_FT_MAT5);
-    if (file == nullptr) throw std::runtime_error("cannot write '" + path + "': creating the MAT file failed" + detail::matioDetail());
-    std::string failure;
-    for (std::size_t c = 0; c < series.columns.size() && failure.empty(); ++c) {
-      std::size_t dims[2] = {series.rows(), 1};
-      // MAT_F_DONT_COPY_DATA: matio only reads the buffer during Mat_VarWrite and Mat_VarFree leaves it alone,
-      // so handing it our (const) data is safe.
-      matvar_t* variable = Mat_VarCreate(series.names[c].c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
-                                         const_cast<double*>(series.columns[c].data()), MAT_F_DONT_COPY_DATA);
-      if (variable == nullptr) {
-        failure = "creating variable '" + series.names[c] + "' failed";
-        continue;
-      }
-      if (Mat_VarWrite(file, variable, MAT_COMPRESSION_NONE) != 0) failure = "writing variable '" + series.names[c] + "' failed";
-      Mat_VarFree(variable);
-    }
-    errno = 0;
-    const bool closed = Mat_Close(file) == 0;
-    const int close_errno = errno;
-    if (!failure.empty()) throw std::runtime_error("cannot write '" + path + "': " + failure + detail::matioDetail());
-    if (!closed) {
-      throw std::runtime_error("cannot write '" + path + "': closing the MAT file failed" +
-                               (close_errno != 0 ? ": " + std::error_code(close_errno, std::generic_category()).message() : "") +
-                               detail::matioDetail());
-    }
-  };
-  // matio 1.5 does not check its fwrite calls: on a full disk Mat_VarWrite and Mat_Close succeed over a
-  // truncated file. So the file is read back and compared, variable by variable and bit for bit, before it
-  // may replace the target; the page cache makes that a memory copy.
-  const auto verify = [&](const std::string& temporary_path) {
-    const std::string reason = matFileDiffers(series, temporary_path);
-    if (!reason.empty()) {
-      throw std::runtime_error("cannot write '" + path + "': the MAT file read back is not what was written (" + reason +
-                               "): " + std::error_code(ENOSPC, std::generic_category()).message() +
-                               " or another write error that matio did not report");
-    }
-  };
-  replaceFileAtomically(path, write, verify);
+  checkMatVariableNames(series.names, path);
+  writeFileAtomically(path, [&](std::ostream& out) {
+    writeMatColumns(out, path, series.names, series.rows(), [&](std::size_t c, std::ostream& column_out) {
+      column_out.write(reinterpret_cast<const char*>(series.columns[c].data()),
+                       static_cast<std::streamsize>(series.rows() * sizeof(double)));
+    });
+  });
 }
 
 }  // namespace lpvfe::io

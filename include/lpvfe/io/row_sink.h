@@ -1,6 +1,6 @@
 #pragma once
 // Where rows of a time series go one at a time (`lpvfe estimate`'s output, sim/streaming_estimate.h): a CSV
-// stream (io/csv_writer.h), or a TimeSeries in memory (for a MAT file, which matio writes whole).
+// stream (io/csv_writer.h), a MAT file (io/mat_writer.h), or a TimeSeries in memory.
 #include <string>
 #include <vector>
 

@@ -15,8 +15,9 @@
 // '\n' line ends; names containing a comma, a quote or a line break are rejected.
 // MAT (matio; v5, v7 and v7.3 files, whatever the installed matio reads): every variable must be a real,
 // non-sparse double vector (1 x N or N x 1), all of the same length; the column names are the variable names,
-// in file order (read through io::MatReader, which also streams a MAT log in blocks). Written as MAT v5 (readable by MATLAB, Octave, scipy.io.loadmat), N x 1 columns; names must
-// be valid MATLAB identifiers.
+// in file order (read through io::MatReader, which also streams a MAT log in blocks). Written as MAT v5
+// (readable by MATLAB, Octave, scipy.io.loadmat), N x 1 columns, by io/mat_writer.h; names must be valid
+// MATLAB identifiers.
 // Every write is atomic (io/atomic_file.h). Errors in the user's data or paths throw lpvfe::InputError
 // naming the file and the column / row.
 #include <cstddef>
@@ -52,8 +53,8 @@ void writeTimeSeriesMat(const TimeSeries& series, const std::string& path);
 
 class RowSink;
 // A series produced row by row by `produce` (io/row_sink.h), written atomically: a CSV streamed to its
-// temporary file as the rows come (constant memory), a MAT file collected in memory and written whole
-// (matio writes variables whole). An exception from `produce` leaves nothing.
+// temporary file as the rows come, a MAT file through a spill file beside it (io/mat_writer.h): constant
+// memory either way. An exception from `produce` leaves nothing.
 void writeTimeSeriesStream(const std::string& path, const std::function<void(RowSink&)>& produce);
 
 }  // namespace lpvfe::io
