@@ -1,5 +1,7 @@
 """analyze, identify, calibrate and a campaign give the CLI's figures and tables."""
 import os
+
+import pytest
 import pathlib
 
 import lpvfe
@@ -45,6 +47,22 @@ def test_calibrate_equals_the_cli(cli, gains, scratch):
     cli_lines = (scratch / "car-cli.toml").read_text().splitlines()
     py_lines = (scratch / "car-py.toml").read_text().splitlines()
     assert [l for l in cli_lines if "car-cli" not in l] == [l for l in py_lines if "car-py" not in l]
+    # the same drive logged in g is refused; scales= converts it back, as the CLI's --scale does
+    header, *rows = healthy.read_text().splitlines()
+    column = header.split(",").index("zs_ddot")
+    in_g_rows = []
+    for row in rows:
+        cells = row.split(",")
+        cells[column] = repr(float(cells[column]) / 9.80665)
+        in_g_rows.append(",".join(cells))
+    in_g = scratch / "healthy-in-g.csv"
+    in_g.write_text("\n".join([header] + in_g_rows) + "\n")
+    with pytest.raises(Exception, match="9.80665"):
+        lpvfe.calibrate("soben-car", in_g, scratch / "car-g.toml")
+    scaled = lpvfe.calibrate("soben-car", in_g, scratch / "car-g.toml", scales=["zs_ddot=9.80665"])
+    for name, value in expected["estimates"].items():
+        if isinstance(value, float):
+            assert abs(scaled["estimates"][name] - value) <= 1e-6 * abs(value) + 1e-12, name
 
 
 def test_a_campaign_writes_the_cli_tables(cli, scratch):
