@@ -23,20 +23,7 @@ using testing::writeText;
 // Every test starts with LPVFE_DATA_DIR unset and no default directory, and restores both.
 class DataDirectoryLookup : public ::testing::Test {
  protected:
-  void SetUp() override {
-    if (const char* value = std::getenv("LPVFE_DATA_DIR")) saved_environment_ = value;
-    ::unsetenv("LPVFE_DATA_DIR");
-    setDataDirectory("");
-  }
-  void TearDown() override {
-    if (saved_environment_) {
-      ::setenv("LPVFE_DATA_DIR", saved_environment_->c_str(), 1);
-    } else {
-      ::unsetenv("LPVFE_DATA_DIR");
-    }
-    setDataDirectory("");
-  }
-  std::optional<std::string> saved_environment_;
+  testing::ScopedDataDirectories directories_{""};
 };
 
 TEST_F(DataDirectoryLookup, NamesOfEveryKindResolveInTheFirstDirectoryThatHasThem) {

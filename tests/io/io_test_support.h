@@ -6,10 +6,13 @@
 
 #include <atomic>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "lpvfe/error.h"
+#include "lpvfe/io/data_directory.h"
 
 namespace lpvfe::io::testing {
 
@@ -49,6 +52,31 @@ class TemporaryDirectory {
 
  private:
   std::filesystem::path path_;
+};
+
+// For a test that changes where built-in names are looked up: LPVFE_DATA_DIR unset and the default data
+// directory set to `default_directory` for the guard's lifetime, both restored after (the environment to its
+// value, the default to none).
+class ScopedDataDirectories {
+ public:
+  explicit ScopedDataDirectories(const std::string& default_directory) {
+    if (const char* value = std::getenv("LPVFE_DATA_DIR")) saved_environment_ = value;
+    ::unsetenv("LPVFE_DATA_DIR");
+    setDataDirectory(default_directory);
+  }
+  ScopedDataDirectories(const ScopedDataDirectories&) = delete;
+  ScopedDataDirectories& operator=(const ScopedDataDirectories&) = delete;
+  ~ScopedDataDirectories() {
+    if (saved_environment_) {
+      ::setenv("LPVFE_DATA_DIR", saved_environment_->c_str(), 1);
+    } else {
+      ::unsetenv("LPVFE_DATA_DIR");
+    }
+    setDataDirectory("");
+  }
+
+ private:
+  std::optional<std::string> saved_environment_;
 };
 
 inline std::string writeText(const std::string& path, const std::string& text) {

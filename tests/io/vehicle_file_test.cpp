@@ -256,20 +256,7 @@ TEST(VehicleFile, MissingFileIsAnInputError) {
 // Restores LPVFE_DATA_DIR and the default data directory after a test that changes them.
 class DataDirectories : public ::testing::Test {
  protected:
-  void SetUp() override {
-    if (const char* value = std::getenv("LPVFE_DATA_DIR")) saved_environment_ = value;
-    ::unsetenv("LPVFE_DATA_DIR");
-    setDataDirectory(kSourceDir);
-  }
-  void TearDown() override {
-    if (saved_environment_) {
-      ::setenv("LPVFE_DATA_DIR", saved_environment_->c_str(), 1);
-    } else {
-      ::unsetenv("LPVFE_DATA_DIR");
-    }
-    setDataDirectory("");
-  }
-  std::optional<std::string> saved_environment_;
+  testing::ScopedDataDirectories directories_{kSourceDir};
 };
 
 TEST_F(DataDirectories, BareNameIsFoundInTheDefaultDirectory) {
