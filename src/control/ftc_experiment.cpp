@@ -101,6 +101,24 @@ std::vector<ControlLaw> ftcLaws() {
 
 namespace {
 
+// The experiment's scenario for either plant: the road, the gains' sample time, the damper at 50 % from
+// t = 0 (a step at the start), the metrics over the last 2 s.
+sim::Scenario ftcScenario(const FtcRoad& road, sim::PlantModel plant, const std::string& vehicle_file,
+                          const io::GainsFile& gains, double duration) {
+  sim::Scenario s;
+  s.source = "ftc experiment (" + road.label + (plant == sim::PlantModel::kFullVehicle ? ", full vehicle)" : ")");
+  s.duration = duration;
+  s.dt = gains.sample_time;
+  s.vehicle = vehicle_file;
+  s.plant = plant;
+  s.road = road.road;
+  s.fault.kind = vehicle::FaultSpec::Kind::kStep;
+  s.fault.t_start = 0.0;
+  s.fault.alpha_end = 0.5;
+  s.metrics_window = {duration - 2.0, duration};
+  return s;
+}
+
 // A full-vehicle run seen as one row's run: the body's comfort, the weak corner's road holding and travel.
 ClosedLoopResult asRowRun(const FullVehicleClosedLoopResult& run, std::size_t weak) {
   ClosedLoopResult r;
@@ -118,26 +136,21 @@ ClosedLoopResult asRowRun(const FullVehicleClosedLoopResult& run, std::size_t we
 FtcRow fullVehicleRow(const FtcRoad& road, ControlLaw law, const std::string& full_vehicle_file, const io::GainsFile& gains,
                       double duration) {
   FullVehicleClosedLoopSpec spec;
+  spec.scenario = ftcScenario(road, sim::PlantModel::kFullVehicle, full_vehicle_file, gains, duration);
   sim::Scenario& s = spec.scenario;
-  s.source = "ftc experiment (" + road.label + ", full vehicle)";
-  s.duration = duration;
-  s.dt = gains.sample_time;
-  s.vehicle = full_vehicle_file;
-  s.plant = sim::PlantModel::kFullVehicle;
-  s.road = road.road;
   s.road.speed = 14.9;  // scenarios/paper-bench.toml
   s.road.right_track_scale = 0.9;
   s.road.right_track_delay = 0.005;
-  s.metrics_window = {duration - 2.0, duration};
   spec.controller.law = law;
   FtcRow row;
   row.road = road.label;
   row.controller = toString(law);
+  // the healthy run, then the front-left damper at 50 % from the start (ftcScenario's fault, on one corner)
+  const vehicle::FaultSpec fault = s.fault;
+  s.fault = vehicle::FaultSpec{};
   row.healthy = asRowRun(runFullVehicleClosedLoop(spec, gains), 0);
   s.corner_faults.assign(4, vehicle::FaultSpec{});
-  s.corner_faults[0].kind = vehicle::FaultSpec::Kind::kStep;
-  s.corner_faults[0].t_start = 0.0;
-  s.corner_faults[0].alpha_end = 0.5;
+  s.corner_faults[0] = fault;
   row.faulty = asRowRun(runFullVehicleClosedLoop(spec, gains), 0);
   spec.controller.fault_tolerant = true;
   row.tolerant = asRowRun(runFullVehicleClosedLoop(spec, gains), 0);
@@ -169,17 +182,7 @@ std::vector<FtcRow> runFtcExperiment(const std::string& vehicle_file, const io::
 ClosedLoopSpec ftcQuarterCarSpec(const FtcRoad& road, ControlLaw law, const std::string& vehicle_file,
                                  const io::GainsFile& gains, double duration) {
   ClosedLoopSpec spec;
-  sim::Scenario& s = spec.scenario;
-  s.source = "ftc experiment (" + road.label + ")";
-  s.duration = duration;
-  s.dt = gains.sample_time;
-  s.vehicle = vehicle_file;
-  s.plant = sim::PlantModel::kQuarterCarNonlinear;
-  s.road = road.road;
-  s.fault.kind = vehicle::FaultSpec::Kind::kStep;
-  s.fault.t_start = 0.0;
-  s.fault.alpha_end = 0.5;
-  s.metrics_window = {duration - 2.0, duration};
+  spec.scenario = ftcScenario(road, sim::PlantModel::kQuarterCarNonlinear, vehicle_file, gains, duration);
   spec.controller.law = law;
   return spec;
 }
