@@ -1,7 +1,9 @@
 // Run-time cost of the LPV observer: nanoseconds per step (rate estimate, damper model, table lookup and
 // interpolation, the update), the four coupled corners of a full vehicle per step of the car, and beside
-// them a tight fixed-size loop doing the observer's arithmetic (two 7x7 and two 7x3 interpolations, one 7x7
-// and two 7x3 matrix-vector products) as the practical limit.
+// them the practical limits: a tight fixed-size loop doing the update's arithmetic alone (two 7x7 and two
+// 7x3 interpolations, one 7x7 and two 7x3 matrix-vector products), and the whole step, verdict included, as
+// a fixed-size loop for the default design (bare_whole_step.h) against the library's LpvObserver +
+// FaultVerdict on the same samples, checked to give the same alpha_hat.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Dense>
@@ -10,7 +12,9 @@
 
 #include "lpvfe/estimation/coupled_corner_observers.h"
 #include "lpvfe/estimation/lpv_observer.h"
+#include "bare_whole_step.h"
 #include "bench_design.h"
+#include "lpvfe/estimation/fault_verdict.h"
 
 namespace {
 
@@ -59,7 +63,56 @@ void BM_FixedSizeArithmeticLimit(benchmark::State& state) {
   }
 }
 
+// The samples both whole-step benchmarks see: a 6 Hz deflection and its acceleration, the duty stepping.
+struct WholeStepSamples {
+  double t = 0.0;
+  lpvfe::estimation::SensorSample next() {
+    t += 0.001;
+    return {0.005 * std::sin(37.7 * t), 2.0 * std::cos(37.7 * t), std::fmod(t, 2.0) < 1.0 ? 0.3 : 0.1};
+  }
+};
+
+void BM_LibraryWholeStep(benchmark::State& state) {
+  lpvfe::estimation::LpvObserver observer(gains());
+  lpvfe::estimation::FaultVerdict verdict({}, gains().sample_time);
+  WholeStepSamples samples;
+  for (auto _ : state) {
+    const lpvfe::estimation::EstimatorOutput out = observer.step(samples.next());
+    benchmark::DoNotOptimize(verdict.step(out.alpha_hat, out.alpha_updating));
+  }
+}
+
+using DefaultBareStep = lpvfe::bench::BareWholeStep<7, 13, 27>;
+
+void BM_BareWholeStep(benchmark::State& state) {
+  lpvfe::estimation::LpvObserver observer(gains());
+  lpvfe::estimation::FaultVerdict verdict({}, gains().sample_time);
+  // Same arithmetic: 20 s of samples through both give the same alpha_hat and verdict, else no figure.
+  {
+    DefaultBareStep check(observer.kernelDesign(), verdict.kernelDesign());
+    WholeStepSamples samples;
+    for (int k = 0; k < 20000; ++k) {
+      const lpvfe::estimation::SensorSample sample = samples.next();
+      const lpvfe::estimation::EstimatorOutput out = observer.step(sample);
+      const int library_verdict = static_cast<int>(verdict.step(out.alpha_hat, out.alpha_updating).verdict);
+      const double bare = check.step(sample.z_def, sample.zs_ddot, sample.d_c);
+      if (bare != out.alpha_hat || check.verdict() != library_verdict) {
+        state.SkipWithError("the bare loop and the library disagree: not the same arithmetic");
+        return;
+      }
+    }
+  }
+  DefaultBareStep bare(observer.kernelDesign(), verdict.kernelDesign());
+  WholeStepSamples samples;
+  for (auto _ : state) {
+    const lpvfe::estimation::SensorSample sample = samples.next();
+    benchmark::DoNotOptimize(bare.step(sample.z_def, sample.zs_ddot, sample.d_c));
+  }
+}
+
 BENCHMARK(BM_LpvObserverStep);
+BENCHMARK(BM_LibraryWholeStep);
+BENCHMARK(BM_BareWholeStep);
 BENCHMARK(BM_CoupledFullVehicleStep);
 BENCHMARK(BM_FixedSizeArithmeticLimit);
 
