@@ -36,11 +36,12 @@ __version__ = _lpvfe.__version__
 __all__ = [
     "Gains", "Estimator", "Run", "design", "load_gains", "analyze", "simulate", "estimate", "estimate_file",
     "read_log", "identify", "calibrate", "codegen", "run_campaign", "set_data_dir", "data_dirs",
-    "DEFAULT_ALARM_THRESHOLD", "DEFAULT_ALARM_PERSISTENCE",
+    "DEFAULT_ALARM_THRESHOLD", "DEFAULT_ALARM_PERSISTENCE", "DEFAULT_VERIFICATION_POINTS",
 ]
 
 DEFAULT_ALARM_THRESHOLD = _lpvfe.DEFAULT_ALARM_THRESHOLD  # loss 1 - alpha_hat that raises the alarm
 DEFAULT_ALARM_PERSISTENCE = _lpvfe.DEFAULT_ALARM_PERSISTENCE  # s the loss must persist
+DEFAULT_VERIFICATION_POINTS = _lpvfe.DEFAULT_VERIFICATION_POINTS  # frozen rho values analyze verifies (1001)
 
 
 class Run(dict):
@@ -111,7 +112,7 @@ def design(vehicle=None, config=None, output=None, export_sdp=""):
     return gains
 
 
-def analyze(gains, out="out/analysis", points=1001, allow_edited=False):
+def analyze(gains, out="out/analysis", points=DEFAULT_VERIFICATION_POINTS, allow_edited=False):
     """Verifies a gains file on `points` frozen rho values and computes Figs 6-7, as `lpvfe analyze`.
 
     gains: Gains or a path. Writes out/verification.csv, sigma_road_error.csv, sigma_noise.csv. Returns a

@@ -174,6 +174,7 @@ py::tuple analyzeGains(const py::object& gains_argument, const py::object& out, 
 }  // namespace
 
 void registerGains(py::module_& module) {
+  module.attr("DEFAULT_VERIFICATION_POINTS") = lpv::kDefaultVerificationPoints;
   py::class_<Gains>(module, "Gains", "An LPV observer's gains file (io/gains_file.h); see lpvfe.load_gains and lpvfe.design.")
       .def_property_readonly("source", [](const Gains& g) { return g.file.source; }, "the file read ('' if none)")
       .def_property_readonly("digest", [](const Gains& g) { return g.file.digest; })

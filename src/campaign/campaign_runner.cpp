@@ -141,7 +141,7 @@ io::GainsFile DesignCache::get(const vehicle::VehicleParameters& vehicle, const 
   const vehicle::DamperParameters& d = vehicle.damper;
   key << vehicle_file << '|' << vehicle.name;
   for (const double v : {d.k_nom, d.c_nom, d.tau, d.beta1, d.beta2, d.force_max, d.smooth_sign_velocity}) key << '|' << keyText(v);
-  key << '|' << road.name;
+  key << '|' << io::toName(road.kind);
   for (Eigen::Index i = 0; i < road.A_mw.size(); ++i) key << '|' << keyText(road.A_mw.data()[i]);
   for (Eigen::Index i = 0; i < road.height.size(); ++i) key << '|' << keyText(road.height.data()[i]);
   key << '|' << keyText(sample_time) << '|' << static_cast<int>(s.scheduling) << '|' << static_cast<int>(s.objective);

@@ -10,7 +10,7 @@ std::vector<std::string> estimatorNames() { return {"lpv", "smo", "ekf", "lti"};
 
 std::vector<std::unique_ptr<FaultEstimator>> makeEstimators(const std::vector<std::string>& names, const io::GainsFile& gains) {
   std::vector<std::unique_ptr<FaultEstimator>> estimators;
-  const double omega = gains.road_model == "sine" ? gains.road_parameter : 0.0;
+  const double omega = gains.roadKind() == io::RoadKind::kSine ? gains.road_parameter : 0.0;
   for (const std::string& name : names) {
     if (name == "lpv") {
       estimators.push_back(std::make_unique<LpvObserver>(gains));

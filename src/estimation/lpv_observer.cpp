@@ -61,7 +61,7 @@ LpvObserver::LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& o
     appendRowMajor(gains.gamma[i], tables->gamma);
     appendRowMajor(gains.gamma_ramp[i], tables->gamma_ramp);
   }
-  const bool banded = gains.scheduling == "banded";
+  const bool banded = gains.schedulingKind() == io::Scheduling::kBanded;
   // Segments: runs of strictly ascending grid points (a repeated or reset point starts a new one).
   lpvfe_segment current{};
   for (std::size_t i = 1; i <= grid.size(); ++i) {

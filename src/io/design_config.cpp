@@ -14,9 +14,7 @@ DesignConfig loadDesignConfig(const std::string& path) {
   c.source = path;
   if (const auto road = root.optionalTable("road_model")) {
     road->rejectUnknownKeys({"kind", "frequency", "corner"});
-    if (road->contains("kind")) {
-      c.road_kind = road->choice("kind", {"sine", "first-order"}) == 0 ? "sine" : "first-order";
-    }
+    if (road->contains("kind")) c.road_kind = parseRoadKind(road->string("kind"), road->file(), road->keyPath("kind"));
     c.road_frequency = road->number("frequency", c.road_frequency, NumberRule::kPositive);
     c.road_corner = road->number("corner", c.road_corner, NumberRule::kPositive);
   }
@@ -30,8 +28,8 @@ DesignConfig loadDesignConfig(const std::string& path) {
   if (const auto s = root.optionalTable("synthesis")) {
     s->rejectUnknownKeys({"scheduling", "objective", "gamma_inf", "gamma_inf_factor", "theta", "rho_max", "rho_eps",
                           "decay_rate", "max_pole_magnitude", "margin", "pole_disk_center", "min_damping_ratio"});
-    if (s->contains("scheduling")) c.scheduling = s->choice("scheduling", {"banded", "paper-vertex"}) == 0 ? "banded" : "paper-vertex";
-    if (s->contains("objective")) c.objective = s->choice("objective", {"fixed-hinf", "weighted-sum"}) == 0 ? "fixed-hinf" : "weighted-sum";
+    if (s->contains("scheduling")) c.scheduling = parseScheduling(s->string("scheduling"), s->file(), s->keyPath("scheduling"));
+    if (s->contains("objective")) c.objective = parseObjective(s->string("objective"), s->file(), s->keyPath("objective"));
     c.gamma_inf = s->number("gamma_inf", c.gamma_inf, NumberRule::kNonNegative);
     c.gamma_inf_factor = s->number("gamma_inf_factor", c.gamma_inf_factor, NumberRule::kPositive);
     if (c.gamma_inf_factor <= 1.0) s->fail("gamma_inf_factor", "must be > 1, got " + detail::formatNumber(c.gamma_inf_factor));

@@ -70,7 +70,7 @@ void checkGrid(const GainsFile& g) {
     fail(g, "discrete.rho_grid", "must run from -rho_max to rho_max (" + numberText(-g.rho_max) + " to " + numberText(g.rho_max) +
                                      " N), got " + numberText(grid.front()) + " to " + numberText(grid.back()) + " N");
   }
-  const bool banded = g.scheduling == "banded";
+  const bool banded = g.schedulingKind() == Scheduling::kBanded;
   for (std::size_t i = 1; i < grid.size(); ++i) {
     if (grid[i] > grid[i - 1]) continue;
     const bool edge = banded && grid[i] == grid[i - 1] && std::abs(std::abs(grid[i]) - g.rho_eps) <= tolerance &&
@@ -142,9 +142,11 @@ void checkModel(const GainsFile& g) {
   Eigen::MatrixXd A_mw(road_states, road_states);
   Eigen::RowVectorXd height = Eigen::RowVectorXd::Zero(road_states);
   height(0) = 1.0;
-  if (g.road_model == "sine" && road_states == 2) {
+  RoadKind kind{};
+  const bool known = tryParse(g.road_model, kind);  // an unknown kind fits no state count: the message below
+  if (known && kind == RoadKind::kSine && road_states == 2) {
     A_mw << 0.0, 1.0, -g.road_parameter * g.road_parameter, 0.0;
-  } else if (g.road_model == "first-order" && road_states == 1) {
+  } else if (known && kind == RoadKind::kFirstOrder && road_states == 1) {
     A_mw(0, 0) = -g.road_parameter;
   } else {
     fail(g, "road_model.kind", "is \"" + g.road_model + "\", which does not fit a model of " + std::to_string(n) +

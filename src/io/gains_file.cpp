@@ -214,8 +214,8 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   g.noise_road = noise.number("road", NumberRule::kNonNegative);
   g.noise_force = noise.number("damper_force", NumberRule::kNonNegative);
   const TomlTable design = root.table("design");
-  g.scheduling = design.choice("scheduling", {"banded", "paper-vertex"}) == 0 ? "banded" : "paper-vertex";
-  g.objective = design.choice("objective", {"fixed-hinf", "weighted-sum"}) == 0 ? "fixed-hinf" : "weighted-sum";
+  g.scheduling = toName(parseScheduling(design.string("scheduling"), design.file(), design.keyPath("scheduling")));
+  g.objective = toName(parseObjective(design.string("objective"), design.file(), design.keyPath("objective")));
   g.rho_max = design.number("rho_max", NumberRule::kPositive);
   g.rho_eps = design.number("rho_eps", NumberRule::kNonNegative);
   g.decay_rate = design.number("decay_rate", NumberRule::kNonNegative);
@@ -282,5 +282,9 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   }
   return g;
 }
+
+RoadKind GainsFile::roadKind() const { return parseRoadKind(road_model, source, "road_model.kind"); }
+Scheduling GainsFile::schedulingKind() const { return parseScheduling(scheduling, source, "design.scheduling"); }
+Objective GainsFile::objectiveKind() const { return parseObjective(objective, source, "design.objective"); }
 
 }  // namespace lpvfe::io

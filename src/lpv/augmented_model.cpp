@@ -14,7 +14,7 @@ RoadModel sineRoadModel(double omega) {
     throw std::invalid_argument(message.str());
   }
   RoadModel road;
-  road.name = "sine";
+  road.kind = io::RoadKind::kSine;
   road.A_mw.resize(2, 2);
   road.A_mw << 0.0, 1.0, -omega * omega, 0.0;
   road.height = Eigen::RowVector2d(1.0, 0.0);
@@ -28,7 +28,7 @@ RoadModel firstOrderRoadModel(double corner) {
     throw std::invalid_argument(message.str());
   }
   RoadModel road;
-  road.name = "first-order";
+  road.kind = io::RoadKind::kFirstOrder;
   road.A_mw = Eigen::MatrixXd::Constant(1, 1, -corner);
   road.height = Eigen::RowVectorXd::Ones(1);
   return road;
@@ -38,7 +38,9 @@ AugmentedModel buildAugmentedModel(const vehicle::CornerParameters& corner, cons
                                    const NoiseWeights& noise) {
   const int road_states = static_cast<int>(road.A_mw.rows());
   if (road_states < 1 || road.A_mw.cols() != road_states || road.height.size() != road_states) {
-    throw std::invalid_argument("road model '" + road.name + "': A_mw must be square and match the height row");
+    std::ostringstream message;
+    message << "road model '" << io::toName(road.kind) << "': A_mw must be square and match the height row";
+    throw std::invalid_argument(message.str());
   }
   const vehicle::QuarterCarMatrices q = vehicle::linearQuarterCarMatrices(corner);
   const int n = 5 + road_states;

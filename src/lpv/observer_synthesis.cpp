@@ -86,13 +86,6 @@ void validate(const SynthesisSettings& s) {
 
 }  // namespace
 
-std::string toString(Scheduling scheduling) {
-  return scheduling == Scheduling::kBanded ? "banded" : "paper-vertex";
-}
-std::string toString(Objective objective) {
-  return objective == Objective::kFixedHinf ? "fixed-hinf" : "weighted-sum";
-}
-
 SynthesisScaling synthesisScaling(const AugmentedModel& model, double force_reference) {
   if (!(force_reference > 0.0)) throw std::invalid_argument("synthesis scaling: force_reference must be > 0 N");
   return chooseScaling(model, force_reference);

@@ -73,7 +73,7 @@ StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector
                                                : lpv::defaultGains(vehicle, label, observerRoadModel(spec.drive), spec.drive.dt, synthesis);
 
     io::TimeSeries run = options.simulate ? options.simulate(spec.drive) : sim::simulatePlant(spec.drive);
-    const bool sine = gains.road_model == "sine";
+    const bool sine = gains.roadKind() == io::RoadKind::kSine;
     std::vector<std::string> names;
     for (const std::string& name : estimators) {
       if (name == "lpv" || sine) names.push_back(name);

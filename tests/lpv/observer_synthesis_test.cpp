@@ -146,13 +146,13 @@ TEST(ObserverSynthesis, MarginDoesNotSetTheBounds) {
       ASSERT_TRUE(designs.back().ok()) << designs.back().failure;
     }
     for (const ObserverDesign& d : designs) {
-      EXPECT_NEAR(d.trace_n, designs[1].trace_n, 0.01 * designs[1].trace_n) << toString(scheduling);
-      EXPECT_NEAR(d.gamma_inf, designs[1].gamma_inf, 0.01 * designs[1].gamma_inf) << toString(scheduling);
-      EXPECT_NEAR(d.trace_n_minimum, designs[1].trace_n_minimum, 0.01 * designs[1].trace_n_minimum) << toString(scheduling);
+      EXPECT_NEAR(d.trace_n, designs[1].trace_n, 0.01 * designs[1].trace_n) << io::toName(scheduling);
+      EXPECT_NEAR(d.gamma_inf, designs[1].gamma_inf, 0.01 * designs[1].gamma_inf) << io::toName(scheduling);
+      EXPECT_NEAR(d.trace_n_minimum, designs[1].trace_n_minimum, 0.01 * designs[1].trace_n_minimum) << io::toName(scheduling);
       // The delivered gains' own H2 bound too. (Not their H-inf bound: e_alpha can be decoupled from dw
       // exactly, and how exactly the solver does it, hence the true frozen H-inf norm, follows the margin.)
-      ASSERT_TRUE(d.certified.ok()) << toString(scheduling);
-      EXPECT_NEAR(d.certified.h2, designs[1].certified.h2, 0.01 * designs[1].certified.h2) << toString(scheduling);
+      ASSERT_TRUE(d.certified.ok()) << io::toName(scheduling);
+      EXPECT_NEAR(d.certified.h2, designs[1].certified.h2, 0.01 * designs[1].certified.h2) << io::toName(scheduling);
     }
   }
 }

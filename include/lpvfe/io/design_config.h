@@ -1,7 +1,8 @@
 #pragma once
 // Design configuration files (TOML) for `lpvfe design --config F`: the road model, noise weights, synthesis
-// settings, sample time and verification grid. Every key is optional; absent keys keep these defaults
-// (designs/default.toml lists them all with their reasons). Pure data: lpv/ maps it to its settings.
+// settings, sample time and verification grid. Every key is optional; absent keys keep the built-in
+// defaults, io::kDesignDefaults (io/design_choices.h; designs/default.toml lists them with their reasons).
+// Pure data: lpv/ maps it to its settings.
 //
 //   [road_model]   kind = "sine" (frequency, Hz)  |  "first-order" (corner, rad/s)
 //   [noise]        z_def (m), zs_ddot (m/s^2), road (process noise weight on each road-model state),
@@ -14,32 +15,34 @@
 //   [verification] points
 #include <string>
 
+#include "lpvfe/io/design_choices.h"
+
 namespace lpvfe::io {
 
+// Every member starts at its built-in default, io::kDesignDefaults (io/design_choices.h).
 struct DesignConfig {
   std::string source;  // file it came from ("" for the built-in defaults)
-  std::string road_kind = "sine";
-  // The paper-sim scenario's road is 6 Hz; the observer's model is 15 % off (Sec 5.1): 6.9 Hz.
-  double road_frequency = 6.9;      // Hz (sine)
-  double road_corner = 1.0;         // rad/s (first-order)
-  double noise_z_def = 1e-4;        // m
-  double noise_zs_ddot = 0.05;      // m/s^2
-  double noise_road = 1e-4;
-  double noise_force = 0.0;         // N: damper model error weight (lpv/augmented_model.h)
-  std::string scheduling = "banded";
-  std::string objective = "fixed-hinf";
-  double gamma_inf = 0.0;
-  double gamma_inf_factor = 2.0;
-  double theta = 0.5;
-  double rho_max = 0.0;
-  double rho_eps = 0.0;
-  double decay_rate = 2.0;
-  double max_pole_magnitude = 1500.0;
-  double margin = 1e-6;
-  double sample_time = 0.001;
-  int verification_points = 1001;
-  double pole_disk_center = 0.0;   // 1/s: the pole disk |lambda + center| <= max_pole_magnitude
-  double min_damping_ratio = 0.0;  // the damping sector (0: off)
+  RoadKind road_kind = kDesignDefaults.road_kind;
+  double road_frequency = kDesignDefaults.road_frequency;  // Hz (sine)
+  double road_corner = kDesignDefaults.road_corner;        // rad/s (first-order)
+  double noise_z_def = kDesignDefaults.noise_z_def;        // m
+  double noise_zs_ddot = kDesignDefaults.noise_zs_ddot;    // m/s^2
+  double noise_road = kDesignDefaults.noise_road;
+  double noise_force = kDesignDefaults.noise_force;        // N: damper model error weight (lpv/augmented_model.h)
+  Scheduling scheduling = kDesignDefaults.scheduling;
+  Objective objective = kDesignDefaults.objective;
+  double gamma_inf = kDesignDefaults.gamma_inf;
+  double gamma_inf_factor = kDesignDefaults.gamma_inf_factor;
+  double theta = kDesignDefaults.theta;
+  double rho_max = kDesignDefaults.rho_max;
+  double rho_eps = kDesignDefaults.rho_eps;
+  double decay_rate = kDesignDefaults.decay_rate;
+  double max_pole_magnitude = kDesignDefaults.max_pole_magnitude;
+  double margin = kDesignDefaults.margin;
+  double sample_time = kDesignDefaults.sample_time;
+  int verification_points = kDesignDefaults.verification_points;
+  double pole_disk_center = kDesignDefaults.pole_disk_center;    // 1/s: the pole disk |lambda + center| <= max_pole_magnitude
+  double min_damping_ratio = kDesignDefaults.min_damping_ratio;  // the damping sector (0: off)
 };
 
 // InputError naming the file and key for a bad value or an unknown key.

@@ -21,6 +21,7 @@
 
 #include <Eigen/Dense>
 
+#include "lpvfe/io/design_choices.h"
 #include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::io {
@@ -36,6 +37,9 @@ struct GainsFile {
   std::string created;           // UTC time stamp
   std::string vehicle_file;      // the vehicle file the design used
   vehicle::VehicleParameters vehicle;
+  // The three choices are kept as the names the file holds (io/design_choices.h: toName), which the
+  // generated C code and the Python module print as they are; compare them through roadKind(),
+  // schedulingKind() and objectiveKind(), never as strings.
   std::string road_model;        // "sine" or "first-order"
   double road_parameter = 0.0;   // sine: angular frequency rad/s; first-order: corner rad/s
   double noise_z_def = 0.0, noise_zs_ddot = 0.0, noise_road = 0.0, noise_force = 0.0;
@@ -71,6 +75,11 @@ struct GainsFile {
   double interpolation_error = 0.0;    // max relative error of the interpolated Phi, Gamma at interval midpoints
 
   int states() const { return static_cast<int>(A0.rows()); }
+  // The choices as enums. An unknown name (only possible in a GainsFile built in memory: the reader
+  // refuses one) is an InputError naming `source` and the key ("design.scheduling", ...).
+  RoadKind roadKind() const;
+  Scheduling schedulingKind() const;
+  Objective objectiveKind() const;
 };
 
 struct GainsReadOptions {

@@ -17,13 +17,14 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "lpvfe/io/design_choices.h"
 #include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::lpv {
 
 // Known road model w_m' = A_mw w_m (+ noise), z_r = height w_m.
 struct RoadModel {
-  std::string name;
+  io::RoadKind kind = io::RoadKind::kSine;  // its name, io::toName(kind), is the gains file's road_model.kind
   Eigen::MatrixXd A_mw;
   Eigen::RowVectorXd height;  // z_r = height * w_m
 };

@@ -62,36 +62,44 @@
 
 #include <Eigen/Dense>
 
+#include "lpvfe/io/design_choices.h"
 #include "lpvfe/lmi/problem.h"
 #include "lpvfe/lpv/augmented_model.h"
 
 namespace lpvfe::lpv {
 
-enum class Scheduling { kBanded, kPaperVertex };
-enum class Objective { kFixedHinf, kWeightedSum };
+// The choices are io's (io/design_choices.h: their names, parse functions and the built-in defaults), so
+// that the gains and config readers use the same enums without including lpv.
+using io::Objective;
+using io::Scheduling;
 
-std::string toString(Scheduling scheduling);  // "banded", "paper-vertex"
-std::string toString(Objective objective);    // "fixed-hinf", "weighted-sum"
+// lmi's solver options with the design's default strictness margin (io::kDesignDefaults.margin).
+inline lmi::SolverOptions designSolverOptions() {
+  lmi::SolverOptions options;
+  options.margin = io::kDesignDefaults.margin;
+  return options;
+}
 
+// Every default is the built-in design default, io::kDesignDefaults (io/design_choices.h).
 struct SynthesisSettings {
-  Scheduling scheduling = Scheduling::kBanded;
-  double rho_max = 0.0;                // N: the scheduling range (eq 22); 0: the damper's force_max
-  double rho_eps = 0.0;                // N: half-width of the frozen band (kBanded); 0: rho_max / 10
-  double decay_rate = 2.0;             // beta, 1/s
-  double max_pole_magnitude = 1500.0;  // r, rad/s (0: no constraint)
-  Objective objective = Objective::kFixedHinf;
+  Scheduling scheduling = io::kDesignDefaults.scheduling;
+  double rho_max = io::kDesignDefaults.rho_max;        // N: the scheduling range (eq 22); 0: the damper's force_max
+  double rho_eps = io::kDesignDefaults.rho_eps;        // N: half-width of the frozen band (kBanded); 0: rho_max / 10
+  double decay_rate = io::kDesignDefaults.decay_rate;  // beta, 1/s
+  double max_pole_magnitude = io::kDesignDefaults.max_pole_magnitude;  // r, rad/s (0: no constraint)
+  Objective objective = io::kDesignDefaults.objective;
   // 1/m, the fixed H-inf level (kFixedHinf). 0: automatic, the smallest level (to 1 %) whose design has
   // trace(N) <= gamma_inf_factor x trace(N)_min (the knee of the front, see above).
-  double gamma_inf = 0.0;
-  double gamma_inf_factor = 2.0;       // > 1: the H2 bound the automatic level may cost, as a factor
-  double theta = 0.5;                  // weight of trace(N) (kWeightedSum)
-  double force_reference = 0.0;        // N for the scaling z_ref = force_reference / k_s (0: rho_max)
-  lmi::SolverOptions solver;
+  double gamma_inf = io::kDesignDefaults.gamma_inf;
+  double gamma_inf_factor = io::kDesignDefaults.gamma_inf_factor;  // > 1: the H2 bound the automatic level may cost, as a factor
+  double theta = io::kDesignDefaults.theta;  // weight of trace(N) (kWeightedSum)
+  double force_reference = 0.0;              // N for the scaling z_ref = force_reference / k_s (0: rho_max)
+  lmi::SolverOptions solver = designSolverOptions();
   // LMI pole regions beyond the decay half-plane (D-stability, Chilali and Gahinet 1996), 1/s:
   // the disk |lambda + pole_disk_center| <= max_pole_magnitude (center 0: the pole-magnitude bound above), and
   // the conic sector of damping >= min_damping_ratio (|Im lambda| <= tan(acos zeta) |Re lambda|; 0 disables it).
-  double pole_disk_center = 0.0;
-  double min_damping_ratio = 0.0;
+  double pole_disk_center = io::kDesignDefaults.pole_disk_center;
+  double min_damping_ratio = io::kDesignDefaults.min_damping_ratio;
 };
 
 // The norm bounds of the delivered gains, each certified by an analysis LMI with its own Lyapunov matrix

@@ -18,6 +18,10 @@
 
 namespace lpvfe::lpv {
 
+// Frozen rho values of the independent verification by default: the design default (io/design_choices.h),
+// used by `lpvfe design`, `analyze`, `reproduce` and the default design alike.
+inline constexpr int kDefaultVerificationPoints = io::kDesignDefaults.verification_points;
+
 struct FrozenRhoCheck {
   double rho = 0.0;                  // N
   bool in_scope = false;             // inside the range the design claims its guarantee for
@@ -52,7 +56,7 @@ std::vector<double> verificationGrid(const ObserverDesign& design, int points);
 
 // `threads`: the points are checked on that many threads (each point is independent, and the report is
 // the same for any count); a campaign whose workers would wait for the design lends them to it.
-VerificationReport verifyDesign(const ObserverDesign& design, int points = 1001, int threads = 1);
+VerificationReport verifyDesign(const ObserverDesign& design, int points = kDefaultVerificationPoints, int threads = 1);
 
 // The spectral abscissa max Re(lambda) of A (1/s), computed on A balanced by a diagonal similarity, and
 // the accuracy to which it is known: 1000 eps ||balanced A||_F, on the scale of the eigenvalues and not of

@@ -70,8 +70,8 @@ double seconds(std::chrono::steady_clock::time_point start) {
 // bad input before any solve.
 lpv::ObserverDesign synthesize(const io::DesignConfig& config, DesignResult& result, const DesignOptions& options,
                                std::ostream& log) {
-  const lpv::RoadModel road = config.road_kind == "sine" ? lpv::sineRoadModel(2.0 * M_PI * config.road_frequency)
-                                                         : lpv::firstOrderRoadModel(config.road_corner);
+  const lpv::RoadModel road = config.road_kind == io::RoadKind::kSine ? lpv::sineRoadModel(2.0 * M_PI * config.road_frequency)
+                                                                      : lpv::firstOrderRoadModel(config.road_corner);
   const lpv::AugmentedModel model = lpv::buildAugmentedModel(
       result.vehicle.corner, road, lpv::NoiseWeights{config.noise_z_def, config.noise_zs_ddot, config.noise_road, config.noise_force});
   const lpv::SynthesisSettings& settings = result.settings;
@@ -81,8 +81,8 @@ lpv::ObserverDesign synthesize(const io::DesignConfig& config, DesignResult& res
                      std::to_string(result.vehicle.damper.force_max) + " N in " + io::dataFileLabel(result.vehicle_file) + ")");
   }
   checkSettings(config, settings, vehicle::forceRange(result.vehicle.damper));
-  log << "design: " << result.vehicle.name << " (" << io::dataFileLabel(result.vehicle_file) << "), " << lpv::toString(settings.scheduling)
-      << " scheduling, " << lpv::toString(settings.objective) << ", road model " << road.name << "\n";
+  log << "design: " << result.vehicle.name << " (" << io::dataFileLabel(result.vehicle_file) << "), " << io::toName(settings.scheduling)
+      << " scheduling, " << io::toName(settings.objective) << ", road model " << io::toName(road.kind) << "\n";
   if (!options.export_sdp.empty()) {
     const std::filesystem::path parent = std::filesystem::path(options.export_sdp).parent_path();
     if (!parent.empty() && !std::filesystem::is_directory(parent))
@@ -119,8 +119,8 @@ void logBounds(const DesignResult& result, std::ostream& log) {
 
 lpv::SynthesisSettings synthesisSettings(const io::DesignConfig& c) {
   lpv::SynthesisSettings s;
-  s.scheduling = c.scheduling == "banded" ? lpv::Scheduling::kBanded : lpv::Scheduling::kPaperVertex;
-  s.objective = c.objective == "fixed-hinf" ? lpv::Objective::kFixedHinf : lpv::Objective::kWeightedSum;
+  s.scheduling = c.scheduling;
+  s.objective = c.objective;
   s.gamma_inf = c.gamma_inf;
   s.gamma_inf_factor = c.gamma_inf_factor;
   s.theta = c.theta;
@@ -175,8 +175,8 @@ io::Json summaryJson(const DesignResult& result, const std::string& output) {
   io::Json j;
   j["gains"] = output;
   j["vehicle"] = result.vehicle.name;
-  j["scheduling"] = lpv::toString(design.settings.scheduling);
-  j["objective"] = lpv::toString(design.settings.objective);
+  j["scheduling"] = io::toName(design.settings.scheduling);
+  j["objective"] = io::toName(design.settings.objective);
   j["rho_max"] = design.settings.rho_max;
   j["rho_eps"] = result.gains.rho_eps;
   j["decay_rate"] = design.settings.decay_rate;

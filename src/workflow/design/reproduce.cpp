@@ -308,7 +308,7 @@ void runDesignStages(Reproduction& r, const StageInputs& in, bool quick) {
         "design-bench.json", [&](std::ostream& log) {
           return designStage({in.bench_vehicle, r.path("inputs/design-bench.toml"), r.path("gains-bench.toml"), false, ""}, log);
         });
-  const int points = quick ? kQuickPoints : 1001;
+  const int points = quick ? kQuickPoints : lpv::kDefaultVerificationPoints;
   const std::string points_flag = quick ? " --points " + std::to_string(kQuickPoints) : "";
   r.run("analyze", "lpvfe analyze gains.toml --out analysis" + points_flag + " --json > analysis.json", "analysis.json",
         [&](std::ostream& log) { return analyzeStage(r.path("gains.toml"), {r.path("analysis"), points}, log); });
@@ -384,7 +384,7 @@ io::Json reproduceJson(const report::PaperRun& paper, const std::vector<report::
   run["mode"] = options.quick ? "quick" : "full";
   run["out"] = options.out;
   run["quick_duration"] = options.quick ? io::Json(kQuickDuration) : io::Json(nullptr);
-  run["verification_points"] = options.quick ? kQuickPoints : 1001;
+  run["verification_points"] = options.quick ? kQuickPoints : lpv::kDefaultVerificationPoints;
   run["seconds_before_report"] = seconds_before_report;
   io::Json stage_list = io::Json::array();
   for (const report::PaperStage& s : paper.stages) {

@@ -20,7 +20,7 @@ namespace lpvfe::workflow {
 
 struct AnalyzeOptions {
   std::string out = "out/analysis";  // directory of the three CSVs (created, with its parents)
-  int points = 1001;                 // frozen rho values verified, >= 3 (InputError otherwise)
+  int points = lpv::kDefaultVerificationPoints;  // frozen rho values verified, >= 3 (InputError otherwise)
 };
 
 struct AnalyzeResult {
