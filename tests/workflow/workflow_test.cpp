@@ -162,5 +162,30 @@ TEST(DesignWorkflow, ContradictingSettingsAreBadInputNamingFileAndKey) {
   }
 }
 
+// One set of defaults (io/design_choices.h): the built-in design config maps to the synthesis settings'
+// own defaults, field by field, and both are io::kDesignDefaults.
+TEST(DesignWorkflow, TheBuiltInConfigGivesTheDefaultSynthesisSettings) {
+  const lpv::SynthesisSettings from_config = synthesisSettings(io::DesignConfig{});
+  const lpv::SynthesisSettings built_in;
+  const io::DesignDefaults& d = io::kDesignDefaults;
+  for (const lpv::SynthesisSettings* s : {&from_config, &built_in}) {
+    EXPECT_EQ(s->scheduling, d.scheduling);
+    EXPECT_EQ(s->objective, d.objective);
+    EXPECT_EQ(s->rho_max, d.rho_max);
+    EXPECT_EQ(s->rho_eps, d.rho_eps);
+    EXPECT_EQ(s->decay_rate, d.decay_rate);
+    EXPECT_EQ(s->max_pole_magnitude, d.max_pole_magnitude);
+    EXPECT_EQ(s->gamma_inf, d.gamma_inf);
+    EXPECT_EQ(s->gamma_inf_factor, d.gamma_inf_factor);
+    EXPECT_EQ(s->theta, d.theta);
+    EXPECT_EQ(s->solver.margin, d.margin);
+    EXPECT_EQ(s->pole_disk_center, d.pole_disk_center);
+    EXPECT_EQ(s->min_damping_ratio, d.min_damping_ratio);
+    EXPECT_EQ(s->force_reference, 0.0);  // not a design-config key: the scaling follows rho_max
+  }
+  EXPECT_EQ(lpv::kDefaultVerificationPoints, d.verification_points);
+  EXPECT_EQ(AnalyzeOptions{}.points, d.verification_points);
+}
+
 }  // namespace
 }  // namespace lpvfe::workflow

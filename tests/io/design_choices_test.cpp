@@ -1,0 +1,162 @@
+// The design choices (io/design_choices.h): every name round-trips, an unknown name is an InputError naming
+// the file and the key as the readers word it, and designs/default.toml is the built-in defaults written
+// out, key by key (so the documented file cannot drift from the code).
+#include "lpvfe/io/design_choices.h"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "io_test_support.h"
+#include "lpvfe/io/design_config.h"
+#include "lpvfe/io/gains_file.h"
+
+namespace lpvfe::io {
+namespace {
+
+using testing::inputErrorMessage;
+
+template <typename E>
+void expectRoundTrip(const std::vector<std::pair<E, std::string>>& all) {
+  for (const auto& [value, name] : all) {
+    EXPECT_EQ(toName(value), name);
+    E parsed{};
+    ASSERT_TRUE(tryParse(name, parsed)) << name;
+    EXPECT_EQ(parsed, value) << name;
+  }
+}
+
+TEST(DesignChoices, EveryValueRoundTripsUnderItsContractName) {
+  // The names are a user contract (gains files, JSON, generated C): spelled out here, not taken from the code.
+  expectRoundTrip<Scheduling>({{Scheduling::kBanded, "banded"}, {Scheduling::kPaperVertex, "paper-vertex"}});
+  expectRoundTrip<Objective>({{Objective::kFixedHinf, "fixed-hinf"}, {Objective::kWeightedSum, "weighted-sum"}});
+  expectRoundTrip<RoadKind>({{RoadKind::kSine, "sine"}, {RoadKind::kFirstOrder, "first-order"}});
+  EXPECT_EQ(parseScheduling("paper-vertex", "f.toml", "synthesis.scheduling"), Scheduling::kPaperVertex);
+  EXPECT_EQ(parseObjective("weighted-sum", "f.toml", "synthesis.objective"), Objective::kWeightedSum);
+  EXPECT_EQ(parseRoadKind("first-order", "f.toml", "road_model.kind"), RoadKind::kFirstOrder);
+  EXPECT_EQ(choiceList(Scheduling{}), "banded, paper-vertex");
+  EXPECT_EQ(choiceList(Objective{}), "fixed-hinf, weighted-sum");
+  EXPECT_EQ(choiceList(RoadKind{}), "sine, first-order");
+}
+
+TEST(DesignChoices, AnUnknownNameIsAnInputErrorNamingFileAndKey) {
+  EXPECT_EQ(inputErrorMessage([] { parseScheduling("bandit", "my.toml", "synthesis.scheduling"); }),
+            "my.toml: 'synthesis.scheduling' is 'bandit'; expected one of banded, paper-vertex");
+  EXPECT_EQ(inputErrorMessage([] { parseObjective("Fixed-Hinf", "g.toml", "design.objective"); }),
+            "g.toml: 'design.objective' is 'Fixed-Hinf'; expected one of fixed-hinf, weighted-sum");
+  EXPECT_EQ(inputErrorMessage([] { parseRoadKind("", "d.toml", "road_model.kind"); }),
+            "d.toml: 'road_model.kind' is ''; expected one of sine, first-order");
+  Scheduling untouched = Scheduling::kPaperVertex;
+  EXPECT_FALSE(tryParse("banded ", untouched));  // exact names only
+  EXPECT_EQ(untouched, Scheduling::kPaperVertex);
+}
+
+TEST(DesignChoices, TheConfigReaderParsesEveryChoiceAndWordsAnUnknownOneTheSameWay) {
+  testing::TemporaryDirectory dir;
+  const std::string good = testing::writeText(dir.file("good.toml"),
+                                              "[road_model]\nkind = \"first-order\"\n[synthesis]\nscheduling = \"paper-vertex\"\n"
+                                              "objective = \"weighted-sum\"\n");
+  const DesignConfig c = loadDesignConfig(good);
+  EXPECT_EQ(c.road_kind, RoadKind::kFirstOrder);
+  EXPECT_EQ(c.scheduling, Scheduling::kPaperVertex);
+  EXPECT_EQ(c.objective, Objective::kWeightedSum);
+  const std::string bad = testing::writeText(dir.file("bad.toml"), "[road_model]\nkind = \"cosine\"\n");
+  EXPECT_EQ(inputErrorMessage([&] { loadDesignConfig(bad); }),
+            bad + ": 'road_model.kind' is 'cosine'; expected one of sine, first-order");
+  const std::string bad_objective = testing::writeText(dir.file("bad-objective.toml"), "[synthesis]\nobjective = \"hinf\"\n");
+  EXPECT_EQ(inputErrorMessage([&] { loadDesignConfig(bad_objective); }),
+            bad_objective + ": 'synthesis.objective' is 'hinf'; expected one of fixed-hinf, weighted-sum");
+}
+
+TEST(DesignChoices, AGainsFileInMemoryWithAnUnknownNameNamesItsSourceAndKey) {
+  GainsFile g;
+  g.source = "mem.toml";
+  g.road_model = "sine";
+  g.scheduling = "paper-vertex";
+  g.objective = "weighted-sum";
+  EXPECT_EQ(g.roadKind(), RoadKind::kSine);
+  EXPECT_EQ(g.schedulingKind(), Scheduling::kPaperVertex);
+  EXPECT_EQ(g.objectiveKind(), Objective::kWeightedSum);
+  g.scheduling = "vertex";
+  EXPECT_EQ(inputErrorMessage([&] { (void)g.schedulingKind(); }),
+            "mem.toml: 'design.scheduling' is 'vertex'; expected one of banded, paper-vertex");
+}
+
+// Every field of DesignConfig but `source`: a new field must be added here, to TheBuiltInConfigIsTheDesignDefaults
+// and to designs/default.toml.
+void expectSameDesign(const DesignConfig& a, const DesignConfig& b) {
+  EXPECT_EQ(a.road_kind, b.road_kind);
+  EXPECT_EQ(a.road_frequency, b.road_frequency);
+  EXPECT_EQ(a.road_corner, b.road_corner);
+  EXPECT_EQ(a.noise_z_def, b.noise_z_def);
+  EXPECT_EQ(a.noise_zs_ddot, b.noise_zs_ddot);
+  EXPECT_EQ(a.noise_road, b.noise_road);
+  EXPECT_EQ(a.noise_force, b.noise_force);
+  EXPECT_EQ(a.scheduling, b.scheduling);
+  EXPECT_EQ(a.objective, b.objective);
+  EXPECT_EQ(a.gamma_inf, b.gamma_inf);
+  EXPECT_EQ(a.gamma_inf_factor, b.gamma_inf_factor);
+  EXPECT_EQ(a.theta, b.theta);
+  EXPECT_EQ(a.rho_max, b.rho_max);
+  EXPECT_EQ(a.rho_eps, b.rho_eps);
+  EXPECT_EQ(a.decay_rate, b.decay_rate);
+  EXPECT_EQ(a.max_pole_magnitude, b.max_pole_magnitude);
+  EXPECT_EQ(a.margin, b.margin);
+  EXPECT_EQ(a.sample_time, b.sample_time);
+  EXPECT_EQ(a.verification_points, b.verification_points);
+  EXPECT_EQ(a.pole_disk_center, b.pole_disk_center);
+  EXPECT_EQ(a.min_damping_ratio, b.min_damping_ratio);
+}
+
+TEST(DesignChoices, TheBuiltInConfigIsTheDesignDefaults) {
+  const DesignConfig built_in;
+  const DesignDefaults& d = kDesignDefaults;
+  EXPECT_EQ(built_in.road_kind, d.road_kind);
+  EXPECT_EQ(built_in.road_frequency, d.road_frequency);
+  EXPECT_EQ(built_in.road_corner, d.road_corner);
+  EXPECT_EQ(built_in.noise_z_def, d.noise_z_def);
+  EXPECT_EQ(built_in.noise_zs_ddot, d.noise_zs_ddot);
+  EXPECT_EQ(built_in.noise_road, d.noise_road);
+  EXPECT_EQ(built_in.noise_force, d.noise_force);
+  EXPECT_EQ(built_in.scheduling, d.scheduling);
+  EXPECT_EQ(built_in.objective, d.objective);
+  EXPECT_EQ(built_in.gamma_inf, d.gamma_inf);
+  EXPECT_EQ(built_in.gamma_inf_factor, d.gamma_inf_factor);
+  EXPECT_EQ(built_in.theta, d.theta);
+  EXPECT_EQ(built_in.rho_max, d.rho_max);
+  EXPECT_EQ(built_in.rho_eps, d.rho_eps);
+  EXPECT_EQ(built_in.decay_rate, d.decay_rate);
+  EXPECT_EQ(built_in.max_pole_magnitude, d.max_pole_magnitude);
+  EXPECT_EQ(built_in.margin, d.margin);
+  EXPECT_EQ(built_in.sample_time, d.sample_time);
+  EXPECT_EQ(built_in.verification_points, d.verification_points);
+  EXPECT_EQ(built_in.pole_disk_center, d.pole_disk_center);
+  EXPECT_EQ(built_in.min_damping_ratio, d.min_damping_ratio);
+}
+
+TEST(DesignChoices, DesignsDefaultTomlEqualsTheBuiltInDefaults) {
+  const std::string path = std::string(LPVFE_SOURCE_DIR) + "/designs/default.toml";
+  const DesignConfig from_file = loadDesignConfig(path);
+  EXPECT_EQ(from_file.source, path);
+  expectSameDesign(from_file, DesignConfig{});
+  // ... and it writes every key out, so that equal is not merely "absent, hence the default". The one
+  // exception is road_model.corner, meaningful only for kind = "first-order" (the comment on `kind` names
+  // it); `lpvfe reproduce` copies the file into its inputs, so adding a key would change those outputs.
+  const std::string text = testing::readText(path);
+  const std::vector<std::string> keys = {"kind", "frequency", "z_def", "zs_ddot", "road", "damper_force", "scheduling",
+                                         "objective", "gamma_inf", "gamma_inf_factor", "theta", "rho_max", "rho_eps",
+                                         "decay_rate", "max_pole_magnitude", "pole_disk_center", "min_damping_ratio",
+                                         "margin", "sample_time", "points"};
+  for (const std::string& key : keys) {
+    std::string pattern = "(^|\n)";  // appended, not "lit" + key: GCC 12 warns falsely (-Wrestrict)
+    pattern += key;
+    pattern += " *=";
+    EXPECT_TRUE(std::regex_search(text, std::regex(pattern)))
+        << "designs/default.toml does not list '" << key << "'";
+  }
+}
+
+}  // namespace
+}  // namespace lpvfe::io
