@@ -182,10 +182,10 @@ void registerGains(py::module_& module) {
       .def_property_readonly("software_version", [](const Gains& g) { return g.file.software_version; })
       .def_property_readonly("created", [](const Gains& g) { return g.file.created; })
       .def_property_readonly("vehicle_file", [](const Gains& g) { return g.file.vehicle_file; })
-      .def_property_readonly("road_model", [](const Gains& g) { return g.file.road_model; }, "'sine' or 'first-order'")
+      .def_property_readonly("road_model", [](const Gains& g) { return std::string(io::toName(g.file.road_model)); }, "'sine' or 'first-order'")
       .def_property_readonly("road_parameter", [](const Gains& g) { return g.file.road_parameter; }, "rad/s")
-      .def_property_readonly("scheduling", [](const Gains& g) { return g.file.scheduling; }, "'banded' or 'paper-vertex'")
-      .def_property_readonly("objective", [](const Gains& g) { return g.file.objective; })
+      .def_property_readonly("scheduling", [](const Gains& g) { return std::string(io::toName(g.file.scheduling)); }, "'banded' or 'paper-vertex'")
+      .def_property_readonly("objective", [](const Gains& g) { return std::string(io::toName(g.file.objective)); })
       .def_property_readonly("rho_max", [](const Gains& g) { return g.file.rho_max; }, "N")
       .def_property_readonly("rho_eps", [](const Gains& g) { return g.file.rho_eps; }, "N")
       .def_property_readonly("decay_rate", [](const Gains& g) { return g.file.decay_rate; }, "1/s")
@@ -226,7 +226,7 @@ void registerGains(py::module_& module) {
           py::arg("path"), "Writes the gains file (TOML, atomically, with its digest), as lpvfe design does.")
       .def("__repr__", [](const Gains& g) {
         std::ostringstream text;
-        text << "<lpvfe.Gains " << g.file.scheduling << ", " << g.file.states() << " states, rho_max " << g.file.rho_max
+        text << "<lpvfe.Gains " << io::toName(g.file.scheduling) << ", " << g.file.states() << " states, rho_max " << g.file.rho_max
              << " N, dt " << g.file.sample_time << " s" << (g.file.source.empty() ? std::string() : ", " + g.file.source) << ">";
         return text.str();
       });

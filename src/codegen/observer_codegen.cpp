@@ -157,11 +157,11 @@ std::string provenance(const Design& d, const Target& t, const FlopCount& flops,
     << " * file holds only the design's data and the API.\n"
     << " *\n * Provenance of the gains file:\n"
     << " *   vehicle:   " << g.vehicle.name << " (vehicle file " << g.vehicle_file << ")\n"
-    << " *   design:    " << g.scheduling << " schedule, " << g.objective << " objective, rho_max " << g.rho_max
+    << " *   design:    " << io::toName(g.scheduling) << " schedule, " << io::toName(g.objective) << " objective, rho_max " << g.rho_max
     << " N, rho_eps " << g.rho_eps << " N,\n"
     << " *              decay rate " << g.decay_rate << " 1/s, max pole " << g.max_pole_magnitude << " rad/s, gamma_inf "
     << g.gamma_inf << " 1/m, trace_n " << g.trace_n << ",\n"
-    << " *              road model " << g.road_model << " (" << g.road_parameter << " rad/s), solver " << g.solver_status << "\n"
+    << " *              road model " << io::toName(g.road_model) << " (" << g.road_parameter << " rad/s), solver " << g.solver_status << "\n"
     << " *   verified:  " << g.verification_points << " points, " << g.verification_failures_in_scope << " failures in scope\n"
     << " *   version:   written by lpvfe " << g.software_version << " on " << g.created << " (gains format "
     << io::kGainsFormatVersion << ")\n"
@@ -267,7 +267,7 @@ std::string dataSource(const Design& d, const Target& t, const FlopCount& flops,
     << "    .phi = lpvfe_phi,\n    .gamma = lpvfe_gamma,\n    .gamma_ramp = lpvfe_gamma_ramp,\n"
     << "    .rho_max = " << lit(lpv.rho_max, "design.rho_max") << ", /* N */\n"
     << "    .rho_eps = " << lit(lpv.rho_eps, "design.rho_eps") << ", /* N: alpha held for |rho| < rho_eps (banded) */\n"
-    << "    .banded = " << lpv.banded << ", /* " << g.scheduling << " schedule */\n"
+    << "    .banded = " << lpv.banded << ", /* " << io::toName(g.scheduling) << " schedule */\n"
     << "    .rate_freeze = " << lit(lpv.rate_freeze, "rate hold") << ", /* m/s: alpha held for |z_def_dot| below ("
     << d.options.observer.rate_uncertainty_factor << " x the rate's noise std) */\n"
     << "    .output_decay = " << lit(lpv.output_decay, "output low-pass") << ", /* e^{-T/" << d.options.observer.output_time_constant

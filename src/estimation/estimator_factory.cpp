@@ -16,7 +16,7 @@ std::vector<std::unique_ptr<FaultEstimator>> makeEstimators(const std::vector<st
       estimators.push_back(std::make_unique<LpvObserver>(gains));
     } else if (name == "smo" || name == "ekf" || name == "lti") {
       if (omega <= 0.0) {
-        throw InputError("estimator '" + name + "' needs a sine road model; " + gains.source + " has '" + gains.road_model + "'");
+        throw InputError("estimator '" + name + "' needs a sine road model; " + gains.source + " has '" + io::toName(gains.road_model) + "'");
       }
       estimators.push_back(makeBaseline(name, gains.vehicle, gains.sample_time, omega, gains.rho_eps));
     } else {

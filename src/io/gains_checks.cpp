@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "lpvfe/error.h"
@@ -142,15 +143,15 @@ void checkModel(const GainsFile& g) {
   Eigen::MatrixXd A_mw(road_states, road_states);
   Eigen::RowVectorXd height = Eigen::RowVectorXd::Zero(road_states);
   height(0) = 1.0;
-  RoadKind kind{};
-  const bool known = tryParse(g.road_model, kind);  // an unknown kind fits no state count: the message below
-  if (known && kind == RoadKind::kSine && road_states == 2) {
+  const RoadKind kind = g.road_model;
+  if (kind == RoadKind::kSine && road_states == 2) {
     A_mw << 0.0, 1.0, -g.road_parameter * g.road_parameter, 0.0;
-  } else if (known && kind == RoadKind::kFirstOrder && road_states == 1) {
+  } else if (kind == RoadKind::kFirstOrder && road_states == 1) {
     A_mw(0, 0) = -g.road_parameter;
   } else {
-    fail(g, "road_model.kind", "is \"" + g.road_model + "\", which does not fit a model of " + std::to_string(n) +
-                                   " states (a sine road has 7, a first-order road 6)");
+    std::ostringstream what;  // a stream: GCC 12 warns falsely (-Wrestrict, -Wstringop-overread) on the chain
+    what << "is \"" << toName(kind) << "\", which does not fit a model of " << n << " states (a sine road has 7, a first-order road 6)";
+    fail(g, "road_model.kind", what.str());
   }
   const vehicle::QuarterCarMatrices q = vehicle::linearQuarterCarMatrices(g.vehicle.corner);
   const Eigen::Index alpha = g.alpha_index;

@@ -98,14 +98,14 @@ std::string canonicalGainsContent(const GainsFile& g) {
   c.number("damper.beta2", d.beta2);
   c.number("damper.force_max", d.force_max);
   c.number("damper.smooth_sign_velocity", d.smooth_sign_velocity);
-  c.string("road_model.kind", g.road_model);
+  c.string("road_model.kind", toName(g.road_model));
   c.number("road_model.parameter", g.road_parameter);
   c.number("noise.z_def", g.noise_z_def);
   c.number("noise.zs_ddot", g.noise_zs_ddot);
   c.number("noise.road", g.noise_road);
   c.number("noise.damper_force", g.noise_force);
-  c.string("design.scheduling", g.scheduling);
-  c.string("design.objective", g.objective);
+  c.string("design.scheduling", toName(g.scheduling));
+  c.string("design.objective", toName(g.objective));
   c.number("design.rho_max", g.rho_max);
   c.number("design.rho_eps", g.rho_eps);
   c.number("design.decay_rate", g.decay_rate);

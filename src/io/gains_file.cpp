@@ -137,11 +137,11 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
     out << "[damper]\nk_nom = " << number(d.k_nom) << "\nc_nom = " << number(d.c_nom) << "\ntau = " << number(d.tau)
         << "\nbeta1 = " << number(d.beta1) << "\nbeta2 = " << number(d.beta2) << "\nforce_max = " << (std::isfinite(d.force_max) ? number(d.force_max) : std::string("\"none\""))
         << "\nsmooth_sign_velocity = " << number(d.smooth_sign_velocity) << "\n\n";
-    out << "[road_model]\nkind = " << quoted(g.road_model) << "\nparameter = " << number(g.road_parameter)
+    out << "[road_model]\nkind = " << quoted(toName(g.road_model)) << "\nparameter = " << number(g.road_parameter)
         << "  # sine: angular frequency, rad/s; first-order: corner, rad/s\n\n";
     out << "[noise]\nz_def = " << number(g.noise_z_def) << "\nzs_ddot = " << number(g.noise_zs_ddot)
         << "\nroad = " << number(g.noise_road) << "\ndamper_force = " << number(g.noise_force) << "\n\n";
-    out << "[design]\nscheduling = " << quoted(g.scheduling) << "\nobjective = " << quoted(g.objective)
+    out << "[design]\nscheduling = " << quoted(toName(g.scheduling)) << "\nobjective = " << quoted(toName(g.objective))
         << "\nrho_max = " << number(g.rho_max) << "\nrho_eps = " << number(g.rho_eps) << "\ndecay_rate = " << number(g.decay_rate)
         << "\nmax_pole_magnitude = " << number(g.max_pole_magnitude) << "\ntheta = " << number(g.theta)
         << "\ntrace_n = " << number(g.trace_n) << "  # bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)"
@@ -206,7 +206,7 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   d.force_max = damper.limitOrNone("force_max", std::numeric_limits<double>::infinity());
   d.smooth_sign_velocity = damper.number("smooth_sign_velocity", NumberRule::kNonNegative);
   const TomlTable road = root.table("road_model");
-  g.road_model = road.string("kind");
+  g.road_model = parseRoadKind(road.string("kind"), road.file(), road.keyPath("kind"));
   g.road_parameter = road.number("parameter", NumberRule::kPositive);
   const TomlTable noise = root.table("noise");
   g.noise_z_def = noise.number("z_def", NumberRule::kNonNegative);
@@ -214,8 +214,8 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   g.noise_road = noise.number("road", NumberRule::kNonNegative);
   g.noise_force = noise.number("damper_force", NumberRule::kNonNegative);
   const TomlTable design = root.table("design");
-  g.scheduling = toName(parseScheduling(design.string("scheduling"), design.file(), design.keyPath("scheduling")));
-  g.objective = toName(parseObjective(design.string("objective"), design.file(), design.keyPath("objective")));
+  g.scheduling = parseScheduling(design.string("scheduling"), design.file(), design.keyPath("scheduling"));
+  g.objective = parseObjective(design.string("objective"), design.file(), design.keyPath("objective"));
   g.rho_max = design.number("rho_max", NumberRule::kPositive);
   g.rho_eps = design.number("rho_eps", NumberRule::kNonNegative);
   g.decay_rate = design.number("decay_rate", NumberRule::kNonNegative);
@@ -283,8 +283,5 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   return g;
 }
 
-RoadKind GainsFile::roadKind() const { return parseRoadKind(road_model, source, "road_model.kind"); }
-Scheduling GainsFile::schedulingKind() const { return parseScheduling(scheduling, source, "design.scheduling"); }
-Objective GainsFile::objectiveKind() const { return parseObjective(objective, source, "design.objective"); }
 
 }  // namespace lpvfe::io

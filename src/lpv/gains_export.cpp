@@ -78,15 +78,15 @@ io::GainsFile toGainsFile(const ObserverDesign& design, const VerificationReport
   g.created = utcNow();
   g.vehicle_file = options.vehicle_file;
   g.vehicle = vehicle;
-  g.road_model = io::toName(m.road.kind);
+  g.road_model = m.road.kind;
   g.road_parameter = m.road.kind == io::RoadKind::kSine ? std::sqrt(-m.road.A_mw(1, 0)) : -m.road.A_mw(0, 0);
   g.noise_z_def = m.noise.z_def;
   g.noise_zs_ddot = m.noise.zs_ddot;
   g.noise_road = m.noise.road_height;
   g.noise_force = m.noise.damper_force;
   const SynthesisSettings& s = design.settings;
-  g.scheduling = io::toName(s.scheduling);
-  g.objective = io::toName(s.objective);
+  g.scheduling = s.scheduling;
+  g.objective = s.objective;
   g.rho_max = s.rho_max;
   g.rho_eps = s.scheduling == Scheduling::kBanded ? s.rho_eps : 0.0;
   g.decay_rate = s.decay_rate;

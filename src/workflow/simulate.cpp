@@ -34,8 +34,8 @@ io::GainsFile observerGains(const sim::Scenario& scenario, const SimulateOptions
   } else {
     if (!options.default_design) throw std::invalid_argument("simulate: no gains file and no default design");
     gains = options.default_design(defaultDesignRequest(scenario));
-    log << "simulate: designed the LPV observer with the defaults (" << gains.scheduling << ", road model "
-        << gains.road_model << " " << gains.road_parameter << " rad/s)\n";
+    log << "simulate: designed the LPV observer with the defaults (" << io::toName(gains.scheduling) << ", road model "
+        << io::toName(gains.road_model) << " " << gains.road_parameter << " rad/s)\n";
   }
   if (std::abs(gains.sample_time - scenario.dt) > 1e-9 * scenario.dt) {
     throw InputError(options.gains + ": its sample time " + std::to_string(gains.sample_time) +

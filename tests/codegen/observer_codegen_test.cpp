@@ -130,7 +130,7 @@ TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly
        }},
       {"paper-vertex", false,
        [](io::GainsFile& g) {
-         g.scheduling = "paper-vertex";
+         g.scheduling = io::Scheduling::kPaperVertex;
          g.rho_eps = 0.0;
        }},
   };

@@ -7,6 +7,7 @@
 
 #include <regex>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "io_test_support.h"
@@ -70,18 +71,28 @@ TEST(DesignChoices, TheConfigReaderParsesEveryChoiceAndWordsAnUnknownOneTheSameW
             bad_objective + ": 'synthesis.objective' is 'hinf'; expected one of fixed-hinf, weighted-sum");
 }
 
-TEST(DesignChoices, AGainsFileInMemoryWithAnUnknownNameNamesItsSourceAndKey) {
-  GainsFile g;
-  g.source = "mem.toml";
-  g.road_model = "sine";
-  g.scheduling = "paper-vertex";
-  g.objective = "weighted-sum";
-  EXPECT_EQ(g.roadKind(), RoadKind::kSine);
-  EXPECT_EQ(g.schedulingKind(), Scheduling::kPaperVertex);
-  EXPECT_EQ(g.objectiveKind(), Objective::kWeightedSum);
-  g.scheduling = "vertex";
-  EXPECT_EQ(inputErrorMessage([&] { (void)g.schedulingKind(); }),
-            "mem.toml: 'design.scheduling' is 'vertex'; expected one of banded, paper-vertex");
+TEST(DesignChoices, AGainsFileWithAnUnknownNameIsRefusedNamingTheFileAndKey) {
+  // The fuzzing seed is a real default design's gains file; edited, it is read as --allow-edited-gains reads it.
+  const std::string original = testing::readText(std::string(LPVFE_SOURCE_DIR) + "/fuzz/corpus/gains/default.toml");
+  ASSERT_NE(original.find("scheduling = \"banded\""), std::string::npos);
+  testing::TemporaryDirectory dir;
+  GainsReadOptions edited;
+  edited.allow_edited = true;
+  const GainsFile g = readGainsFile(testing::writeText(dir.file("good.toml"), original), edited);
+  EXPECT_EQ(g.road_model, RoadKind::kSine);
+  EXPECT_EQ(g.scheduling, Scheduling::kBanded);
+  EXPECT_EQ(g.objective, Objective::kFixedHinf);
+  for (const auto& [from, to, key] : {std::tuple<std::string, std::string, std::string>{"scheduling = \"banded\"", "scheduling = \"vertex\"", "design.scheduling"},
+                                      {"objective = \"fixed-hinf\"", "objective = \"hinf\"", "design.objective"},
+                                      {"kind = \"sine\"", "kind = \"cosine\"", "road_model.kind"}}) {
+    SCOPED_TRACE(key);
+    std::string text = original;
+    text.replace(text.find(from), from.size(), to);
+    const std::string path = testing::writeText(dir.file("bad.toml"), text);
+    const std::string message = inputErrorMessage([&] { readGainsFile(path, edited); });
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("'" + key + "'"), std::string::npos) << message;
+  }
 }
 
 // Every field of DesignConfig but `source`: a new field must be added here, to TheBuiltInConfigIsTheDesignDefaults

@@ -18,10 +18,10 @@ GainsFile smallGains() {
   g.software_version = "0.1.0";
   g.created = "2026-12-17T00:00:00Z";
   g.vehicle_file = "vehicles/soben-car.toml";
-  g.road_model = "sine";
+  g.road_model = RoadKind::kSine;
   g.road_parameter = 43.35;
-  g.scheduling = "banded";
-  g.objective = "fixed-hinf";
+  g.scheduling = Scheduling::kBanded;
+  g.objective = Objective::kFixedHinf;
   g.rho_max = 21.0;
   g.rho_eps = 2.1;
   g.A0 = Eigen::MatrixXd::Identity(7, 7);

@@ -37,15 +37,13 @@ struct GainsFile {
   std::string created;           // UTC time stamp
   std::string vehicle_file;      // the vehicle file the design used
   vehicle::VehicleParameters vehicle;
-  // The three choices are kept as the names the file holds (io/design_choices.h: toName), which the
-  // generated C code and the Python module print as they are; compare them through roadKind(),
-  // schedulingKind() and objectiveKind(), never as strings.
-  std::string road_model;        // "sine" or "first-order"
+  // The three choices as enums (io/design_choices.h); the file holds their names (toName).
+  RoadKind road_model = RoadKind::kSine;
   double road_parameter = 0.0;   // sine: angular frequency rad/s; first-order: corner rad/s
   double noise_z_def = 0.0, noise_zs_ddot = 0.0, noise_road = 0.0, noise_force = 0.0;
   // Design
-  std::string scheduling;        // "banded" or "paper-vertex"
-  std::string objective;         // "fixed-hinf" or "weighted-sum"
+  Scheduling scheduling = Scheduling::kBanded;
+  Objective objective = Objective::kFixedHinf;
   double rho_max = 0.0;          // N
   double rho_eps = 0.0;          // N (banded: alpha frozen for |rho| < rho_eps; paper-vertex: 0)
   double decay_rate = 0.0;       // 1/s
@@ -75,11 +73,10 @@ struct GainsFile {
   double interpolation_error = 0.0;    // max relative error of the interpolated Phi, Gamma at interval midpoints
 
   int states() const { return static_cast<int>(A0.rows()); }
-  // The choices as enums. An unknown name (only possible in a GainsFile built in memory: the reader
-  // refuses one) is an InputError naming `source` and the key ("design.scheduling", ...).
-  RoadKind roadKind() const;
-  Scheduling schedulingKind() const;
-  Objective objectiveKind() const;
+  // The choices (the same as the members; kept for readability at the call sites).
+  RoadKind roadKind() const { return road_model; }
+  Scheduling schedulingKind() const { return scheduling; }
+  Objective objectiveKind() const { return objective; }
 };
 
 struct GainsReadOptions {

@@ -93,7 +93,7 @@ AnalyzeResult analyze(const io::GainsFile& gains, const AnalyzeOptions& options)
 void printAnalysis(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
                    const AnalyzeOptions& options, std::ostream& text) {
   const lpv::VerificationReport& report = result.report;
-  text << "gains " << gains_path << ": " << gains.scheduling << " design for " << gains.vehicle.name << ", made by lpvfe "
+  text << "gains " << gains_path << ": " << io::toName(gains.scheduling) << " design for " << gains.vehicle.name << ", made by lpvfe "
        << gains.software_version << " on " << gains.created << "\n"
        << "bounds: trace(N) = " << gains.trace_n << ", gamma_inf = " << gains.gamma_inf << " 1/m, decay rate "
        << gains.decay_rate << " 1/s\n\n"
@@ -126,7 +126,7 @@ io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, co
   const lpv::VerificationReport& report = result.report;
   io::Json j;
   j["gains"] = gains_path;
-  j["scheduling"] = gains.scheduling;
+  j["scheduling"] = io::toName(gains.scheduling);
   j["trace_n"] = gains.trace_n;
   j["gamma_inf"] = gains.gamma_inf;
   j["verification"] = {{"points", report.points.size()},
