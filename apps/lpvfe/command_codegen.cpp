@@ -24,6 +24,7 @@ struct CodegenCommandOptions {
   std::string gains;
   std::string output;
   bool single = false;
+  bool measured_rate = false;
   bool allow_edited_gains = false;
   bool json = false;
 };
@@ -33,6 +34,7 @@ int runCodegen(const CodegenCommandOptions& options) {
   codegen::CodegenOptions settings;
   settings.precision = options.single ? codegen::Precision::kFloat : codegen::Precision::kDouble;
   settings.alarm = workflow::defaultAlarm();
+  settings.measured_rate = options.measured_rate;
   const codegen::GeneratedObserver generated = codegen::generateObserver(gains, settings);
   // The five files appear together or not at all; a directory made for them is removed on failure.
   io::OutputTransaction outputs;
@@ -66,6 +68,8 @@ void registerCodegen(CLI::App& app) {
   sub->add_option("--gains", options.gains, "gains file written by lpvfe design")->required();
   sub->add_option("-o,--output", options.output, "directory for lpvfe_observer.h and lpvfe_observer.c")->required();
   sub->add_flag("--float", options.single, "single precision: every real a float (FPUs like the Cortex-M4's)");
+  sub->add_flag("--measured-rate", options.measured_rate,
+                "compile the measured-rate path (has_z_def_dot = 1 honoured); without it the rate is always estimated");
   addAllowEditedGainsFlag(sub, options.allow_edited_gains);
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
   addCommand(sub, [] { return guarded("codegen", &options.json, [] { return runCodegen(options); }); });

@@ -141,7 +141,21 @@ FlopCount countFlops(const Design& d) {
   // interval rho (2), nearest-segment distances (1 per segment of one kind), weight (3 + 1 for 1 - w), input
   // change (3), per row: Phi n blends of 3 and n multiplies with n - 1 adds, Gamma and GammaRamp 3 blends of 3,
   // 3 multiplies, 2 adds each, 2 adds to combine; the low-pass (3).
-  f.blocks.push_back({"LPV observer update", 2 + most_segments + 4 + 3 + n * ((5 * n - 1) + 2 * 14 + 2) + 3, 0});
+  if (lpv.smooth) {
+    // interval rho (2), nearest-segment distances, t (2), input change (2 or 3), per constant entry a multiply
+    // and an add, per quadratic entry its Horner form (2 multiplies, 2 adds) then a multiply and an add; the
+    // low-pass (3).
+    int constants = 0, quadratics = 0;
+    for (unsigned r = 0; r < lpv.states; ++r) {
+      const int c = lpv.row_varying[r] ? 0 : static_cast<int>(lpv.constant_columns);
+      constants += c;
+      quadratics += static_cast<int>(lpv.columns) - c;
+    }
+    f.blocks.push_back({"LPV observer update (compact schedule)",
+                        2 + most_segments + 2 + (lpv.spring.compensate ? 3 : 2) + 2 * constants + 6 * quadratics + 3, 0});
+  } else {
+    f.blocks.push_back({"LPV observer update", 2 + most_segments + 4 + 3 + n * ((5 * n - 1) + 2 * 14 + 2) + 3, 0});
+  }
   // 1 - alpha_hat, the loss sum, the severity (3); the mismatch test the same on 1 - (2 - alpha_hat) (4).
   f.blocks.push_back({"fault alarm and verdict", 7, 0});
   return f;
@@ -188,7 +202,25 @@ std::string configFile(const Design& d, const Target& t) {
                      : " /* no <math.h>: exact sign, beta2 = 1 */\n")
     << "#define LPVFE_MAX_STATES " << lpv.states << " /* this design's observer states */\n"
     << "#define LPVFE_MAX_RATE_WINDOW " << lpv.damper.rate.window << " /* samples of this design's rate estimate */\n"
-    << "\n#endif /* LPVFE_CONFIG_H */\n";
+    << "#define LPVFE_STATES " << lpv.states << " /* the state count fixed at compile time */\n"
+    << "#define LPVFE_ALPHA_STATE " << lpv.alpha_index << " /* the alpha state fixed at compile time */\n"
+    << "#define LPVFE_FIXED_RATE_WINDOW " << (lpv.damper.rate.centred ? 1 : 0) << " /* the window is LPVFE_MAX_RATE_WINDOW */\n"
+    << "\n/* The kernel's features this design uses (1) or not (0: their code is left out). */\n"
+    << "#define LPVFE_CENTRED_RATE " << (lpv.damper.rate.centred ? 1 : 0) << "\n"
+    << "#define LPVFE_CAUSAL_RATE " << (lpv.damper.rate.centred ? 0 : 1) << "\n"
+    << "#define LPVFE_MEASURED_RATE " << (d.options.measured_rate ? 1 : 0)
+    << (d.options.measured_rate ? " /* has_z_def_dot = 1 honoured */\n"
+                                : " /* a measured rate is ignored: has_z_def_dot and z_def_dot are not read */\n")
+    << "#define LPVFE_NONLINEAR_SPRING " << (lpv.spring.nonlinear ? 1 : 0) << "\n"
+    << "#define LPVFE_TABLE_SCHEDULE " << (lpv.smooth ? 0 : 1) << "\n"
+    << "#define LPVFE_SMOOTH_SCHEDULE " << (lpv.smooth ? 1 : 0) << " /* the compact schedule (docs/embedded.md) */\n"
+    << "#define LPVFE_SCHEDULE_MATRICES 0 /* the library's checks only */\n"
+    << "#define LPVFE_FULL_API 0 /* only lpvfe_estimator_* callable: the parts are static, inlined once */\n";
+  if (lpv.smooth) {
+    c << "#define LPVFE_SMOOTH_MAX_COLUMNS " << lpv.columns << "\n#define LPVFE_SMOOTH_COLUMNS " << lpv.columns
+      << " /* of z */\n#define LPVFE_SMOOTH_CONSTANTS " << lpv.constant_columns << " /* constant columns */\n";
+  }
+  c << "\n#endif /* LPVFE_CONFIG_H */\n";
   return c.str();
 }
 
@@ -213,25 +245,104 @@ std::string dataSource(const Design& d, const Target& t, const FlopCount& flops,
   const lpvfe_rate_design& rate = damper.rate;
   const lpvfe_spring_design& spring = lpv.spring;
   const lpvfe_verdict_design& verdict = d.verdict.kernelDesign();
-  const std::size_t n = lpv.states, points = lpv.grid_points;
-  *table_bytes = t.realBytes() * points * (1 + n * (n + 6)) + sizeof(lpvfe_segment) * lpv.segment_count;
+  const std::size_t n = lpv.states;
   std::ostringstream c;
-  c << "/* ---- The design's tables: the gains file's [discrete] exact first-order hold at T = " << g.sample_time << " s.\n"
-    << " * x[k] = Phi(r) x[k-1] + Gamma(r) v[k-1] + GammaRamp(r) (v[k] - v[k-1]), v = [z_def; zs_ddot; u], r the\n"
-    << " * interval's mean rho, each matrix row-major per grid point, linear in rho between points of one segment. */\n"
-    << realTable("lpvfe_rho_grid", lpv.grid, points, 1, 6, t, "discrete.rho_grid", "N")
+  // The compact schedule needs only the segments' end points of the grid.
+  std::vector<double> grid;
+  std::vector<lpvfe_segment> segments;
+  for (unsigned k = 0; k < lpv.segment_count; ++k) {
+    lpvfe_segment s = lpv.segments[k];
+    if (lpv.smooth) {
+      grid.push_back(lpv.grid[s.first]);
+      grid.push_back(lpv.grid[s.last]);
+      s.first = static_cast<unsigned short>(2 * k);
+      s.last = static_cast<unsigned short>(2 * k + 1);
+    }
+    segments.push_back(s);
+  }
+  if (!lpv.smooth) grid.assign(lpv.grid, lpv.grid + lpv.grid_points);
+  const std::size_t points = grid.size();
+  std::size_t blocks = 0, constants = 0, quadratics = 0;
+  if (lpv.smooth) {
+    for (unsigned k = 0; k < lpv.segment_count; ++k) blocks = std::max<std::size_t>(blocks, lpv.smooth_segments[k].block + 1u);
+    for (std::size_t r = 0; r < n; ++r) {
+      const std::size_t cc = lpv.row_varying[r] ? 0 : lpv.constant_columns;
+      constants += cc;
+      quadratics += lpv.columns - cc;
+    }
+    std::size_t reals = points + 2 * lpv.segment_count;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      reals += (b == 0 || lpv.smooth_blocks[b].constant != lpv.smooth_blocks[0].constant ? constants : 0) +
+               (lpv.smooth_blocks[b].degree + 1) * quadratics;
+    }
+    *table_bytes = t.realBytes() * reals + sizeof(lpvfe_segment) * lpv.segment_count + lpv.columns + n;
+  } else {
+    *table_bytes = t.realBytes() * points * (1 + n * (n + 6)) + sizeof(lpvfe_segment) * lpv.segment_count;
+  }
+  if (lpv.smooth) {
+    c << "/* ---- The design's compact schedule, derived by the library (estimation::LpvObserver) from the gains file's\n"
+      << " * [discrete] exact first-order hold at T = " << g.sample_time << " s (docs/embedded.md, \"The compact schedule\").\n"
+      << " * x[k] = M(r) z, M = [Phi Gamma GammaRamp], z = [x[k-1]; v[k-1]; v[k] - v[k-1]], v = [z_def; zs_ddot"
+      << (lpv.spring.compensate ? "; u" : "") << "], r the interval's\n"
+      << " * mean rho. Per block: the constant entries, then c0, c1, c2 of c0 + t (c1 + t c2) per varying entry. */\n";
+  } else {
+    c << "/* ---- The design's tables: the gains file's [discrete] exact first-order hold at T = " << g.sample_time << " s.\n"
+      << " * x[k] = Phi(r) x[k-1] + Gamma(r) v[k-1] + GammaRamp(r) (v[k] - v[k-1]), v = [z_def; zs_ddot; u], r the\n"
+      << " * interval's mean rho, each matrix row-major per grid point, linear in rho between points of one segment. */\n";
+  }
+  c << realTable("lpvfe_rho_grid", grid.data(), points, 1, 6, t, "discrete.rho_grid", lpv.smooth ? "N: the segments' ends" : "N")
     << "\n/* Segments: grid index ranges [first, last]; frozen: the band |rho| < rho_eps where alpha is held. */\n"
     << "static const lpvfe_segment lpvfe_segments[" << lpv.segment_count << "] = {\n";
   for (unsigned k = 0; k < lpv.segment_count; ++k) {
-    const lpvfe_segment& s = lpv.segments[k];
+    const lpvfe_segment& s = segments[k];
     c << "  {" << s.first << "u, " << s.last << "u, " << static_cast<int>(s.frozen) << "u}" << (k + 1 < lpv.segment_count ? "," : "")
-      << " /* rho in [" << lpv.grid[s.first] << ", " << lpv.grid[s.last] << "] N */\n";
+      << " /* rho in [" << grid[s.first] << ", " << grid[s.last] << "] N */\n";
   }
-  c << "};\n\n"
-    << realTable("lpvfe_phi", lpv.phi, points * n * n, n * n, n, t, "discrete.phi", "Phi, 1 and s per unit state")
-    << realTable("lpvfe_gamma", lpv.gamma, points * n * 3, n * 3, 3, t, "discrete.gamma", "Gamma: columns z_def m, zs_ddot m/s^2, u N")
-    << realTable("lpvfe_gamma_ramp", lpv.gamma_ramp, points * n * 3, n * 3, 3, t, "discrete.gamma_ramp", "GammaRamp: the same columns")
-    << "\n";
+  c << "};\n\n";
+  if (lpv.smooth) {
+    // constants shared by blocks (the same array in the library) are printed once
+    std::vector<std::size_t> constant_of(blocks);
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::string name = std::to_string(b);
+      constant_of[b] = b;
+      for (std::size_t e = 0; e < b; ++e) {
+        if (lpv.smooth_blocks[e].constant == lpv.smooth_blocks[b].constant) {
+          constant_of[b] = constant_of[e];
+          break;
+        }
+      }
+      if (constants > 0 && constant_of[b] == b) {
+        c << realTable("lpvfe_constant_" + name, lpv.smooth_blocks[b].constant, constants, 1, lpv.constant_columns, t,
+                       "compact schedule", "block " + name + ": the constant entries, per row");
+      }
+      const unsigned degree = lpv.smooth_blocks[b].degree;
+      c << realTable("lpvfe_varying_" + name, lpv.smooth_blocks[b].varying, (degree + 1) * quadratics, 1, 2 * (degree + 1), t,
+                     "compact schedule", "block " + name + (degree == 2 ? ": c0, c1, c2" : ": c0, c1") + " per varying entry");
+    }
+    c << "static const lpvfe_smooth_block lpvfe_smooth_blocks[" << blocks << "] = {";
+    for (std::size_t b = 0; b < blocks; ++b) {
+      c << (b ? ", " : "") << "{" << (constants > 0 ? "lpvfe_constant_" + std::to_string(constant_of[b]) : std::string("0"))
+        << ", lpvfe_varying_" << b << ", " << lpv.smooth_blocks[b].degree << "u}";
+    }
+    c << "};\n/* Per segment: its block, mirrored (M(-r) = S M(r) diag(S, I)), centre (N) and scale (1/N) of t. */\n"
+      << "static const lpvfe_smooth_segment lpvfe_smooth_segments[" << lpv.segment_count << "] = {\n";
+    for (unsigned k = 0; k < lpv.segment_count; ++k) {
+      const lpvfe_smooth_segment& s = lpv.smooth_segments[k];
+      c << "  {" << static_cast<int>(s.block) << "u, " << static_cast<int>(s.mirror) << "u, " << t.lit(s.centre) << ", " << t.lit(s.scale)
+        << "}" << (k + 1 < lpv.segment_count ? "," : "") << "\n";
+    }
+    c << "};\n/* Where each column of z goes, the constant ones first; rows of 1 hold only quadratics. */\n"
+      << "static const unsigned char lpvfe_column_position[" << lpv.columns << "] = {";
+    for (unsigned j = 0; j < lpv.columns; ++j) c << (j ? ", " : "") << static_cast<int>(lpv.column_position[j]) << "u";
+    c << "};\nstatic const unsigned char lpvfe_row_varying[" << n << "] = {";
+    for (unsigned r = 0; r < n; ++r) c << (r ? ", " : "") << static_cast<int>(lpv.row_varying[r]) << "u";
+    c << "};\n\n";
+  } else {
+    c << realTable("lpvfe_phi", lpv.phi, points * n * n, n * n, n, t, "discrete.phi", "Phi, 1 and s per unit state")
+      << realTable("lpvfe_gamma", lpv.gamma, points * n * 3, n * 3, 3, t, "discrete.gamma", "Gamma: columns z_def m, zs_ddot m/s^2, u N")
+      << realTable("lpvfe_gamma_ramp", lpv.gamma_ramp, points * n * 3, n * 3, 3, t, "discrete.gamma_ramp", "GammaRamp: the same columns")
+      << "\n";
+  }
   const auto lit = [&t](double v, const char* field) { return t.lit(v, field); };
   c << "/* ---- Every constant of the estimator, as the library derives it (estimation::LpvObserver, FaultVerdict). */\n"
     << "static const lpvfe_estimator_design lpvfe_design = {\n"
@@ -264,7 +375,11 @@ std::string dataSource(const Design& d, const Target& t, const FlopCount& flops,
     << "    .states = " << lpv.states << "u,\n    .alpha_index = " << lpv.alpha_index << "u,\n"
     << "    .grid_points = " << points << "u,\n    .grid = lpvfe_rho_grid,\n"
     << "    .segment_count = " << lpv.segment_count << "u,\n    .segments = lpvfe_segments,\n"
-    << "    .phi = lpvfe_phi,\n    .gamma = lpvfe_gamma,\n    .gamma_ramp = lpvfe_gamma_ramp,\n"
+    << (lpv.smooth ? std::string("    .phi = 0,\n    .gamma = 0,\n    .gamma_ramp = 0,\n    .smooth = 1,\n    .columns = ") +
+                         std::to_string(lpv.columns) + "u,\n    .constant_columns = " + std::to_string(lpv.constant_columns) +
+                         "u,\n    .column_position = lpvfe_column_position,\n    .row_varying = lpvfe_row_varying,\n"
+                         "    .smooth_segments = lpvfe_smooth_segments,\n    .smooth_blocks = lpvfe_smooth_blocks,\n"
+                   : std::string("    .phi = lpvfe_phi,\n    .gamma = lpvfe_gamma,\n    .gamma_ramp = lpvfe_gamma_ramp,\n    .smooth = 0,\n"))
     << "    .rho_max = " << lit(lpv.rho_max, "design.rho_max") << ", /* N */\n"
     << "    .rho_eps = " << lit(lpv.rho_eps, "design.rho_eps") << ", /* N: alpha held for |rho| < rho_eps (banded) */\n"
     << "    .banded = " << lpv.banded << ", /* " << g.scheduling << " schedule */\n"

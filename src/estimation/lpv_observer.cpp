@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "lpvfe/vehicle/corner_forces.h"
@@ -12,6 +13,12 @@ namespace lpvfe::estimation {
 struct LpvObserver::Tables {
   std::vector<double> grid, phi, gamma, gamma_ramp;
   std::vector<lpvfe_segment> segments;
+  // the compact schedule (kernel layout): per block its constants and quadratics
+  std::vector<std::vector<double>> constants, varying;
+  std::vector<lpvfe_smooth_block> blocks;
+  std::vector<lpvfe_smooth_segment> smooth_segments;
+  std::vector<unsigned char> column_order, column_position, row_varying;
+  ScheduleReport report;
   lpvfe_lpv_design design{};
   Tables() = default;
   Tables(const Tables&) = delete;  // the design points into the vectors
@@ -40,7 +47,268 @@ lpvfe_spring_design springDesign(const vehicle::VehicleParameters& vehicle, bool
   return d;
 }
 
+// Spectral radius of Phi, the alpha mode left out where alpha is held (an identity row or column), as the
+// gains file's check (io/gains_checks.cpp) computes it.
+double radiusOfMovingModes(const Eigen::MatrixXd& phi, Eigen::Index alpha) {
+  const auto unit = [alpha](const Eigen::VectorXd& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (std::abs(v(i) - (i == alpha ? 1.0 : 0.0)) > 1e-12) return false;
+    }
+    return true;
+  };
+  const Eigen::Index n = phi.rows();
+  if (!unit(phi.row(alpha).transpose()) && !unit(phi.col(alpha))) return phi.eigenvalues().cwiseAbs().maxCoeff();
+  Eigen::MatrixXd reduced(n - 1, n - 1);
+  for (Eigen::Index i = 0, r = 0; i < n; ++i) {
+    if (i == alpha) continue;
+    for (Eigen::Index j = 0, c = 0; j < n; ++j) {
+      if (j != alpha) reduced(r, c++) = phi(i, j);
+    }
+    ++r;
+  }
+  return reduced.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+// The design's matrices at a rho of segment k (either schedule) as one n x (n + 6) matrix [Phi Gamma GammaRamp].
+Eigen::MatrixXd scheduleMatrix(const lpvfe_lpv_design& d, unsigned k, double rho) {
+  const Eigen::Index n = d.states;
+  std::vector<double> phi(n * n), gamma(n * 3), ramp(n * 3);
+  lpvfe_lpv_schedule(&d, k, rho, phi.data(), gamma.data(), ramp.data());
+  Eigen::MatrixXd m(n, n + 6);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) m(i, j) = phi[i * n + j];
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      m(i, n + j) = gamma[i * 3 + j];
+      m(i, n + 3 + j) = ramp[i * 3 + j];
+    }
+  }
+  return m;
+}
+
 }  // namespace
+
+// The compact schedule of `t` (its table and segments filled, its design complete with smooth = 0): built,
+// checked against the table, and switched on if it passes; the report says what happened.
+void LpvObserver::buildSmoothSchedule(Tables& t, const io::GainsFile& g, double tolerance) {
+  ScheduleReport& report = t.report;
+  lpvfe_lpv_design& d = t.design;
+  const Eigen::Index n = d.states, a = d.alpha_index;
+  const Eigen::Index inputs = d.spring.compensate ? 3 : 2;
+  const Eigen::Index m = n + 2 * inputs;
+  const std::size_t points = t.grid.size();
+  const std::size_t count = t.segments.size();
+  // [Phi Gamma GammaRamp] of each grid point, the used input columns only, and each column's scale.
+  std::vector<Eigen::MatrixXd> table(points, Eigen::MatrixXd(n, m));
+  Eigen::VectorXd scale = Eigen::VectorXd::Zero(m);
+  for (std::size_t i = 0; i < points; ++i) {
+    table[i] << g.phi[i], g.gamma[i].leftCols(inputs), g.gamma_ramp[i].leftCols(inputs);
+    scale = scale.cwiseMax(table[i].cwiseAbs().colwise().maxCoeff().transpose());
+  }
+  for (Eigen::Index j = 0; j < m; ++j) {
+    if (!(scale(j) > 0.0)) scale(j) = 1.0;  // a zero column: absolute errors
+  }
+  for (const Eigen::MatrixXd& entry : table) {
+    if (!entry.allFinite()) {
+      report.reason = "the table has an entry that is not finite";
+      return;
+    }
+  }
+  const auto sign = [a](Eigen::Index i) { return i == a ? -1.0 : 1.0; };  // S on rows, diag(S, I) on columns
+  const auto middle = [&t](const lpvfe_segment& s) { return 0.5 * (t.grid[s.first] + t.grid[s.last]); };
+
+  // Mirror images: a segment of rho < 0 whose grid and matrices are those of a segment of rho > 0 reflected.
+  std::vector<int> mirror_of(count, -1);
+  for (std::size_t k = 0; k < count; ++k) {
+    const lpvfe_segment& neg = t.segments[k];
+    if (!(middle(neg) < 0.0)) continue;
+    for (std::size_t j = 0; j < count && mirror_of[k] < 0; ++j) {
+      const lpvfe_segment& pos = t.segments[j];
+      if (pos.frozen != neg.frozen || pos.last - pos.first != neg.last - neg.first || !(middle(pos) > 0.0)) continue;
+      bool same = true;
+      double worst = 0.0;
+      for (unsigned q = 0; same && q <= static_cast<unsigned>(neg.last - neg.first); ++q) {
+        const std::size_t i = neg.first + q, i_mirror = pos.last - q;
+        same = std::abs(t.grid[i] + t.grid[i_mirror]) <= 1e-12 * std::max(1.0, std::abs(t.grid[i]));
+        for (Eigen::Index r = 0; same && r < n; ++r) {
+          for (Eigen::Index c = 0; c < m; ++c) {
+            const double reflected = sign(r) * (c < n ? sign(c) : 1.0) * table[i_mirror](r, c);
+            worst = std::max(worst, std::abs(table[i](r, c) - reflected) / scale(c));
+          }
+        }
+        same = same && worst <= kMirrorTolerance;
+      }
+      if (same) {
+        mirror_of[k] = static_cast<int>(j);
+        report.mirror_error = std::max(report.mirror_error, worst);
+      }
+    }
+  }
+
+  // Per stored segment and entry: constant (its mean), or the least-squares line if it fits to rounding, else
+  // the least-squares quadratic; in t = (rho - centre) scale in [-1, 1].
+  struct Fit {
+    double centre = 0.0, scale = 0.0;
+    std::vector<Eigen::Vector3d> coefficients;  // per entry, row-major n x m
+    std::vector<bool> constant;
+    unsigned degree = 1;
+  };
+  std::vector<Fit> fits;
+  std::vector<int> block_of(count, -1);
+  for (std::size_t k = 0; k < count; ++k) {
+    if (mirror_of[k] >= 0) continue;
+    const lpvfe_segment& seg = t.segments[k];
+    const Eigen::Index q = seg.last - seg.first + 1;
+    Fit f;
+    f.centre = middle(seg);
+    f.scale = 2.0 / (t.grid[seg.last] - t.grid[seg.first]);
+    Eigen::MatrixXd V(q, 3);
+    for (Eigen::Index i = 0; i < q; ++i) {
+      const double x = (t.grid[seg.first + i] - f.centre) * f.scale;
+      V.row(i) << 1.0, x, x * x;
+    }
+    const Eigen::HouseholderQR<Eigen::MatrixXd> line(V.leftCols(2)), quadratic(V);
+    for (Eigen::Index r = 0; r < n; ++r) {
+      for (Eigen::Index c = 0; c < m; ++c) {
+        Eigen::VectorXd y(q);
+        for (Eigen::Index i = 0; i < q; ++i) y(i) = table[seg.first + i](r, c);
+        const double mean = y.mean();
+        Eigen::Vector3d coefficient(mean, 0.0, 0.0);
+        const bool constant = (y.array() - mean).abs().maxCoeff() <= kConstantTolerance * scale(c);
+        if (!constant) {
+          const Eigen::Vector2d l = line.solve(y);
+          if ((V.leftCols(2) * l - y).cwiseAbs().maxCoeff() <= 1e-10 * scale(c) || q < 3) {
+            coefficient << l(0), l(1), 0.0;
+            report.max_degree = std::max(report.max_degree, 1);
+          } else {
+            coefficient = quadratic.solve(y);
+            report.max_degree = 2;
+            f.degree = 2;
+          }
+        }
+        f.coefficients.push_back(coefficient);
+        f.constant.push_back(constant);
+      }
+    }
+    block_of[k] = static_cast<int>(fits.size());
+    fits.push_back(std::move(f));
+  }
+
+  // One layout for every block: rows with more than half their entries varying hold only quadratics; in the
+  // other rows the columns that vary anywhere are quadratics and the rest constants.
+  std::vector<bool> varies(static_cast<std::size_t>(n * m), false);
+  for (const Fit& f : fits) {
+    for (std::size_t e = 0; e < varies.size(); ++e) varies[e] = varies[e] || !f.constant[e];
+  }
+  t.row_varying.assign(static_cast<std::size_t>(n), 0);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    int varying = 0;
+    for (Eigen::Index c = 0; c < m; ++c) varying += varies[r * m + c] ? 1 : 0;
+    t.row_varying[r] = 2 * varying > m ? 1 : 0;
+  }
+  std::vector<bool> column_varies(static_cast<std::size_t>(m), false);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    if (t.row_varying[r]) continue;
+    for (Eigen::Index c = 0; c < m; ++c) column_varies[c] = column_varies[c] || varies[r * m + c];
+  }
+  t.column_order.clear();
+  for (const bool second : {false, true}) {
+    for (Eigen::Index c = 0; c < m; ++c) {
+      if (column_varies[c] == second) t.column_order.push_back(static_cast<unsigned char>(c));
+    }
+  }
+  t.column_position.assign(t.column_order.size(), 0);
+  for (std::size_t j = 0; j < t.column_order.size(); ++j) t.column_position[t.column_order[j]] = static_cast<unsigned char>(j);
+  const Eigen::Index constant_columns =
+      static_cast<Eigen::Index>(std::count(column_varies.begin(), column_varies.end(), false));
+  t.constants.clear();
+  t.varying.clear();
+  for (const Fit& f : fits) {
+    std::vector<double> constants, varying;
+    for (Eigen::Index r = 0; r < n; ++r) {
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const Eigen::Vector3d& c = f.coefficients[r * m + t.column_order[j]];
+        if (!t.row_varying[r] && j < constant_columns) {
+          constants.push_back(c(0));
+        } else {
+          varying.insert(varying.end(), {c(0), c(1)});
+          if (f.degree == 2) varying.push_back(c(2));
+        }
+      }
+    }
+    t.constants.push_back(std::move(constants));
+    t.varying.push_back(std::move(varying));
+  }
+  // The constants stored once if every block has the same to a tenth of the tolerance (of the column's scale);
+  // the check against the table below covers the difference.
+  bool shared = true;
+  for (std::size_t b = 1; b < fits.size() && shared; ++b) {
+    std::size_t e = 0;
+    for (Eigen::Index r = 0; r < n; ++r) {
+      if (t.row_varying[r]) continue;
+      for (Eigen::Index j = 0; j < constant_columns; ++j, ++e) {
+        shared = shared && std::abs(t.constants[b][e] - t.constants[0][e]) <= 0.1 * tolerance * scale(t.column_order[j]);
+      }
+    }
+  }
+  report.shared_constants = shared;
+  t.blocks.clear();
+  for (std::size_t b = 0; b < fits.size(); ++b) {
+    t.blocks.push_back({t.constants[shared ? 0 : b].data(), t.varying[b].data(), fits[b].degree});
+  }
+  t.smooth_segments.clear();
+  for (std::size_t k = 0; k < count; ++k) {
+    const int b = mirror_of[k] >= 0 ? block_of[mirror_of[k]] : block_of[k];
+    t.smooth_segments.push_back({static_cast<unsigned char>(b), static_cast<unsigned char>(mirror_of[k] >= 0 ? 1 : 0),
+                                 fits[b].centre, fits[b].scale});
+  }
+  report.blocks = static_cast<int>(fits.size());
+  report.mirrored = static_cast<int>(std::count_if(mirror_of.begin(), mirror_of.end(), [](int j) { return j >= 0; }));
+  report.constant_entries = static_cast<int>(t.constants.empty() ? 0 : t.constants[0].size());
+  report.varying_entries = static_cast<int>(n * m) - report.constant_entries;
+
+  lpvfe_lpv_design smooth = d;
+  smooth.smooth = 1;
+  smooth.columns = static_cast<unsigned>(m);
+  smooth.constant_columns = static_cast<unsigned>(constant_columns);
+  smooth.column_position = t.column_position.data();
+  smooth.row_varying = t.row_varying.data();
+  smooth.smooth_segments = t.smooth_segments.data();
+  smooth.smooth_blocks = t.blocks.data();
+
+  // The checks: against the table at every grid point of every segment (mirrored ones included), and the
+  // stability of the compact Phi at the grid points and the interval midpoints.
+  const auto used = [n, inputs](const Eigen::MatrixXd& full) {
+    Eigen::MatrixXd out(n, n + 2 * inputs);
+    out << full.leftCols(n), full.middleCols(n, inputs), full.middleCols(n + 3, inputs);
+    return out;
+  };
+  const double bound = std::exp(-g.decay_rate * g.sample_time);
+  for (std::size_t k = 0; k < count; ++k) {
+    const lpvfe_segment& seg = t.segments[k];
+    for (unsigned i = seg.first; i <= seg.last; ++i) {
+      const Eigen::MatrixXd compact = used(scheduleMatrix(smooth, static_cast<unsigned>(k), t.grid[i]));
+      for (Eigen::Index c = 0; c < m; ++c) {
+        report.fit_error = std::max(report.fit_error, (compact.col(c) - table[i].col(c)).cwiseAbs().maxCoeff() / scale(c));
+      }
+      for (const double rho : {t.grid[i], i < seg.last ? 0.5 * (t.grid[i] + t.grid[i + 1]) : t.grid[i]}) {
+        const double compact_radius = radiusOfMovingModes(scheduleMatrix(smooth, static_cast<unsigned>(k), rho).leftCols(n), a);
+        const double table_radius = radiusOfMovingModes(scheduleMatrix(d, static_cast<unsigned>(k), rho).leftCols(n), a);
+        const double margin = compact_radius - std::max(bound, table_radius);
+        report.radius_margin = std::max(report.radius_margin, margin);
+      }
+    }
+  }
+  std::ostringstream reason;
+  if (!std::isfinite(report.fit_error) || report.fit_error > tolerance) {
+    reason << "the compact schedule differs from the table by " << report.fit_error << " of a column's scale (tolerance "
+           << tolerance << ")";
+  } else if (!(report.radius_margin <= kRadiusTolerance)) {
+    reason << "the compact schedule's Phi is less stable than the bound by " << report.radius_margin;
+  }
+  report.reason = reason.str();
+  report.smooth = report.reason.empty();
+  if (report.smooth) d = smooth;
+}
 
 LpvObserver::LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& options)
     : vehicle_(gains.vehicle), sample_time_(gains.sample_time), delay_(0) {
@@ -100,11 +368,29 @@ LpvObserver::LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& o
   d.alpha_initial = options.alpha_initial;
   d.alpha_min = options.alpha_min;
   d.alpha_max = options.alpha_max;
+  d.smooth = 0;
+  if (options.smooth_schedule) {
+    buildSmoothSchedule(*tables, gains, options.smooth_tolerance);
+  } else {
+    tables->report.reason = "off (LpvObserverOptions::smooth_schedule)";
+  }
   tables_ = std::move(tables);
   reset();
 }
 
 const lpvfe_lpv_design& LpvObserver::kernelDesign() const { return tables_->design; }
+
+const ScheduleReport& LpvObserver::schedule() const { return tables_->report; }
+
+void LpvObserver::scheduleAt(double rho, Matrix& phi, InputMatrix& gamma, InputMatrix& gamma_ramp) const {
+  const lpvfe_lpv_design& d = tables_->design;
+  const double r = std::clamp(rho, -d.rho_max, d.rho_max);
+  const Eigen::MatrixXd m = scheduleMatrix(d, d.segment_count, r);
+  const Eigen::Index n = d.states;
+  phi = m.leftCols(n);
+  gamma = m.middleCols(n, 3);
+  gamma_ramp = m.rightCols(3);
+}
 
 void LpvObserver::reset() {
   lpvfe_lpv_reset(&tables_->design, &state_);

@@ -13,6 +13,35 @@
 #endif
 #endif
 
+/* The estimator's parts are external functions in the library's build (its wrappers call them); with
+ * LPVFE_FULL_API 0 (generated code) only lpvfe_estimator_* and lpvfe_gate_ring_bytes are, and the parts are
+ * static, so the compiler keeps one inlined copy of each instead of a callable one as well. */
+#if LPVFE_FULL_API
+#define LPVFE_PART
+#else
+#define LPVFE_PART static
+#endif
+
+#if LPVFE_ALPHA_STATE >= 0
+#define LPVFE_A(d) ((unsigned)LPVFE_ALPHA_STATE)
+#else
+#define LPVFE_A(d) ((d)->alpha_index)
+#endif
+#if LPVFE_SMOOTH_COLUMNS > 0
+#define LPVFE_COLUMNS(d) ((unsigned)LPVFE_SMOOTH_COLUMNS)
+#define LPVFE_CONSTANTS(d) ((unsigned)LPVFE_SMOOTH_CONSTANTS)
+#else
+#define LPVFE_COLUMNS(d) ((d)->columns)
+#define LPVFE_CONSTANTS(d) ((d)->constant_columns)
+#endif
+#if LPVFE_FIXED_RATE_WINDOW
+#define LPVFE_WINDOW(d) ((unsigned)LPVFE_MAX_RATE_WINDOW)
+#define LPVFE_DELAY(d) ((unsigned)LPVFE_MAX_RATE_DELAY)
+#else
+#define LPVFE_WINDOW(d) ((d)->window)
+#define LPVFE_DELAY(d) ((d)->delay)
+#endif
+
 /* A literal of the real type: exact for the few constants used (0, 0.5, 1, 2), and no double arithmetic in
  * the float build. */
 #define LPVFE_C(x) ((lpvfe_real)(x))
@@ -21,21 +50,22 @@
 static lpvfe_real lpvfe_abs(lpvfe_real v) { return v < LPVFE_C(0) ? -v : v; }
 static lpvfe_real lpvfe_clamp(lpvfe_real v, lpvfe_real lo, lpvfe_real hi) { return v < lo ? lo : (hi < v ? hi : v); }
 
+#if LPVFE_CAUSAL_RATE
 /* ---- Derivative filter: direct form I on z_k - z_{k-2}, so a static deflection offset cancels exactly ---- */
-void lpvfe_filter_reset(lpvfe_filter_state *s)
+LPVFE_PART void lpvfe_filter_reset(lpvfe_filter_state *s)
 {
   s->x1 = s->x2 = s->y1 = s->y2 = LPVFE_C(0);
   s->initialised = 0;
 }
 
-void lpvfe_filter_reset_at(lpvfe_filter_state *s, lpvfe_real z0)
+LPVFE_PART void lpvfe_filter_reset_at(lpvfe_filter_state *s, lpvfe_real z0)
 {
   s->x1 = s->x2 = z0;
   s->y1 = s->y2 = LPVFE_C(0);
   s->initialised = 1;
 }
 
-lpvfe_real lpvfe_filter_step(const lpvfe_filter_design *d, lpvfe_filter_state *s, lpvfe_real z)
+LPVFE_PART lpvfe_real lpvfe_filter_step(const lpvfe_filter_design *d, lpvfe_filter_state *s, lpvfe_real z)
 {
   lpvfe_real y;
   if (!s->initialised) lpvfe_filter_reset_at(s, z); /* at rest on the first sample: output 0 */
@@ -46,47 +76,102 @@ lpvfe_real lpvfe_filter_step(const lpvfe_filter_design *d, lpvfe_filter_state *s
   s->y1 = y;
   return y;
 }
+#endif
 
 /* ---- Rate estimator ---------------------------------------------------------------------------------- */
-void lpvfe_rate_reset(lpvfe_rate_state *s)
+LPVFE_PART void lpvfe_rate_reset(lpvfe_rate_state *s)
 {
+#if LPVFE_CAUSAL_RATE
   lpvfe_filter_reset(&s->filter);
+#endif
   s->started = 0;
-  s->newest = 0;
+#if LPVFE_CENTRED_RATE
+  s->newest = s->oldest_lagged = 0;
+#endif
 }
 
-const lpvfe_input *lpvfe_rate_step(const lpvfe_rate_design *d, lpvfe_rate_state *s, const lpvfe_input *raw)
+LPVFE_PART const lpvfe_input *lpvfe_rate_step(const lpvfe_rate_design *d, lpvfe_rate_state *s, const lpvfe_input *raw)
 {
-  unsigned i, j, centre;
+#if LPVFE_CENTRED_RATE
+  unsigned i, j, ahead, behind, lagged;
+  const unsigned window = LPVFE_WINDOW(d), lags = LPVFE_DELAY(d);
   lpvfe_real rate = LPVFE_C(0);
+#endif
+#if LPVFE_CAUSAL_RATE
   if (!d->centred) {
     /* the filter runs even when a rate is measured, so a log may mix both */
     const lpvfe_real filtered = lpvfe_filter_step(&d->filter, &s->filter, raw->z_def);
     s->aligned = *raw;
+#if LPVFE_MEASURED_RATE
     if (!raw->has_z_def_dot) s->aligned.z_def_dot = filtered;
+#else
+    s->aligned.has_z_def_dot = 0;
+    s->aligned.z_def_dot = filtered;
+#endif
     return &s->aligned;
   }
+#endif
+#if LPVFE_CENTRED_RATE
   if (!s->started) {
-    for (i = 0; i < d->window; ++i) s->ring[i] = *raw; /* at rest on the first sample */
+    /* at rest on the first sample */
+    for (i = 0; i < window; ++i) s->z_def[i] = raw->z_def;
+    for (i = 0; i < lags; ++i) {
+      s->zs_ddot[i] = raw->zs_ddot;
+      s->d_c[i] = raw->d_c;
+#if LPVFE_MEASURED_RATE
+      s->z_def_dot[i] = raw->z_def_dot;
+      s->has_z_def_dot[i] = (unsigned char)(raw->has_z_def_dot != 0);
+#endif
+    }
     s->started = 1;
   }
-  s->newest = (s->newest + 1u) % d->window;
-  s->ring[s->newest] = *raw;
+  /* indices advance by a compare, not a division (%) */
+  s->newest = (unsigned short)(s->newest + 1u == window ? 0u : s->newest + 1u);
+  s->z_def[s->newest] = raw->z_def;
   /* v = sum_{j=1..h} c_j (z[c + j] - z[c - j]) around the centre c = k - h: antisymmetric weights on
    * differences, so a constant (or a large static offset) cancels exactly. */
-  centre = (s->newest + d->window - d->delay) % d->window;
-  for (j = 1u; j <= d->delay; ++j) {
-    const lpvfe_real ahead = s->ring[(centre + j) % d->window].z_def;
-    const lpvfe_real behind = s->ring[(centre + d->window - j) % d->window].z_def;
-    rate += d->coefficients[j] * (ahead - behind);
+  ahead = s->newest + window - lags;
+  if (ahead >= window) ahead -= window;
+  behind = ahead;
+  s->aligned.z_def = s->z_def[ahead];
+  for (j = 1u; j <= lags; ++j) {
+    ahead = ahead + 1u == window ? 0u : ahead + 1u;
+    behind = behind == 0u ? window - 1u : behind - 1u;
+    rate += d->coefficients[j] * (s->z_def[ahead] - s->z_def[behind]);
   }
-  s->aligned = s->ring[centre];
-  if (!s->aligned.has_z_def_dot) s->aligned.z_def_dot = rate;
+  s->aligned.z_def_dot = rate;
+  if (lags == 0u) {
+    s->aligned.zs_ddot = raw->zs_ddot;
+    s->aligned.d_c = raw->d_c;
+#if LPVFE_MEASURED_RATE
+    s->aligned.has_z_def_dot = raw->has_z_def_dot != 0;
+    if (raw->has_z_def_dot) s->aligned.z_def_dot = raw->z_def_dot;
+#else
+    s->aligned.has_z_def_dot = 0;
+#endif
+    return &s->aligned;
+  }
+  /* sample k - delay is the oldest of the short rings: read it, then sample k takes its slot */
+  lagged = s->oldest_lagged;
+  s->oldest_lagged = (unsigned short)(lagged + 1u == lags ? 0u : lagged + 1u);
+  s->aligned.zs_ddot = s->zs_ddot[lagged];
+  s->aligned.d_c = s->d_c[lagged];
+  s->zs_ddot[lagged] = raw->zs_ddot;
+  s->d_c[lagged] = raw->d_c;
+#if LPVFE_MEASURED_RATE
+  s->aligned.has_z_def_dot = s->has_z_def_dot[lagged];
+  if (s->has_z_def_dot[lagged]) s->aligned.z_def_dot = s->z_def_dot[lagged];
+  s->z_def_dot[lagged] = raw->z_def_dot;
+  s->has_z_def_dot[lagged] = (unsigned char)(raw->has_z_def_dot != 0);
+#else
+  s->aligned.has_z_def_dot = 0;
+#endif
+#endif
   return &s->aligned;
 }
 
 /* ---- Online damper model ------------------------------------------------------------------------------- */
-void lpvfe_damper_reset(lpvfe_damper_state *s)
+LPVFE_PART void lpvfe_damper_reset(lpvfe_damper_state *s)
 {
   lpvfe_rate_reset(&s->rate);
   s->force = LPVFE_C(0);
@@ -95,7 +180,7 @@ void lpvfe_damper_reset(lpvfe_damper_state *s)
 }
 
 /* beta1 d_c^beta2 (N), the duty clamped to [0, 1] (the library refuses one outside before it gets here). */
-lpvfe_real lpvfe_damper_controlled_force(const lpvfe_damper_design *d, lpvfe_real d_c)
+LPVFE_PART lpvfe_real lpvfe_damper_controlled_force(const lpvfe_damper_design *d, lpvfe_real d_c)
 {
   const lpvfe_real duty = lpvfe_clamp(d_c, LPVFE_C(0), LPVFE_C(1));
 #if LPVFE_USE_MATH
@@ -105,7 +190,7 @@ lpvfe_real lpvfe_damper_controlled_force(const lpvfe_damper_design *d, lpvfe_rea
 }
 
 /* k_nom z_def + c_nom z_def_dot + controlled sign(z_def_dot), clipped at +-force_max (eq 13), N. */
-lpvfe_real lpvfe_damper_static_force(const lpvfe_damper_design *d, lpvfe_real z_def, lpvfe_real z_def_dot,
+LPVFE_PART lpvfe_real lpvfe_damper_static_force(const lpvfe_damper_design *d, lpvfe_real z_def, lpvfe_real z_def_dot,
                                      lpvfe_real controlled)
 {
   lpvfe_real sign = (lpvfe_real)((z_def_dot > LPVFE_C(0)) - (z_def_dot < LPVFE_C(0)));
@@ -119,7 +204,7 @@ lpvfe_real lpvfe_damper_static_force(const lpvfe_damper_design *d, lpvfe_real z_
 
 /* tau F' + F = F_static, exact for F_static linear over the sample (first-order hold), both ends with the
  * interval's duty: F[k] = a F[k-1] + (1 - a) S0 + (S1 - S0) (1 - (tau/T)(1 - a)). */
-lpvfe_real lpvfe_damper_step(const lpvfe_damper_design *d, lpvfe_damper_state *s, const lpvfe_input *raw)
+LPVFE_PART lpvfe_real lpvfe_damper_step(const lpvfe_damper_design *d, lpvfe_damper_state *s, const lpvfe_input *raw)
 {
   const lpvfe_input *in = lpvfe_rate_step(&d->rate, &s->rate, raw);
   const lpvfe_real rate = in->z_def_dot;
@@ -137,20 +222,35 @@ lpvfe_real lpvfe_damper_step(const lpvfe_damper_design *d, lpvfe_damper_state *s
 }
 
 /* ---- Spring: k_s z + k_s3 z^3 + bump stops, N ---------------------------------------------------------- */
-lpvfe_real lpvfe_spring_force(const lpvfe_spring_design *d, lpvfe_real z_def)
+#if LPVFE_NONLINEAR_SPRING || LPVFE_FULL_API
+LPVFE_PART lpvfe_real lpvfe_spring_force(const lpvfe_spring_design *d, lpvfe_real z_def)
 {
   lpvfe_real force = d->k_s * z_def;
+#if LPVFE_NONLINEAR_SPRING
   if (!d->nonlinear) return force;
   force += d->k_s3 * z_def * z_def * z_def;
   if (d->bump) {
     const lpvfe_real excess = lpvfe_abs(z_def) - d->bump_stop_gap;
     if (excess > LPVFE_C(0)) force += z_def < LPVFE_C(0) ? -(d->bump_stop_k * excess) : d->bump_stop_k * excess;
   }
+#endif
   return force;
 }
+#endif
 
 /* ---- LPV observer ------------------------------------------------------------------------------------ */
-void lpvfe_lpv_reset(const lpvfe_lpv_design *d, lpvfe_lpv_state *s)
+#if LPVFE_NONLINEAR_SPRING
+#define LPVFE_INPUTS 3u
+#else
+#define LPVFE_INPUTS 2u
+#endif
+#if LPVFE_STATES > 0
+#define LPVFE_N(d) ((unsigned)LPVFE_STATES)
+#else
+#define LPVFE_N(d) ((d)->states)
+#endif
+
+LPVFE_PART void lpvfe_lpv_reset(const lpvfe_lpv_design *d, lpvfe_lpv_state *s)
 {
   unsigned j;
   lpvfe_damper_reset(&s->damper);
@@ -159,18 +259,19 @@ void lpvfe_lpv_reset(const lpvfe_lpv_design *d, lpvfe_lpv_state *s)
   for (j = 0; j < LPVFE_MAX_STATES; ++j) s->x[j] = j == d->alpha_index ? d->alpha_initial : LPVFE_C(0);
   s->alpha_filtered = d->alpha_initial;
   s->started = 0;
-  s->previous_input[0] = s->previous_input[1] = s->previous_input[2] = LPVFE_C(0);
-  s->previous_rho = s->rho = s->spring_force = LPVFE_C(0);
+  for (j = 0; j < LPVFE_INPUTS; ++j) s->previous_input[j] = LPVFE_C(0);
+  s->previous_rho = s->rho = LPVFE_C(0);
+#if LPVFE_NONLINEAR_SPRING
+  s->spring_force = LPVFE_C(0);
+#endif
 }
 
-/* The segment of the right kind (frozen or not) that contains rho or is nearest, rho clamped into it, the
- * grid interval [i-1, i] (the first point above rho, as std::upper_bound, kept inside the segment) and the
- * weight w of point i. */
-static unsigned lpvfe_lpv_interval(const lpvfe_lpv_design *d, lpvfe_real rho, lpvfe_real *weight)
+/* The segment of the right kind (frozen or not) that contains rho or is nearest, and rho clamped into it. */
+static unsigned lpvfe_lpv_segment(const lpvfe_lpv_design *d, lpvfe_real rho, lpvfe_real *clamped)
 {
   const unsigned char frozen = (unsigned char)(d->banded && lpvfe_abs(rho) < d->rho_eps);
-  unsigned k, best = d->segment_count, first, last, lo, count, i;
-  lpvfe_real best_distance = LPVFE_C(0), r;
+  unsigned k, best = d->segment_count;
+  lpvfe_real best_distance = LPVFE_C(0);
   for (k = 0; k < d->segment_count; ++k) {
     lpvfe_real a, b, distance;
     if (d->segments[k].frozen != frozen) continue;
@@ -182,11 +283,18 @@ static unsigned lpvfe_lpv_interval(const lpvfe_lpv_design *d, lpvfe_real rho, lp
       best_distance = distance;
     }
   }
-  first = d->segments[best].first; /* a segment of each kind exists: the design's builder checks it */
-  last = d->segments[best].last;
-  r = lpvfe_clamp(rho, d->grid[first], d->grid[last]);
-  lo = first;
-  count = last - first + 1u;
+  /* a segment of each kind exists: the design's builder checks it */
+  *clamped = lpvfe_clamp(rho, d->grid[d->segments[best].first], d->grid[d->segments[best].last]);
+  return best;
+}
+
+#if LPVFE_TABLE_SCHEDULE
+/* The grid interval [i-1, i] of the clamped r in segment k (the first point above r, as std::upper_bound,
+ * kept inside the segment) and the weight w of point i. */
+static unsigned lpvfe_lpv_interval(const lpvfe_lpv_design *d, unsigned k, lpvfe_real r, lpvfe_real *weight)
+{
+  const unsigned first = d->segments[k].first, last = d->segments[k].last;
+  unsigned lo = first, count = last - first + 1u, i;
   while (count > 0u) {
     const unsigned half = count / 2u;
     if (!(r < d->grid[lo + half])) {
@@ -201,23 +309,142 @@ static unsigned lpvfe_lpv_interval(const lpvfe_lpv_design *d, lpvfe_real rho, lp
   return i;
 }
 
-const lpvfe_input *lpvfe_lpv_prepare(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, const lpvfe_input *raw)
+/* x[k] = Phi x[k-1] + Gamma v[k-1] + GammaRamp (v[k] - v[k-1]) at both grid points, then interpolated:
+ * y0 + w (y1 - y0) with y = M z. The same as interpolating each entry first ((1 - w) M[i-1] + w M[i]),
+ * which costs one multiply more per entry (two fused multiply-adds per entry instead of three operations). */
+static void lpvfe_lpv_table_update(const lpvfe_lpv_design *d, unsigned k, lpvfe_real r, const lpvfe_real *x,
+                                   const lpvfe_real *previous, const lpvfe_real *change, lpvfe_real *next)
+{
+  const unsigned n = LPVFE_N(d);
+  lpvfe_real w;
+  const unsigned i = lpvfe_lpv_interval(d, k, r, &w);
+  const lpvfe_real *phi0 = d->phi + (i - 1u) * n * n, *phi1 = d->phi + i * n * n;
+  const lpvfe_real *gamma0 = d->gamma + (i - 1u) * n * 3u, *gamma1 = d->gamma + i * n * 3u;
+  const lpvfe_real *ramp0 = d->gamma_ramp + (i - 1u) * n * 3u, *ramp1 = d->gamma_ramp + i * n * 3u;
+  /* the third input, the spring's nonlinear part, is 0 for a linear spring: its column is skipped */
+  const unsigned inputs = d->spring.compensate ? LPVFE_INPUTS : 2u;
+  unsigned row, col;
+  for (row = 0; row < n; ++row) {
+    const lpvfe_real *p0 = phi0 + row * n, *p1 = phi1 + row * n;
+    const lpvfe_real *g0 = gamma0 + row * 3u, *g1 = gamma1 + row * 3u;
+    const lpvfe_real *r0 = ramp0 + row * 3u, *r1 = ramp1 + row * 3u;
+    lpvfe_real y0 = LPVFE_C(0), y1 = LPVFE_C(0);
+    for (col = 0; col < inputs; ++col) {
+      y0 += g0[col] * previous[col] + r0[col] * change[col];
+      y1 += g1[col] * previous[col] + r1[col] * change[col];
+    }
+    for (col = 0; col < n; ++col) {
+      y0 += p0[col] * x[col];
+      y1 += p1[col] * x[col];
+    }
+    next[row] = y0 + w * (y1 - y0);
+  }
+}
+#endif
+
+#if LPVFE_SMOOTH_SCHEDULE
+/* x[k] = M(r) z on the compact schedule: per row the constants, then the quadratics in t (Horner). A mirrored
+ * segment: S M(-r) diag(S, I) z, i.e. the alpha entry of z and of the result negated (exact). */
+static void lpvfe_lpv_smooth_update(const lpvfe_lpv_design *d, unsigned k, lpvfe_real r, const lpvfe_real *x,
+                                    const lpvfe_real *previous, const lpvfe_real *change, lpvfe_real *next)
+{
+  const unsigned n = LPVFE_N(d), a = LPVFE_A(d), columns = LPVFE_COLUMNS(d), constants = LPVFE_CONSTANTS(d);
+  const unsigned inputs = (columns - n) / 2u;
+  const lpvfe_smooth_segment *segment = &d->smooth_segments[k];
+  const lpvfe_smooth_block *block = &d->smooth_blocks[segment->block];
+  const lpvfe_real *c = block->constant, *p = block->varying;
+  const lpvfe_real t = ((segment->mirror ? -r : r) - segment->centre) * segment->scale;
+  const unsigned char *position = d->column_position;
+  lpvfe_real ordered[LPVFE_SMOOTH_MAX_COLUMNS];
+  unsigned row, col;
+  /* z = [x; v[k-1]; v[k] - v[k-1]] written straight into its reordered places */
+  for (col = 0; col < n; ++col) ordered[position[col]] = x[col];
+  if (segment->mirror) ordered[position[a]] = -x[a];
+  for (col = 0; col < inputs; ++col) {
+    ordered[position[n + col]] = previous[col];
+    ordered[position[n + inputs + col]] = change[col];
+  }
+  for (row = 0; row < n; ++row) {
+    lpvfe_real y = LPVFE_C(0);
+    col = 0;
+    if (!d->row_varying[row]) {
+      for (; col < constants; ++col) y += c[col] * ordered[col];
+      c += constants;
+    }
+    if (block->degree == 2u) {
+      for (; col < columns; ++col, p += 3) y += (p[0] + t * (p[1] + t * p[2])) * ordered[col];
+    } else {
+      for (; col < columns; ++col, p += 2) y += (p[0] + t * p[1]) * ordered[col];
+    }
+    next[row] = y;
+  }
+  if (segment->mirror) next[a] = -next[a];
+}
+#endif
+
+#if LPVFE_SCHEDULE_MATRICES
+void lpvfe_lpv_schedule(const lpvfe_lpv_design *d, unsigned segment, lpvfe_real rho, lpvfe_real *phi, lpvfe_real *gamma,
+                        lpvfe_real *gamma_ramp)
+{
+  const unsigned n = LPVFE_N(d);
+  lpvfe_real r, x[LPVFE_MAX_STATES], previous[3], change[3], next[LPVFE_MAX_STATES];
+  unsigned k, row, col;
+  if (segment < d->segment_count) {
+    k = segment;
+    r = lpvfe_clamp(rho, d->grid[d->segments[k].first], d->grid[d->segments[k].last]);
+  } else {
+    k = lpvfe_lpv_segment(d, rho, &r);
+  }
+  /* column by column: the update of a unit vector z */
+  for (col = 0; col < n + 6u; ++col) {
+    unsigned j;
+    for (j = 0; j < n; ++j) x[j] = j == col ? LPVFE_C(1) : LPVFE_C(0);
+    for (j = 0; j < 3u; ++j) {
+      previous[j] = n + j == col ? LPVFE_C(1) : LPVFE_C(0);
+      change[j] = n + 3u + j == col ? LPVFE_C(1) : LPVFE_C(0);
+    }
+    for (j = 0; j < n; ++j) next[j] = LPVFE_C(0);
+    if (col < n || (col - n) % 3u < (d->spring.compensate ? LPVFE_INPUTS : 2u)) {
+#if LPVFE_SMOOTH_SCHEDULE && LPVFE_TABLE_SCHEDULE
+      if (d->smooth) lpvfe_lpv_smooth_update(d, k, r, x, previous, change, next);
+      else lpvfe_lpv_table_update(d, k, r, x, previous, change, next);
+#elif LPVFE_SMOOTH_SCHEDULE
+      lpvfe_lpv_smooth_update(d, k, r, x, previous, change, next);
+#else
+      lpvfe_lpv_table_update(d, k, r, x, previous, change, next);
+#endif
+    }
+    for (row = 0; row < n; ++row) {
+      if (col < n) phi[row * n + col] = next[row];
+      else if (col < n + 3u) gamma[row * 3u + col - n] = next[row];
+      else gamma_ramp[row * 3u + col - n - 3u] = next[row];
+    }
+  }
+}
+#endif
+
+LPVFE_PART const lpvfe_input *lpvfe_lpv_prepare(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, const lpvfe_input *raw)
 {
   s->rho = lpvfe_damper_step(&d->damper, &s->damper, raw);
+#if LPVFE_NONLINEAR_SPRING
   s->spring_force = lpvfe_spring_force(&d->spring, s->damper.rate.aligned.z_def);
+#endif
   return &s->damper.rate.aligned;
 }
 
-void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real zs_ddot, lpvfe_output *out)
+LPVFE_PART void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real zs_ddot, lpvfe_output *out)
 {
   const lpvfe_input *sample = &s->damper.rate.aligned;
   const lpvfe_real rho = s->rho; /* the model's own force: only the gain schedule is clamped to the range */
-  const unsigned n = d->states, a = d->alpha_index;
-  lpvfe_real input[3], interval_rho, schedule_rho, scale;
+  const unsigned n = LPVFE_N(d), a = LPVFE_A(d);
+  lpvfe_real input[LPVFE_INPUTS], interval_rho, schedule_rho, scale;
+  unsigned col;
   out->z_def_dot = sample->z_def_dot;
   input[0] = sample->z_def;
   input[1] = zs_ddot;
+#if LPVFE_NONLINEAR_SPRING
   input[2] = d->spring.compensate ? s->spring_force - d->spring.k_s * sample->z_def : LPVFE_C(0);
+#endif
   interval_rho = s->started ? LPVFE_C(0.5) * (s->previous_rho + rho) : rho;
   schedule_rho = lpvfe_clamp(interval_rho, -d->rho_max, d->rho_max);
   /* beyond the design range the edge observer runs on alpha scaled by s = rho / rho_max (exactly 1 inside,
@@ -228,35 +455,20 @@ void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real 
   out->alpha_updating = !(d->banded && lpvfe_abs(interval_rho) < d->rho_eps) &&
                         !(d->banded && lpvfe_abs(sample->z_def_dot) < d->rate_freeze);
   if (s->started) {
-    lpvfe_real w, next[LPVFE_MAX_STATES], change[3];
-    const unsigned i = lpvfe_lpv_interval(d, schedule_rho, &w);
+    lpvfe_real r, next[LPVFE_MAX_STATES], change[LPVFE_INPUTS];
+    const unsigned k = lpvfe_lpv_segment(d, schedule_rho, &r);
     const lpvfe_real alpha_before = s->x[a];
-    const lpvfe_real *phi0 = d->phi + (i - 1u) * n * n, *phi1 = d->phi + i * n * n;
-    const lpvfe_real *gamma0 = d->gamma + (i - 1u) * n * 3u, *gamma1 = d->gamma + i * n * 3u;
-    const lpvfe_real *ramp0 = d->gamma_ramp + (i - 1u) * n * 3u, *ramp1 = d->gamma_ramp + i * n * 3u;
-    /* the third input, the spring's nonlinear part, is 0 for a linear spring: its column is skipped */
-    const unsigned inputs = d->spring.compensate ? 3u : 2u;
-    unsigned row, col;
+    unsigned row;
     s->x[a] = scale * alpha_before;
-    for (col = 0; col < 3u; ++col) change[col] = input[col] - s->previous_input[col];
-    for (row = 0; row < n; ++row) {
-      /* x[k] = Phi x[k-1] + Gamma v[k-1] + GammaRamp (v[k] - v[k-1]) at both grid points, then interpolated:
-       * y0 + w (y1 - y0) with y = M z. The same as interpolating each entry first ((1 - w) M[i-1] + w M[i]),
-       * which costs one multiply more per entry (two fused multiply-adds per entry instead of three operations). */
-      const lpvfe_real *p0 = phi0 + row * n, *p1 = phi1 + row * n;
-      const lpvfe_real *g0 = gamma0 + row * 3u, *g1 = gamma1 + row * 3u;
-      const lpvfe_real *r0 = ramp0 + row * 3u, *r1 = ramp1 + row * 3u;
-      lpvfe_real y0 = LPVFE_C(0), y1 = LPVFE_C(0);
-      for (col = 0; col < inputs; ++col) {
-        y0 += g0[col] * s->previous_input[col] + r0[col] * change[col];
-        y1 += g1[col] * s->previous_input[col] + r1[col] * change[col];
-      }
-      for (col = 0; col < n; ++col) {
-        y0 += p0[col] * s->x[col];
-        y1 += p1[col] * s->x[col];
-      }
-      next[row] = y0 + w * (y1 - y0);
-    }
+    for (col = 0; col < LPVFE_INPUTS; ++col) change[col] = input[col] - s->previous_input[col];
+#if LPVFE_SMOOTH_SCHEDULE && LPVFE_TABLE_SCHEDULE
+    if (d->smooth) lpvfe_lpv_smooth_update(d, k, r, s->x, s->previous_input, change, next);
+    else lpvfe_lpv_table_update(d, k, r, s->x, s->previous_input, change, next);
+#elif LPVFE_SMOOTH_SCHEDULE
+    lpvfe_lpv_smooth_update(d, k, r, s->x, s->previous_input, change, next);
+#else
+    lpvfe_lpv_table_update(d, k, r, s->x, s->previous_input, change, next);
+#endif
     /* in the band the table's alpha row is the identity row in exact arithmetic: hold alpha bit for bit. (One
      * loop with the alpha case inside, not a copy then a fix-up, so no compiler turns it into a memcpy call.) */
     for (row = 0; row < n; ++row) {
@@ -269,9 +481,7 @@ void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real 
     if (d->alpha_min <= d->alpha_max) s->x[a] = lpvfe_clamp(s->x[a], d->alpha_min, d->alpha_max);
   }
   s->started = 1;
-  s->previous_input[0] = input[0];
-  s->previous_input[1] = input[1];
-  s->previous_input[2] = input[2];
+  for (col = 0; col < LPVFE_INPUTS; ++col) s->previous_input[col] = input[col];
   s->previous_rho = rho;
   out->rho = rho;
   s->alpha_filtered = d->output_decay * s->alpha_filtered + d->output_gain * s->x[a];
@@ -282,13 +492,13 @@ void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, lpvfe_real 
 unsigned long lpvfe_gate_ring_bytes(const lpvfe_gate_design *d) { return (d->window + 7u) / 8u; }
 
 /* The ring needs no clearing: every bit is written before the window is full, and only then read. */
-void lpvfe_gate_reset(lpvfe_gate_state *s)
+LPVFE_PART void lpvfe_gate_reset(lpvfe_gate_state *s)
 {
   s->next = s->filled = s->excited_count = 0;
   s->available = 0;
 }
 
-int lpvfe_gate_step(const lpvfe_gate_design *d, lpvfe_gate_state *s, unsigned char *ring, int alpha_updating)
+LPVFE_PART int lpvfe_gate_step(const lpvfe_gate_design *d, lpvfe_gate_state *s, unsigned char *ring, int alpha_updating)
 {
   const unsigned long byte = s->next / 8u;
   const unsigned char bit = (unsigned char)(1u << (s->next % 8u));
@@ -310,7 +520,7 @@ int lpvfe_gate_step(const lpvfe_gate_design *d, lpvfe_gate_state *s, unsigned ch
 }
 
 /* ---- Persistence counters of one threshold ----------------------------------------------------------- */
-void lpvfe_counters_reset(lpvfe_counters_state *s)
+LPVFE_PART void lpvfe_counters_reset(lpvfe_counters_state *s)
 {
   s->above = s->below = 0;
   s->loss_sum = LPVFE_C(0);
@@ -318,7 +528,7 @@ void lpvfe_counters_reset(lpvfe_counters_state *s)
   s->severity = LPVFE_C(0);
 }
 
-void lpvfe_counters_step(const lpvfe_counters_design *d, lpvfe_counters_state *s, lpvfe_real loss)
+LPVFE_PART void lpvfe_counters_step(const lpvfe_counters_design *d, lpvfe_counters_state *s, lpvfe_real loss)
 {
   if (loss > d->threshold) {
     s->loss_sum = s->above == 0u ? loss : s->loss_sum + loss;
@@ -339,14 +549,14 @@ void lpvfe_counters_step(const lpvfe_counters_design *d, lpvfe_counters_state *s
 }
 
 /* ---- Verdict: the alarm and its mirror about alpha = 1 behind one gate --------------------------------- */
-void lpvfe_verdict_reset(lpvfe_verdict_state *s)
+LPVFE_PART void lpvfe_verdict_reset(lpvfe_verdict_state *s)
 {
   lpvfe_gate_reset(&s->gate);
   lpvfe_counters_reset(&s->loss);
   lpvfe_counters_reset(&s->excess);
 }
 
-void lpvfe_verdict_step(const lpvfe_verdict_design *d, lpvfe_verdict_state *s, unsigned char *ring, lpvfe_real alpha_hat,
+LPVFE_PART void lpvfe_verdict_step(const lpvfe_verdict_design *d, lpvfe_verdict_state *s, unsigned char *ring, lpvfe_real alpha_hat,
                         int alpha_updating, lpvfe_output *out)
 {
   if (lpvfe_gate_step(&d->gate, &s->gate, ring, alpha_updating)) {

@@ -58,6 +58,9 @@ TEST(GeneratedObserverOnCortexM4, MatchesTheHostBitForBitAndCountsItsInstruction
           << (dir / kKernelSourceName).string() << "' -o '" << (dir / "harness.elf").string() << "'";
   const ShellResult build = shell(command.str(), scratch);
   ASSERT_EQ(build.exit_code, 0) << build.output;
+  if (const char* keep = std::getenv("LPVFE_M4_KEEP")) {  // a copy of the files, to measure by hand
+    std::filesystem::copy(dir, keep, std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
+  }
   std::ostringstream emulate;
   emulate << "timeout 300 qemu-system-arm -machine mps2-an386 -nographic -monitor none -serial none"
           << " -semihosting-config enable=on,target=native -icount shift=0 -kernel '" << (dir / "harness.elf").string() << "'";
@@ -111,6 +114,61 @@ TEST(GeneratedObserverOnCortexM4, MatchesTheHostBitForBitAndCountsItsInstruction
   ::testing::Test::RecordProperty("m4_instructions_per_step", std::to_string(per_step));
   // Every counted flop is at least one instruction: a smaller count means the timing window missed the step.
   EXPECT_GT(per_step, static_cast<double>(generated.flops.total()));
+}
+
+// The targets of docs/embedded.md on the default design (the Soben car, 7 states, banded, compact schedule),
+// float, with the plain flags: flash (text of both .c files) <= 4096 B, the state struct <= 512 B, no call
+// into any library.
+TEST(GeneratedObserverOnCortexM4, FitsFourKilobytesOfFlashAndHalfAKilobyteOfState) {
+  Scratch scratch;
+  if (shell("command -v arm-none-eabi-gcc && command -v arm-none-eabi-size && command -v arm-none-eabi-nm", scratch).exit_code != 0) {
+    GTEST_SKIP() << "arm-none-eabi-gcc (binutils) is not installed: the Cortex-M4 sizes are not measured";
+  }
+  const Logged& l = logged("paper-appendix-a", 8.0);
+  CodegenOptions options;
+  options.precision = Precision::kFloat;
+  const auto dir = scratch.path() / "m4";
+  std::filesystem::create_directories(dir);
+  writeObserver(generateObserver(*l.gains, options), dir.string());
+  const std::string flags = "arm-none-eabi-gcc -std=c99 -Wall -Wextra -Werror -pedantic -mcpu=cortex-m4 -mthumb "
+                            "-mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2 -c ";
+  const std::regex sizes(R"(\n\s*(\d+)\s+(\d+)\s+(\d+)\s+(\d+))");
+  long text[2] = {0, 0}, data = 0, bss = 0;
+  int f = 0;
+  for (const std::string file : {"lpvfe_kernel", "lpvfe_observer"}) {
+    const auto object = dir / (file + ".o");
+    std::ostringstream command;
+    command << flags << "'" << (dir / (file + ".c")).string() << "' -o '" << object.string() << "' && arm-none-eabi-size '"
+            << object.string() << "'";
+    const ShellResult r = shell(command.str(), scratch);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.output, m, sizes)) << r.output;
+    text[f++] = std::stol(m[1]);
+    data += std::stol(m[2]);
+    bss += std::stol(m[3]);
+    const ShellResult undefined = shell("arm-none-eabi-nm -u '" + object.string() + "'", scratch);
+    std::istringstream symbols(undefined.output);
+    for (std::string kind, symbol; symbols >> kind >> symbol;) {
+      EXPECT_EQ(symbol.rfind("lpvfe_estimator_", 0), 0u) << file << ".o calls " << symbol;
+    }
+  }
+  std::ofstream(dir / "probe.c") << "#include \"lpvfe_observer.h\"\nlpvfe_observer lpvfe_probe;\n";
+  std::ostringstream probe;
+  probe << flags << "-I'" << dir.string() << "' '" << (dir / "probe.c").string() << "' -o '" << (dir / "probe.o").string()
+        << "' && arm-none-eabi-size '" << (dir / "probe.o").string() << "'";
+  const ShellResult p = shell(probe.str(), scratch);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(p.output, m, sizes)) << p.output;
+  const long state = std::stol(m[3]);
+  std::printf("[m4] default design, float, -O2: flash %ld B (kernel %ld + data %ld; target 4096), data %ld, bss %ld, "
+              "state (sizeof lpvfe_observer) %ld B (target 512)\n",
+              text[0] + text[1] + data, text[0], text[1], data, bss, state);
+  ::testing::Test::RecordProperty("m4_flash", std::to_string(text[0] + text[1] + data));
+  ::testing::Test::RecordProperty("m4_state", std::to_string(state));
+  EXPECT_LE(text[0] + text[1] + data, 4096);
+  EXPECT_EQ(bss, 0);
+  EXPECT_LE(state, 512);
 }
 
 }  // namespace

@@ -116,7 +116,7 @@ TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly
     std::function<void(io::GainsFile&)> change;
   };
   const std::vector<Variant> variants = {
-      {"measured-rate", true, [](io::GainsFile&) {}},
+      {"measured-rate", true, [](io::GainsFile&) {}},  // generated with CodegenOptions::measured_rate
       {"nonlinear-spring", false,
        [](io::GainsFile& g) {
          g.vehicle.spring.k_s3 = 2e6;          // N/m^3: +10 % stiffness at 8 mm
@@ -137,7 +137,9 @@ TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly
   for (const Variant& v : variants) {
     io::GainsFile gains = *l.gains;
     v.change(gains);
-    const GeneratedObserver generated = generate(gains, Precision::kDouble);
+    CodegenOptions options;
+    options.measured_rate = v.measured_rate;  // the kernel's measured-rate path is compiled only on request
+    const GeneratedObserver generated = generateObserver(gains, options);
     // <math.h> (the kernel's tanh/pow branches) only for the design that needs it.
     const bool math = v.name == "smooth-sign-and-pow";
     EXPECT_EQ(generated.needs_math_library, math) << v.name;

@@ -34,6 +34,10 @@ struct CodegenOptions {
   estimation::LpvObserverOptions observer;  // its filter.sample_time is the gains file's, as in LpvObserver
   estimation::AlarmOptions alarm;
   double mismatch_threshold = estimation::VerdictOptions{}.mismatch_threshold;  // the verdict's (fault_verdict.h)
+  // Compile the kernel's measured-rate path (lpvfe_input.has_z_def_dot = 1 honoured; `lpvfe codegen --measured-rate`).
+  // false (the default: 36 B less state per damper on a Cortex-M4): the generated
+  // code always estimates the rate and ignores has_z_def_dot (its state holds no measured rates).
+  bool measured_rate = false;
 };
 
 // Floating-point operations (add, subtract, multiply, divide) of one lpvfe_observer_step on its most

@@ -25,12 +25,23 @@
 // one segment). Why not forward Euler: the wheel-hop mode (~234 rad/s) and the observer's fast poles (up to
 // max_pole_magnitude) make it inaccurate or unstable at 1 kHz (docs/paper-notes.md 4.6). The hold is exact for frozen
 // rho and inputs linear over the sample; rho at the interval's mean makes the scheme second order in T.
+// The schedule that runs (ScheduleReport): by default a compact "smooth" schedule derived from the table at
+// construction, the same for the library and `lpvfe codegen` (docs/embedded.md, "The compact schedule"):
+// per segment of the table each entry of [Phi Gamma GammaRamp] is a constant (if it varies by at most
+// kConstantTolerance of its column's scale over the segment) or a polynomial of degree 1 (where that fits
+// the table to rounding) or 2 in rho, least squares on the segment's grid points; a segment that is the
+// mirror image of another (M(-rho) = S M(rho) diag(S, I), S = -1 on alpha: the banded design's symmetry, to
+// kMirrorTolerance) is not stored. It is used only if it matches the table at every grid point to
+// smooth_tolerance of each column's scale and its Phi is as stable as the table's (spectral radius of the
+// moving modes <= max(e^{-beta T}, the table's) + kRadiusTolerance at every grid point and interval
+// midpoint); otherwise the table runs, as before (ScheduleReport::reason says why).
 // Initial state: at rest, alpha_hat = 1 (a healthy damper until the data say otherwise).
 // The sample time is the gains file's: feeding data at another rate is refused by the callers.
 // The per-sample step is the run-time kernel's (src/kernel/lpvfe_kernel.c: lpvfe_lpv_prepare, lpvfe_lpv_finish),
 // the one `lpvfe codegen` copies beside the tables: this class builds the kernel's design from the gains file
 // (the tables in the kernel's layout, shared by copies of the observer) and converts samples.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -63,11 +74,32 @@ struct LpvObserverOptions {
   // increases V(e) and the guarantee stands; for the paper-vertex design (no guarantee) it is only a bound.
   double alpha_min = 0.0;
   double alpha_max = 1.2;
+  // The compact schedule (see above) when it fits; false: always the table.
+  bool smooth_schedule = true;
+  double smooth_tolerance = 1e-6;  // max |compact - table| at the grid points, relative to each column's scale
+};
+
+// How the schedule is represented at run time (LpvObserver::schedule()).
+struct ScheduleReport {
+  bool smooth = false;      // the compact schedule runs; false: the table
+  std::string reason;       // why the table runs ("" when smooth)
+  int blocks = 0;           // stored segments of coefficients
+  int mirrored = 0;         // segments taken from their mirror image
+  int constant_entries = 0; // per block, of n x columns
+  int varying_entries = 0;  // per block: quadratics (c2 = 0 for a degree-1 segment)
+  int max_degree = 0;
+  bool shared_constants = false;  // every block has the same constants (stored once)
+  double fit_error = 0.0;   // max over grid points and entries of |compact - table| / the column's scale
+  double mirror_error = 0.0;  // max |M(-rho) - S M(rho) diag(S, I)| / the column's scale (mirrored pairs)
+  double radius_margin = 0.0; // max over the checked rho of radius(compact Phi) - the bound (<= tolerance)
 };
 
 class LpvObserver final : public FaultEstimator {
  public:
   static constexpr int kMaxStates = 7;
+  static constexpr double kConstantTolerance = 1e-9;  // of the column's scale: an entry stored once per segment
+  static constexpr double kMirrorTolerance = 1e-12;   // of the column's scale: a segment from its mirror image
+  static constexpr double kRadiusTolerance = 1e-6;    // the compact Phi's spectral radius over the bound
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStates, 1>;
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStates, kMaxStates>;
   using InputMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxStates, 3>;
@@ -96,9 +128,14 @@ class LpvObserver final : public FaultEstimator {
   const vehicle::VehicleParameters& vehicle() const { return vehicle_; }
   // The kernel's design: its pointers stay valid while this observer (or a copy of it) lives.
   const lpvfe_lpv_design& kernelDesign() const;
+  const ScheduleReport& schedule() const;
+  // The matrices the update uses at the interval's rho (clamped to the design range), in the running schedule:
+  // Phi (n x n), Gamma and GammaRamp (n x 3; an unused column is 0).
+  void scheduleAt(double rho, Matrix& phi, InputMatrix& gamma, InputMatrix& gamma_ramp) const;
 
  private:
   struct Tables;  // the tables and segments the design points into
+  static void buildSmoothSchedule(Tables& t, const io::GainsFile& gains, double tolerance);
 
   vehicle::VehicleParameters vehicle_;
   double sample_time_;
