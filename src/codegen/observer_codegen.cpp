@@ -430,6 +430,9 @@ std::string apiHeader(const Design& d, const Target& t, const FlopCount& flops, 
     << " * Inputs (SI): z_def m, zs_ddot m/s^2, d_c a fraction in [0, 1], z_def_dot m/s (lpvfe_kernel.h, lpvfe_input).\n"
     << " * The outputs of a step are those of the sample LPVFE_OBSERVER_DELAY steps earlier (the centred rate estimate).\n"
     << " * Inputs must be finite: hold the previous sample when a sensor sample is lost.\n"
+    << (d.options.measured_rate ? " * A measured rate (has_z_def_dot = 1) is used.\n"
+                                : " * has_z_def_dot and z_def_dot are ignored: the rate is always estimated (regenerate with\n"
+                                  " * lpvfe codegen --measured-rate to pass a measured one).\n")
     << " * Files: lpvfe_observer.h/.c (this design), lpvfe_kernel.h/.c (the code), lpvfe_config.h; compile both .c files.\n"
     << " * Dependencies: " << (d.usesMath() ? "<math.h> (tanh or pow: the damper model's smooth sign or beta2 != 1)" : "none")
     << "; no malloc, no global state.\n */\n"
