@@ -113,6 +113,12 @@ void LpvObserver::buildSmoothSchedule(Tables& t, const io::GainsFile& g, double 
       return;
     }
   }
+  for (const lpvfe_segment& seg : t.segments) {
+    if (!(t.grid[seg.last] > t.grid[seg.first])) {
+      report.reason = "a segment of the table has a single point";
+      return;
+    }
+  }
   const auto sign = [a](Eigen::Index i) { return i == a ? -1.0 : 1.0; };  // S on rows, diag(S, I) on columns
   const auto middle = [&t](const lpvfe_segment& s) { return 0.5 * (t.grid[s.first] + t.grid[s.last]); };
 
