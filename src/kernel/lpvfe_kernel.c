@@ -436,7 +436,10 @@ LPVFE_PART void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, 
 {
   const lpvfe_input *sample = &s->damper.rate.aligned;
   const lpvfe_real rho = s->rho; /* the model's own force: only the gain schedule is clamped to the range */
-  const unsigned n = LPVFE_N(d), a = LPVFE_A(d);
+#if LPVFE_TABLE_SCHEDULE
+  const unsigned n = LPVFE_N(d);
+#endif
+  const unsigned a = LPVFE_A(d);
   lpvfe_real input[LPVFE_INPUTS], interval_rho, schedule_rho, scale;
   unsigned col;
   out->z_def_dot = sample->z_def_dot;
@@ -455,25 +458,31 @@ LPVFE_PART void lpvfe_lpv_finish(const lpvfe_lpv_design *d, lpvfe_lpv_state *s, 
   out->alpha_updating = !(d->banded && lpvfe_abs(interval_rho) < d->rho_eps) &&
                         !(d->banded && lpvfe_abs(sample->z_def_dot) < d->rate_freeze);
   if (s->started) {
-    lpvfe_real r, next[LPVFE_MAX_STATES], change[LPVFE_INPUTS];
+    lpvfe_real r, change[LPVFE_INPUTS];
+#if LPVFE_TABLE_SCHEDULE
+    lpvfe_real next[LPVFE_MAX_STATES];
+    unsigned row;
+#endif
     const unsigned k = lpvfe_lpv_segment(d, schedule_rho, &r);
     const lpvfe_real alpha_before = s->x[a];
-    unsigned row;
     s->x[a] = scale * alpha_before;
     for (col = 0; col < LPVFE_INPUTS; ++col) change[col] = input[col] - s->previous_input[col];
+    /* The compact schedule reads x only before it writes the result: it updates x in place. */
 #if LPVFE_SMOOTH_SCHEDULE && LPVFE_TABLE_SCHEDULE
-    if (d->smooth) lpvfe_lpv_smooth_update(d, k, r, s->x, s->previous_input, change, next);
-    else lpvfe_lpv_table_update(d, k, r, s->x, s->previous_input, change, next);
+    if (d->smooth) {
+      lpvfe_lpv_smooth_update(d, k, r, s->x, s->previous_input, change, s->x);
+    } else {
+      lpvfe_lpv_table_update(d, k, r, s->x, s->previous_input, change, next);
+      for (row = 0; row < n; ++row) s->x[row] = next[row];
+    }
 #elif LPVFE_SMOOTH_SCHEDULE
-    lpvfe_lpv_smooth_update(d, k, r, s->x, s->previous_input, change, next);
+    lpvfe_lpv_smooth_update(d, k, r, s->x, s->previous_input, change, s->x);
 #else
     lpvfe_lpv_table_update(d, k, r, s->x, s->previous_input, change, next);
+    for (row = 0; row < n; ++row) s->x[row] = next[row];
 #endif
-    /* in the band the table's alpha row is the identity row in exact arithmetic: hold alpha bit for bit. (One
-     * loop with the alpha case inside, not a copy then a fix-up, so no compiler turns it into a memcpy call.) */
-    for (row = 0; row < n; ++row) {
-      s->x[row] = row != a ? next[row] : (out->alpha_updating ? next[a] / scale : alpha_before);
-    }
+    /* in the band the table's alpha row is the identity row in exact arithmetic: hold alpha bit for bit */
+    s->x[a] = out->alpha_updating ? s->x[a] / scale : alpha_before;
     /* The projection onto [alpha_min, alpha_max] bounds alpha_hat where the data cannot (a damper that sticks
      * and slips feeds the update a wrong model force). With the banded design's P block-diagonal in (rest,
      * alpha), clamping alpha is the projection in P's metric: V(e) = e'Pe never grows by it while the true
