@@ -1,9 +1,10 @@
 #pragma once
 // The practical limit of one estimator step: the whole per-sample arithmetic of the library's LPV observer
-// and verdict (the centred rate fit, the damper model with its first-order-hold lag, the schedule lookup, the
-// update, the output low-pass, the alarm and the mismatch test behind the excitation gate), written as a
-// fixed-size loop for the default design only: the state count, the rate window and the schedule's
-// segments are compile-time constants, every branch the default design does not take is absent, and the
+// and verdict (the centred rate fit, the damper model with its first-order-hold lag, the schedule lookup on
+// the compact schedule (lpvfe_kernel.h: a constant or a quadratic in rho per entry, the negative segment by
+// mirror), the update, the output low-pass, the alarm and the mismatch test behind the excitation gate),
+// written as a fixed-size loop for the default design only: the state count, the rate window and the
+// number of columns are compile-time constants, every branch the default design does not take is absent, and the
 // constants are copied out of the library's kernel design into local arrays. bench/estimator_bench.cpp
 // times it beside the library's step and checks that both give the same alpha_hat (the same operations in
 // the same order: equal bit for bit), so the ratio is the cost of the library's generality, not of other
@@ -18,25 +19,43 @@
 
 namespace lpvfe::bench {
 
-template <unsigned kStates, unsigned kWindow, unsigned kGrid>
+template <unsigned kStates, unsigned kWindow, unsigned kColumns>
 class BareWholeStep {
  public:
   static constexpr unsigned kDelay = (kWindow - 1) / 2;
 
   BareWholeStep(const lpvfe_lpv_design& lpv, const lpvfe_verdict_design& verdict) : v_(verdict) {
-    if (lpv.states != kStates || lpv.damper.rate.window != kWindow || lpv.grid_points != kGrid || !lpv.damper.rate.centred ||
-        lpv.spring.compensate || lpv.damper.sign_velocity > 0.0 || lpv.damper.beta2 != 1.0 || !lpv.banded ||
-        lpv.segment_count != 3) {
+    if (lpv.states != kStates || lpv.damper.rate.window != kWindow || !lpv.smooth || lpv.columns != kColumns ||
+        !lpv.damper.rate.centred || lpv.spring.compensate || lpv.damper.sign_velocity > 0.0 || lpv.damper.beta2 != 1.0 ||
+        !lpv.banded || lpv.segment_count != 3) {
       throw std::invalid_argument("BareWholeStep: not the default design's shape");
     }
     d_ = lpv.damper;
     a_ = lpv.alpha_index;
-    for (unsigned i = 0; i < kGrid; ++i) grid_[i] = lpv.grid[i];
-    for (unsigned k = 0; k < 3; ++k) segments_[k] = lpv.segments[k];
-    for (unsigned i = 0; i < kGrid * kStates * kStates; ++i) phi_[i] = lpv.phi[i];
-    for (unsigned i = 0; i < kGrid * kStates * 3; ++i) {
-      gamma_[i] = lpv.gamma[i];
-      ramp_[i] = lpv.gamma_ramp[i];
+    constants_ = lpv.constant_columns;
+    for (unsigned c = 0; c < kColumns; ++c) position_[c] = lpv.column_position[c];
+    for (unsigned row = 0; row < kStates; ++row) row_varying_[row] = lpv.row_varying[row];
+    for (unsigned k = 0; k < 3; ++k) {
+      const lpvfe_segment& segment = lpv.segments[k];
+      const lpvfe_smooth_segment& smooth = lpv.smooth_segments[k];
+      Segment& mine = segments_[k];
+      mine.lo = lpv.grid[segment.first];
+      mine.hi = lpv.grid[segment.last];
+      mine.frozen = segment.frozen != 0;
+      mine.mirror = smooth.mirror != 0;
+      mine.centre = smooth.centre;
+      mine.scale = smooth.scale;
+      const lpvfe_smooth_block& block = lpv.smooth_blocks[smooth.block];
+      mine.degree = block.degree;
+      // every coefficient of this segment's block, in the kernel's order, into fixed-size arrays
+      unsigned constant_count = 0, varying_count = 0;
+      for (unsigned row = 0; row < kStates; ++row) {
+        const unsigned first_varying = row_varying_[row] ? 0 : constants_;
+        constant_count += first_varying;
+        varying_count += (kColumns - first_varying) * (block.degree + 1);
+      }
+      for (unsigned i = 0; i < constant_count; ++i) mine.constant[i] = block.constant[i];
+      for (unsigned i = 0; i < varying_count; ++i) mine.varying[i] = block.varying[i];
     }
     rho_max_ = lpv.rho_max;
     rho_eps_ = lpv.rho_eps;
@@ -107,57 +126,52 @@ class BareWholeStep {
   }
 
   void update(double rho, double scale, bool updating, const double* input) {
-    // the segment of the right kind nearest rho, then the grid interval (as the kernel's interval search)
-    const unsigned char frozen = abs(rho) < rho_eps_;
+    // the segment of the right kind nearest rho, rho clamped into it (as the kernel's segment search)
+    const bool frozen = abs(rho) < rho_eps_;
     unsigned best = 3;
     double best_distance = 0.0;
     for (unsigned k = 0; k < 3; ++k) {
       if (segments_[k].frozen != frozen) continue;
-      const double lo = grid_[segments_[k].first], hi = grid_[segments_[k].last];
-      const double distance = rho < lo ? lo - rho : (rho > hi ? rho - hi : 0.0);
+      const double distance = rho < segments_[k].lo ? segments_[k].lo - rho : (rho > segments_[k].hi ? rho - segments_[k].hi : 0.0);
       if (best == 3 || distance < best_distance) {
         best = k;
         best_distance = distance;
       }
     }
-    const unsigned first = segments_[best].first, last = segments_[best].last;
-    const double r = clamp(rho, grid_[first], grid_[last]);
-    unsigned lo = first, count = last - first + 1;
-    while (count > 0) {
-      const unsigned half = count / 2;
-      if (!(r < grid_[lo + half])) {
-        lo += half + 1;
-        count -= half + 1;
-      } else {
-        count = half;
-      }
-    }
-    const unsigned i = lo < first + 1 ? first + 1 : (lo > last ? last : lo);
-    const double w = (r - grid_[i - 1]) / (grid_[i] - grid_[i - 1]);
+    const Segment& segment = segments_[best];
+    const double r = clamp(rho, segment.lo, segment.hi);
     const double alpha_before = x_[a_];
     x_[a_] = scale * alpha_before;
-    double change[3];
-    for (unsigned c = 0; c < 3; ++c) change[c] = input[c] - previous_input_[c];
-    const double* phi0 = &phi_[(i - 1) * kStates * kStates];
-    const double* phi1 = &phi_[i * kStates * kStates];
-    const double* g0 = &gamma_[(i - 1) * kStates * 3];
-    const double* g1 = &gamma_[i * kStates * 3];
-    const double* r0 = &ramp_[(i - 1) * kStates * 3];
-    const double* r1 = &ramp_[i * kStates * 3];
-    double next[kStates];
-    for (unsigned row = 0; row < kStates; ++row) {
-      double y0 = 0.0, y1 = 0.0;
-      for (unsigned c = 0; c < 2; ++c) {
-        y0 += g0[row * 3 + c] * previous_input_[c] + r0[row * 3 + c] * change[c];
-        y1 += g1[row * 3 + c] * previous_input_[c] + r1[row * 3 + c] * change[c];
-      }
-      for (unsigned c = 0; c < kStates; ++c) {
-        y0 += phi0[row * kStates + c] * x_[c];
-        y1 += phi1[row * kStates + c] * x_[c];
-      }
-      next[row] = y0 + w * (y1 - y0);
+    double change[2];
+    for (unsigned c = 0; c < 2; ++c) change[c] = input[c] - previous_input_[c];
+    // x[k] = M(r) z, z = [x; v[k-1]; v[k] - v[k-1]] in the reordered columns, each entry a constant or a
+    // quadratic in t (Horner); a mirrored segment negates the alpha entry of z and of the result
+    const double t = ((segment.mirror ? -r : r) - segment.centre) * segment.scale;
+    double z[kColumns];
+    for (unsigned c = 0; c < kStates; ++c) z[position_[c]] = x_[c];
+    if (segment.mirror) z[position_[a_]] = -x_[a_];
+    for (unsigned c = 0; c < 2; ++c) {
+      z[position_[kStates + c]] = previous_input_[c];
+      z[position_[kStates + 2 + c]] = change[c];
     }
-    for (unsigned row = 0; row < kStates; ++row) x_[row] = row != a_ ? next[row] : (updating ? next[a_] / scale : alpha_before);
+    const double* constant = segment.constant.data();
+    const double* p = segment.varying.data();
+    for (unsigned row = 0; row < kStates; ++row) {
+      double y = 0.0;
+      unsigned c = 0;
+      if (!row_varying_[row]) {
+        for (; c < constants_; ++c) y += constant[c] * z[c];
+        constant += constants_;
+      }
+      if (segment.degree == 2) {
+        for (; c < kColumns; ++c, p += 3) y += (p[0] + t * (p[1] + t * p[2])) * z[c];
+      } else {
+        for (; c < kColumns; ++c, p += 2) y += (p[0] + t * p[1]) * z[c];
+      }
+      x_[row] = y;
+    }
+    if (segment.mirror) x_[a_] = -x_[a_];
+    x_[a_] = updating ? x_[a_] / scale : alpha_before;
     x_[a_] = clamp(x_[a_], alpha_min_, alpha_max_);
   }
 
@@ -206,10 +220,17 @@ class BareWholeStep {
   lpvfe_damper_design d_{};
   lpvfe_verdict_design v_{};
   unsigned a_ = 0;
-  std::array<double, kGrid> grid_{};
-  std::array<lpvfe_segment, 3> segments_{};
-  std::array<double, kGrid * kStates * kStates> phi_{};
-  std::array<double, kGrid * kStates * 3> gamma_{}, ramp_{};
+  struct Segment {
+    double lo = 0, hi = 0, centre = 0, scale = 0;
+    bool frozen = false, mirror = false;
+    unsigned degree = 2;
+    std::array<double, kStates * kColumns> constant{};
+    std::array<double, kStates * kColumns * 3> varying{};
+  };
+  std::array<Segment, 3> segments_{};
+  std::array<unsigned char, kColumns> position_{};
+  std::array<unsigned char, kStates> row_varying_{};
+  unsigned constants_ = 0;
   double rho_max_ = 0, rho_eps_ = 0, rate_freeze_ = 0, output_decay_ = 0, output_gain_ = 0, alpha_min_ = 0, alpha_max_ = 0;
   std::array<Sample, kWindow> ring_{};
   unsigned newest_ = 0;

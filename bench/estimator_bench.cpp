@@ -82,7 +82,7 @@ void BM_LibraryWholeStep(benchmark::State& state) {
   }
 }
 
-using DefaultBareStep = lpvfe::bench::BareWholeStep<7, 13, 27>;
+using DefaultBareStep = lpvfe::bench::BareWholeStep<7, 13, 11>;  // states, rate window, columns of [x; v; dv]
 
 void BM_BareWholeStep(benchmark::State& state) {
   lpvfe::estimation::LpvObserver observer(gains());
