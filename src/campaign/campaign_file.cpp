@@ -1,6 +1,7 @@
 #include "lpvfe/campaign/campaign_file.h"
 
 #include <algorithm>
+#include <iomanip>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -387,6 +388,17 @@ Campaign loadCampaign(const std::string& path) {
   if (bases.empty() && !stress) root.failFile("has no case: give scenarios = [...] or a [stress] case set");
   if (bases.empty() && (!c.grid.empty() || !c.random.empty())) root.failFile("varies factors but names no base scenario (scenarios = [...])");
 
+  // Counted in floating point (an exact count until far beyond the limit, and no overflow) before any case
+  // is built: found by the campaign fuzzer, samples = 10^8 took the reader minutes towards terabytes.
+  double case_count = static_cast<double>(bases.size()) * static_cast<double>(samples);
+  for (const GridFactor& g : c.grid) case_count *= static_cast<double>(g.values.size());
+  if (case_count > static_cast<double>(kMaxCampaignCases)) {
+    std::ostringstream what;
+    what << "gives " << std::setprecision(15) << case_count << " cases (" << bases.size() << " scenarios x "
+         << samples << " samples x the grid's points); a campaign file holds at most " << kMaxCampaignCases
+         << ": split the study into several files";
+    root.fail("samples", what.str());
+  }
   std::size_t grid_points = 1;
   for (const GridFactor& g : c.grid) grid_points *= g.values.size();
   for (const auto& [base_path, base] : bases) {

@@ -57,7 +57,7 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
   // fopen opens a directory and reads it as empty: the message would be "the file is empty".
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a file");
-  file_ = std::fopen(path.c_str(), "rb");
+  file_.reset(std::fopen(path.c_str(), "rb"));
   if (file_ == nullptr) throw InputError(path + ": cannot open the file for reading");
   buffer_.resize(kBlockBytes);
   std::string_view line;
@@ -77,9 +77,7 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
   }
 }
 
-CsvReader::~CsvReader() {
-  if (file_ != nullptr) std::fclose(file_);
-}
+CsvReader::~CsvReader() = default;
 
 // The next line without its '\n'; the buffer grows only for a line longer than a block.
 bool CsvReader::nextLine(std::string_view& line) {
@@ -105,9 +103,9 @@ bool CsvReader::nextLine(std::string_view& line) {
     end_ -= begin_;
     begin_ = 0;
     if (buffer_.size() - end_ < kBlockBytes / 2) buffer_.resize(buffer_.size() + kBlockBytes);  // a very long line
-    const std::size_t got = std::fread(buffer_.data() + end_, 1, buffer_.size() - end_, file_);
+    const std::size_t got = std::fread(buffer_.data() + end_, 1, buffer_.size() - end_, file_.get());
     if (got == 0) {
-      if (std::ferror(file_) != 0) throw InputError(path_ + ": cannot read the file");
+      if (std::ferror(file_.get()) != 0) throw InputError(path_ + ": cannot read the file");
       eof_ = true;
     }
     end_ += got;
@@ -144,7 +142,7 @@ bool CsvReader::next(double* values) {
 
 std::optional<double> CsvReader::lastValue(std::size_t column) const {
   struct stat status {};
-  if (::fstat(::fileno(file_), &status) != 0 || !S_ISREG(status.st_mode) || column >= names_.size()) return std::nullopt;
+  if (::fstat(::fileno(file_.get()), &status) != 0 || !S_ISREG(status.st_mode) || column >= names_.size()) return std::nullopt;
   std::FILE* tail = std::fopen(path_.c_str(), "rb");
   if (tail == nullptr) return std::nullopt;
   // The last non-blank line lies in the file's last bytes (a line is far shorter than a block).

@@ -72,14 +72,29 @@ void checkGrid(const GainsFile& g) {
                                      " N), got " + numberText(grid.front()) + " to " + numberText(grid.back()) + " N");
   }
   const bool banded = g.schedulingKind() == Scheduling::kBanded;
+  bool lower_edge = false, upper_edge = false;  // -rho_eps and +rho_eps repeated (banded)
   for (std::size_t i = 1; i < grid.size(); ++i) {
     if (grid[i] > grid[i - 1]) continue;
     const bool edge = banded && grid[i] == grid[i - 1] && std::abs(std::abs(grid[i]) - g.rho_eps) <= tolerance &&
                       (i < 2 || grid[i - 2] < grid[i]);
-    if (edge) continue;
+    if (edge) {
+      lower_edge = lower_edge || grid[i] <= 0.0;
+      upper_edge = upper_edge || grid[i] >= 0.0;
+      continue;
+    }
     fail(g, "discrete.rho_grid", "entry " + std::to_string(i + 1) + " (" + numberText(grid[i]) + " N) must be above entry " +
                                      std::to_string(i) + " (" + numberText(grid[i - 1]) + " N): the grid is ascending and its values " +
                                      "distinct, but for the band edges +-rho_eps of a banded design, which appear twice");
+  }
+  // The banded schedule's three segments (the run-time observer needs each): [-rho_max, -rho_eps], the frozen
+  // band [-rho_eps, rho_eps], [rho_eps, rho_max], so both band edges appear twice (found by the gains fuzzer:
+  // a grid without them passed, and the observer refused it with an internal error).
+  if (banded && !(lower_edge && upper_edge)) {
+    std::ostringstream what;
+    what << "of a banded design must hold each band edge, -rho_eps and +rho_eps (" << numberText(g.rho_eps)
+         << " N), twice: the ends of the frozen band's segment and of the segment beside it; it repeats "
+         << (lower_edge ? "only -rho_eps" : (upper_edge ? "only +rho_eps" : "neither"));
+    fail(g, "discrete.rho_grid", what.str());
   }
   const std::vector<double>& v = g.vertex_rho;
   if (!(v[0] < v[1]) || v[0] < -g.rho_max - tolerance || v[1] > g.rho_max + tolerance) {

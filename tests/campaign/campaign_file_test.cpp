@@ -169,6 +169,11 @@ TEST(CampaignFile, BadFilesNameTheFileAndTheKey) {
       {"[grid]\nroad.file = [\"road.csv\"]\nroad.frequency = [3.0]\n", "road.file", "a road of its own"},
       {"samplez = 3\n", "samplez", "unknown key"},
       {"duration = 8.0\n[grid]\nfault.onset = [4.0, 9.0]\nfault.size = [0.2]\n", "fault.onset", "not before the end"},
+      // found by the campaign fuzzer: every case is built on reading, so the count is bounded first
+      {"samples = 100000000\n", "samples", "at most 1000000"},
+      {"samples = 1001\n[grid]\nfault.size = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]\n"
+       "fault.onset = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]\n"
+       "road.frequency = [3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0]\n", "samples", "split the study"},
   };
   writeFile("road.csv", "t,z_r\n0,0\n100,0.1\n");
   writeFile("bad-duty.csv", "t,d_c\n0,0.2\n1,1.7\n");  // a duty cycle above 1

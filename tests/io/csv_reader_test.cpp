@@ -1,11 +1,14 @@
 // io::CsvReader (csv_reader.h): a long log is read in constant memory (the buffer never grows past the
 // block size and the longest line), its last time stamp is read from the end before the rows, lines that
-// straddle block boundaries are parsed whole, and a bad cell deep in the file is named by its line.
+// straddle block boundaries are parsed whole, a bad cell deep in the file is named by its line, and a file
+// the constructor refuses leaves no descriptor open.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
 #include <string>
 #include <sys/stat.h>
 
@@ -27,6 +30,27 @@ std::string writeLongLog(const TemporaryDirectory& dir, std::size_t rows) {
   for (std::size_t k = 0; k < rows; ++k) out << static_cast<double>(k) / 1000.0 << "," << k << ",+" << 0.5 * static_cast<double>(k) << "\n";
   out << "\n";
   return path;
+}
+
+std::size_t openDescriptors() {
+  std::size_t count = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) ++count;
+  return count;
+}
+
+// Found by the fuzzer: every file refused by the header checks left its descriptor open (the destructor does
+// not run for a constructor that throws), so a process reading many files ran out of descriptors.
+TEST(CsvReader, AFileRefusedByTheHeaderChecksLeavesNoDescriptorOpen) {
+  TemporaryDirectory dir;
+  const std::vector<std::string> refused = {testing::writeText(dir.file("empty.csv"), ""),
+                                            testing::writeText(dir.file("blank.csv"), "\n1,2\n"),
+                                            testing::writeText(dir.file("twice.csv"), "t,t\n1,2\n"),
+                                            testing::writeText(dir.file("unnamed.csv"), "t,,x\n1,2,3\n")};
+  const std::size_t before = openDescriptors();
+  for (int round = 0; round < 50; ++round) {
+    for (const std::string& path : refused) EXPECT_THROW(CsvReader reader(path), InputError) << path;
+  }
+  EXPECT_EQ(openDescriptors(), before);
 }
 
 TEST(CsvReader, ReadsALongLogInABoundedBufferWithItsLastTimeKnownFirst) {

@@ -95,6 +95,13 @@ struct Campaign {
   std::string fingerprint;  // of the file's text: a resumed run refuses cases of another campaign
 };
 
+// The most cases one campaign file may hold: every case is built (and its scenario copied) when the file is
+// read, so the count is bounded before that. 10^6 cases of 30 s are about 8,300 hours of driving and, at
+// 15 cases/s on two cores (docs/campaigns.md), 18 hours of work: split a larger study into several files.
+inline constexpr std::size_t kMaxCampaignCases = 1000000;
+
+// InputError naming the file and key for a bad campaign, among them one of more than kMaxCampaignCases
+// cases (named at `samples`).
 Campaign loadCampaign(const std::string& path);
 
 // The factor names the file may use, in the order they are applied to a case.

@@ -36,7 +36,12 @@ class CsvReader final : public RowSource {
  private:
   bool nextLine(std::string_view& line);
   std::string path_;
-  std::FILE* file_ = nullptr;
+  struct CloseFile {
+    void operator()(std::FILE* file) const { std::fclose(file); }
+  };
+  // Owned, so that a header the constructor refuses does not leak the descriptor (a destructor does not run
+  // for a constructor that throws; the members' do).
+  std::unique_ptr<std::FILE, CloseFile> file_;
   std::vector<char> buffer_;
   std::size_t begin_ = 0, end_ = 0;  // unread bytes: buffer_[begin_, end_)
   bool eof_ = false;
