@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "lpvfe/error.h"
+#include "mat_precheck.h"
 #include "matio_support.h"
 #include "quoted_text.h"
 
@@ -22,6 +23,8 @@ struct MatReader::Matio {
 MatReader::MatReader(const std::string& path) : matio_(std::make_unique<Matio>()), path_(path) {
   std::error_code error;
   if (!fs::is_regular_file(path, error)) throw InputError(path + ": cannot open the file for reading");
+  // matio parses a corrupt header unchecked (allocating what it declares): the structure is checked first.
+  detail::precheckMatFile(path);
   detail::installMatioLog();
   matio_->file.reset(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!matio_->file) throw InputError(path + ": not a MAT file that matio can read" + detail::matioDetail());
