@@ -11,7 +11,6 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <unistd.h>
 
@@ -34,7 +33,13 @@ inline void removeWorkDirectory() {
 inline const std::filesystem::path& workDirectory() {
   static const std::filesystem::path dir = [] {
     namespace fs = std::filesystem;
-    const fs::path d = fs::temp_directory_path() / ("lpvfe-fuzz-" + std::to_string(::getpid()));
+    // In memory where possible: every execution rewrites the input, and on ext4 a file truncated and
+    // rewritten is flushed at close (auto_da_alloc), which took a third of a campaign execution's time.
+    std::error_code no_shm;
+    const fs::path base = std::getenv("TMPDIR") == nullptr && fs::is_directory("/dev/shm", no_shm)
+                              ? fs::path("/dev/shm")
+                              : fs::temp_directory_path();
+    const fs::path d = base / ("lpvfe-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(d);
     for (const char* sub : {"scenarios", "vehicles", "designs", "campaigns"}) {
       const fs::path source = fs::path(LPVFE_SOURCE_DIR) / sub;
@@ -59,17 +64,20 @@ inline const std::filesystem::path& workDirectory() {
   return dir;
 }
 
-// Writes the input to `relative` under the work directory and returns its path.
+// Writes the input to `relative` under the work directory and returns its path. Per execution this is one
+// open, write and close (no directory walk): the readers under test take paths.
 inline std::string writeInput(const std::uint8_t* data, std::size_t size, const std::string& relative) {
   const std::filesystem::path path = workDirectory() / relative;
-  // A long run outlives some /tmp cleaners (a 1 M-execution run lost its directory after 12 minutes on a shared
-  // machine): recreate the directory rather than report the harness's own loss as a finding.
-  std::error_code ignored;
-  std::filesystem::create_directories(path.parent_path(), ignored);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  out.close();
-  if (!out) {
+  std::FILE* out = std::fopen(path.c_str(), "wb");
+  if (out == nullptr) {
+    // A long run outlives some /tmp cleaners (a 1 M-execution run lost its directory after 12 minutes on a
+    // shared machine): recreate the directory rather than report the harness's own loss as a finding.
+    std::error_code ignored;
+    std::filesystem::create_directories(path.parent_path(), ignored);
+    out = std::fopen(path.c_str(), "wb");
+  }
+  const bool written = out != nullptr && std::fwrite(data, 1, size, out) == size;
+  if (out == nullptr || std::fclose(out) != 0 || !written) {
     std::fprintf(stderr, "fuzz: cannot write %s\n", path.c_str());
     std::abort();
   }
