@@ -123,8 +123,10 @@ class MatrixHeader {
     const std::uint32_t class_type = flag_word & 0xFF;
     const std::string label = variable();
     if (class_type != mxDOUBLE_CLASS) {
-      throw InputError(label + " is " + matClassName(static_cast<matio_classes>(class_type)) +
-                       "; expected a real double vector");
+      // matio's classes are numbered as MAT's (0 to MAT_C_OPAQUE = 17): any other is no enumerator
+      const std::string what = class_type <= MAT_C_OPAQUE ? matClassName(static_cast<matio_classes>(class_type))
+                                                          : "of class " + std::to_string(class_type) + ", not a double array";
+      throw InputError(label + " is " + what + "; expected a real double vector");
     }
     if ((flag_word & kComplexFlag) != 0) throw InputError(label + " is complex; expected a real double vector");
     const Tag real = tag(at, "the real part", false);

@@ -127,6 +127,9 @@ TEST(MatPrecheck, AnUncompressedElementThatDeclaresMoreThanItHoldsIsRefused) {
   cell[144] = 1;  // mxCELL_CLASS: matio would read every cell's header
   writeText(path, cell);
   EXPECT_EQ(readError(path), path + ": variable 't' is a cell array; expected a real double vector");
+  cell[144] = static_cast<char>(200);  // no class of MAT's (nor an enumerator of matio's: the fuzzer's UBSan finding)
+  writeText(path, cell);
+  EXPECT_EQ(readError(path), path + ": variable 't' is of class 200, not a double array; expected a real double vector");
 }
 
 TEST(MatPrecheck, ACompressedElementIsCheckedOnItsInflatedHeader) {
