@@ -5,6 +5,7 @@
 //
 // The contract a harness checks: a reader either returns or throws lpvfe::InputError (the CLI's exit 2 with
 // a message naming the file and key). Any other exception, a crash or a sanitizer report is a finding.
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "lpvfe/error.h"
@@ -78,21 +80,43 @@ inline std::string writeInput(const std::uint8_t* data, std::size_t size, const 
   }
   const bool written = out != nullptr && std::fwrite(data, 1, size, out) == size;
   if (out == nullptr || std::fclose(out) != 0 || !written) {
-    std::fprintf(stderr, "fuzz: cannot write %s\n", path.c_str());
+    std::fprintf(stderr, "fuzz: cannot write %s: %s\n", path.c_str(), std::strerror(errno));
     std::abort();
   }
   return path.string();
 }
 
-// Runs `read` on the input: returns normally on success or InputError, aborts (a finding) on anything else.
+// The lowest free file descriptor: a reader that leaves a file open raises it.
+inline int lowestFreeDescriptor() {
+  const int fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) ::close(fd);
+  return fd;
+}
+
+// Runs `read` on the input: returns normally on success or InputError, aborts (a finding) on anything else,
+// and on a reader that leaves a file descriptor open (a long run then fails to write its input with EMFILE,
+// far from the cause; a library user reading many files runs out of descriptors).
 template <typename Read>
 void expectReadOrInputError(Read&& read) {
+  static const int free_before = lowestFreeDescriptor();
   try {
     read();
   } catch (const InputError&) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fuzz: a reader threw something other than lpvfe::InputError: %s\n", e.what());
     std::abort();
+  }
+  // The descriptor that was free is taken: a leak if it names a file of the work directory (libFuzzer's
+  // own thread opens /proc files now and then).
+  if (free_before >= 0 && lowestFreeDescriptor() != free_before) {
+    char target[4096] = {};
+    const std::string link = "/proc/self/fd/" + std::to_string(free_before);
+    const ssize_t n = ::readlink(link.c_str(), target, sizeof target - 1);
+    const std::string directory = workDirectory().string();
+    if (n > 0 && std::string(target, static_cast<std::size_t>(n)).rfind(directory, 0) == 0) {
+      std::fprintf(stderr, "fuzz: the reader left file descriptor %d open (%s)\n", free_before, target);
+      std::abort();
+    }
   }
 }
 
