@@ -72,8 +72,9 @@ inline std::string writeInput(const std::uint8_t* data, std::size_t size, const 
   const std::filesystem::path path = workDirectory() / relative;
   std::FILE* out = std::fopen(path.c_str(), "wb");
   if (out == nullptr) {
-    // A long run outlives some /tmp cleaners (a 1 M-execution run lost its directory after 12 minutes on a
-    // shared machine): recreate the directory rather than report the harness's own loss as a finding.
+    // The directory may have been removed by a temporary-file cleaner: recreate it rather than report the
+    // harness's own loss as a finding. (The csv run that seemed to lose it after 12 minutes had most likely
+    // run out of descriptors, leaked by the reader: now a finding of its own, below.)
     std::error_code ignored;
     std::filesystem::create_directories(path.parent_path(), ignored);
     out = std::fopen(path.c_str(), "wb");
