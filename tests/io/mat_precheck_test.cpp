@@ -70,6 +70,31 @@ TEST(MatPrecheck, TheFilesMatioWritesPass) {
   }
 }
 
+// A big-endian v5 file ("MI"), as MATLAB wrote on big-endian machines: every tag read byte-swapped.
+TEST(MatPrecheck, ABigEndianFileIsCheckedAndRead) {
+  TemporaryDirectory directory;
+  std::string bytes = std::string("MATLAB 5.0 MAT-file, big-endian").append(116 - 31, ' ') + std::string(8, '\0');
+  bytes += std::string("\x01\x00MI", 4);
+  const auto be32 = [&](std::uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) bytes += static_cast<char>((v >> shift) & 0xFF);
+  };
+  be32(14), be32(72);              // miMATRIX, 72 bytes
+  be32(6), be32(8), be32(6), be32(0);  // array flags: mxDOUBLE_CLASS
+  be32(5), be32(8), be32(3), be32(1);  // dimensions 3 x 1
+  be32(0x00010001), bytes += std::string("t\0\0\0", 4);  // the name, a small element
+  be32(9), be32(24);               // miDOUBLE, 24 bytes
+  for (const double value : {0.0, 1.0, 2.0}) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &value, 8);
+    be32(static_cast<std::uint32_t>(bits >> 32)), be32(static_cast<std::uint32_t>(bits));
+  }
+  const std::string path = writeText(directory.file("be.mat"), bytes);
+  EXPECT_EQ(readTimeSeriesMat(path).column("t"), (std::vector<double>{0.0, 1.0, 2.0}));
+  bytes[128 + 4] = 0x7F;  // the element's byte count, big-endian: 0x7F000048
+  writeText(path, bytes);
+  EXPECT_THAT(readError(path), StartsWith(path + ": the data element at byte 128 declares 2130706504 bytes"));
+}
+
 TEST(MatPrecheck, AHeaderThatIsNotV5OrV73IsRefused) {
   TemporaryDirectory directory;
   const std::string path = directory.file("x.mat");
