@@ -5,14 +5,15 @@
 //
 // The contract a harness checks: a reader either returns or throws lpvfe::InputError (the CLI's exit 2 with
 // a message naming the file and key). Any other exception, a crash or a sanitizer report is a finding.
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <string>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "lpvfe/error.h"
@@ -34,7 +35,13 @@ inline void removeWorkDirectory() {
 inline const std::filesystem::path& workDirectory() {
   static const std::filesystem::path dir = [] {
     namespace fs = std::filesystem;
-    const fs::path d = fs::temp_directory_path() / ("lpvfe-fuzz-" + std::to_string(::getpid()));
+    // In memory where possible: every execution rewrites the input, and on ext4 a file truncated and
+    // rewritten is flushed at close (auto_da_alloc), which took a third of a campaign execution's time.
+    std::error_code no_shm;
+    const fs::path base = std::getenv("TMPDIR") == nullptr && fs::is_directory("/dev/shm", no_shm)
+                              ? fs::path("/dev/shm")
+                              : fs::temp_directory_path();
+    const fs::path d = base / ("lpvfe-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(d);
     for (const char* sub : {"scenarios", "vehicles", "designs", "campaigns"}) {
       const fs::path source = fs::path(LPVFE_SOURCE_DIR) / sub;
@@ -59,32 +66,58 @@ inline const std::filesystem::path& workDirectory() {
   return dir;
 }
 
-// Writes the input to `relative` under the work directory and returns its path.
+// Writes the input to `relative` under the work directory and returns its path. Per execution this is one
+// open, write and close (no directory walk): the readers under test take paths.
 inline std::string writeInput(const std::uint8_t* data, std::size_t size, const std::string& relative) {
   const std::filesystem::path path = workDirectory() / relative;
-  // A long run outlives some /tmp cleaners (a 1 M-execution run lost its directory after 12 minutes on a shared
-  // machine): recreate the directory rather than report the harness's own loss as a finding.
-  std::error_code ignored;
-  std::filesystem::create_directories(path.parent_path(), ignored);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  out.close();
-  if (!out) {
-    std::fprintf(stderr, "fuzz: cannot write %s\n", path.c_str());
+  std::FILE* out = std::fopen(path.c_str(), "wb");
+  if (out == nullptr) {
+    // The directory may have been removed by a temporary-file cleaner: recreate it rather than report the
+    // harness's own loss as a finding. (The csv run that seemed to lose it after 12 minutes had most likely
+    // run out of descriptors, leaked by the reader: now a finding of its own, below.)
+    std::error_code ignored;
+    std::filesystem::create_directories(path.parent_path(), ignored);
+    out = std::fopen(path.c_str(), "wb");
+  }
+  const bool written = out != nullptr && std::fwrite(data, 1, size, out) == size;
+  if (out == nullptr || std::fclose(out) != 0 || !written) {
+    std::fprintf(stderr, "fuzz: cannot write %s: %s\n", path.c_str(), std::strerror(errno));
     std::abort();
   }
   return path.string();
 }
 
-// Runs `read` on the input: returns normally on success or InputError, aborts (a finding) on anything else.
+// The lowest free file descriptor: a reader that leaves a file open raises it.
+inline int lowestFreeDescriptor() {
+  const int fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) ::close(fd);
+  return fd;
+}
+
+// Runs `read` on the input: returns normally on success or InputError, aborts (a finding) on anything else,
+// and on a reader that leaves a file descriptor open (a long run then fails to write its input with EMFILE,
+// far from the cause; a library user reading many files runs out of descriptors).
 template <typename Read>
 void expectReadOrInputError(Read&& read) {
+  static const int free_before = lowestFreeDescriptor();
   try {
     read();
   } catch (const InputError&) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fuzz: a reader threw something other than lpvfe::InputError: %s\n", e.what());
     std::abort();
+  }
+  // The descriptor that was free is taken: a leak if it names a file of the work directory (libFuzzer's
+  // own thread opens /proc files now and then).
+  if (free_before >= 0 && lowestFreeDescriptor() != free_before) {
+    char target[4096] = {};
+    const std::string link = "/proc/self/fd/" + std::to_string(free_before);
+    const ssize_t n = ::readlink(link.c_str(), target, sizeof target - 1);
+    const std::string directory = workDirectory().string();
+    if (n > 0 && std::string(target, static_cast<std::size_t>(n)).rfind(directory, 0) == 0) {
+      std::fprintf(stderr, "fuzz: the reader left file descriptor %d open (%s)\n", free_before, target);
+      std::abort();
+    }
   }
 }
 
