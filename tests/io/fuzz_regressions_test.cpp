@@ -47,5 +47,21 @@ TEST(FuzzRegressions, EveryFoundInputIsReadOrRefusedWithAnInputError) {
   EXPECT_GT(inputs, 0) << "no regression inputs found under " << root;
 }
 
+// The gains fuzzer's finding: a banded grid without its repeated band edge (-2.1 changed to -1.1) passed the
+// reader's checks, and the run-time observer then refused it with an internal error (exit 1). The reader now
+// refuses it, naming the key.
+TEST(FuzzRegressions, ABandedGridWithoutItsFrozenBandIsRefusedOnReading) {
+  const std::string path = std::string(LPVFE_SOURCE_DIR) + "/fuzz/regressions/gains/banded-grid-without-frozen-band.toml";
+  try {
+    (void)readGainsFile(path, GainsReadOptions{.allow_edited = true});
+    ADD_FAILURE() << path << " was accepted";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("discrete.rho_grid"), std::string::npos) << message;
+    EXPECT_NE(message.find("only +rho_eps"), std::string::npos) << message;
+  }
+}
+
 }  // namespace
 }  // namespace lpvfe::io
