@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config gfortran
   libeigen3-dev libsdp-dev libslicot-dev liblapack-dev libblas-dev libboost-dev
-  libceres-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmatio-dev
+  libceres-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmatio-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libpng-dev coinor-csdp
   libopenmpi-dev openmpi-bin
   gcc-arm-none-eabi libnewlib-arm-none-eabi
@@ -12,6 +12,7 @@ packages=(
   chromium
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
+# zlib1g-dev: the MAT reader inflates a compressed variable's header itself (src/io/mat_precheck.h);
 # gcc-arm-none-eabi, qemu-system-arm: the generated estimator on an emulated Cortex-M4 (docs/embedded.md);
 # clang-14: the fuzzers (docs/fuzzing.md); chromium: the test that renders the report page (docs/report.md);
 # pybind11-dev, python3-dev, python3-numpy: the Python module; python3-pytest: its tests; python3-matplotlib: its
