@@ -20,7 +20,8 @@ std::string relativeTo(const TomlTable& table, std::string_view key) {
   fs::path path(name);
   if (path.is_relative()) path = fs::path(table.file()).parent_path() / path;
   path = path.lexically_normal();
-  if (!fs::is_regular_file(path)) table.fail(key, "names '" + name + "', which does not exist (looked for '" + path.string() + "')");
+  std::error_code error;  // not the throwing overload: a name too long for the OS does not exist either
+  if (!fs::is_regular_file(path, error)) table.fail(key, "names '" + name + "', which does not exist (looked for '" + path.string() + "')");
   return path.string();
 }
 

@@ -161,7 +161,8 @@ std::string resolveVehicle(const std::string& name_or_path, const std::string& r
     fs::path path(name_or_path);
     if (path.is_relative() && !relative_to.empty()) path = fs::path(relative_to).parent_path() / path;
     path = path.lexically_normal();
-    if (!fs::is_regular_file(path)) {
+    std::error_code error;  // not the throwing overload: a name too long for the OS is "not found" too
+    if (!fs::is_regular_file(path, error)) {
       std::string message = "vehicle file '" + name_or_path + "' not found";
       if (path.string() != name_or_path) {
         message += " (looked for '" + path.string() + "', relative to the directory of '" + relative_to + "')";
@@ -175,8 +176,8 @@ std::string resolveVehicle(const std::string& name_or_path, const std::string& r
   std::vector<std::string> available;
   for (const std::string& directory : directories) {
     const fs::path candidate = fs::path(directory) / "vehicles" / (name_or_path + ".toml");
-    if (fs::is_regular_file(candidate)) return candidate.lexically_normal().string();
-    std::error_code error;
+    std::error_code error;  // not the throwing overload (found by the scenario fuzzer: a name too long for the OS)
+    if (fs::is_regular_file(candidate, error)) return candidate.lexically_normal().string();
     for (const auto& entry : fs::directory_iterator(fs::path(directory) / "vehicles", error)) {
       if (entry.path().extension() == ".toml") available.push_back(entry.path().stem().string());
     }

@@ -259,6 +259,14 @@ class DataDirectories : public ::testing::Test {
   testing::ScopedDataDirectories directories_{kSourceDir};
 };
 
+// Found by the scenario fuzzer: a vehicle name longer than the OS allows in a path made the file-system
+// query throw std::filesystem::filesystem_error (exit 1) instead of "not found" (exit 2).
+TEST_F(DataDirectories, ANameTooLongForTheFileSystemIsNotFound) {
+  const std::string name(5000, 'V');
+  EXPECT_THAT(inputErrorMessage([&] { (void)resolveVehicle(name, ""); }), HasSubstr("unknown vehicle"));
+  EXPECT_THAT(inputErrorMessage([&] { (void)resolveVehicle("/tmp/" + name + ".toml", ""); }), HasSubstr("not found"));
+}
+
 TEST_F(DataDirectories, BareNameIsFoundInTheDefaultDirectory) {
   EXPECT_EQ(dataDirectories(), std::vector<std::string>{kSourceDir});
   EXPECT_EQ(resolveVehicle("soben-car", ""), kSourceDir + "/vehicles/soben-car.toml");
