@@ -3,9 +3,9 @@
 // file lpvfe writes (io/time_series.h writeTimeSeriesMat).
 //
 // Why not matio: MAT v5 stores each variable whole, its length in its header, and matio 1.5 writes a
-// variable from one buffer holding all of it (its slab writer, Mat_VarWriteData, is not implemented for v5),
-// so a streamed output had to be collected in memory: 8 bytes per row and column, 10 GB for a day's log at
-// 1 kHz. The format itself allows more: a variable can be written once its length is known. So the rows go
+// variable from one buffer holding all of it (its slab writer, Mat_VarWriteData, answers "operation not
+// supported" for v5), so a streamed output had to be collected in memory: 8 bytes per row and column, 10 GB
+// for a day's log at 1 kHz. The format itself allows more: a variable can be written once its length is known. So the rows go
 // to an unnamed spill file beside the output (a block of kBlockRows rows per column at a time, the only
 // memory held), and finish() writes the MAT file from it, column after column, through
 // io/atomic_file.h (every write checked, then renamed into place). matio stays the reader: the tests read
