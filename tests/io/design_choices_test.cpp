@@ -95,63 +95,11 @@ TEST(DesignChoices, AGainsFileWithAnUnknownNameIsRefusedNamingTheFileAndKey) {
   }
 }
 
-// Every field of DesignConfig but `source`: a new field must be added here, to TheBuiltInConfigIsTheDesignDefaults
-// and to designs/default.toml.
-void expectSameDesign(const DesignConfig& a, const DesignConfig& b) {
-  EXPECT_EQ(a.road_kind, b.road_kind);
-  EXPECT_EQ(a.road_frequency, b.road_frequency);
-  EXPECT_EQ(a.road_corner, b.road_corner);
-  EXPECT_EQ(a.noise_z_def, b.noise_z_def);
-  EXPECT_EQ(a.noise_zs_ddot, b.noise_zs_ddot);
-  EXPECT_EQ(a.noise_road, b.noise_road);
-  EXPECT_EQ(a.noise_force, b.noise_force);
-  EXPECT_EQ(a.scheduling, b.scheduling);
-  EXPECT_EQ(a.objective, b.objective);
-  EXPECT_EQ(a.gamma_inf, b.gamma_inf);
-  EXPECT_EQ(a.gamma_inf_factor, b.gamma_inf_factor);
-  EXPECT_EQ(a.theta, b.theta);
-  EXPECT_EQ(a.rho_max, b.rho_max);
-  EXPECT_EQ(a.rho_eps, b.rho_eps);
-  EXPECT_EQ(a.decay_rate, b.decay_rate);
-  EXPECT_EQ(a.max_pole_magnitude, b.max_pole_magnitude);
-  EXPECT_EQ(a.margin, b.margin);
-  EXPECT_EQ(a.sample_time, b.sample_time);
-  EXPECT_EQ(a.verification_points, b.verification_points);
-  EXPECT_EQ(a.pole_disk_center, b.pole_disk_center);
-  EXPECT_EQ(a.min_damping_ratio, b.min_damping_ratio);
-}
-
-TEST(DesignChoices, TheBuiltInConfigIsTheDesignDefaults) {
-  const DesignConfig built_in;
-  const DesignDefaults& d = kDesignDefaults;
-  EXPECT_EQ(built_in.road_kind, d.road_kind);
-  EXPECT_EQ(built_in.road_frequency, d.road_frequency);
-  EXPECT_EQ(built_in.road_corner, d.road_corner);
-  EXPECT_EQ(built_in.noise_z_def, d.noise_z_def);
-  EXPECT_EQ(built_in.noise_zs_ddot, d.noise_zs_ddot);
-  EXPECT_EQ(built_in.noise_road, d.noise_road);
-  EXPECT_EQ(built_in.noise_force, d.noise_force);
-  EXPECT_EQ(built_in.scheduling, d.scheduling);
-  EXPECT_EQ(built_in.objective, d.objective);
-  EXPECT_EQ(built_in.gamma_inf, d.gamma_inf);
-  EXPECT_EQ(built_in.gamma_inf_factor, d.gamma_inf_factor);
-  EXPECT_EQ(built_in.theta, d.theta);
-  EXPECT_EQ(built_in.rho_max, d.rho_max);
-  EXPECT_EQ(built_in.rho_eps, d.rho_eps);
-  EXPECT_EQ(built_in.decay_rate, d.decay_rate);
-  EXPECT_EQ(built_in.max_pole_magnitude, d.max_pole_magnitude);
-  EXPECT_EQ(built_in.margin, d.margin);
-  EXPECT_EQ(built_in.sample_time, d.sample_time);
-  EXPECT_EQ(built_in.verification_points, d.verification_points);
-  EXPECT_EQ(built_in.pole_disk_center, d.pole_disk_center);
-  EXPECT_EQ(built_in.min_damping_ratio, d.min_damping_ratio);
-}
-
 TEST(DesignChoices, DesignsDefaultTomlEqualsTheBuiltInDefaults) {
   const std::string path = std::string(LPVFE_SOURCE_DIR) + "/designs/default.toml";
   const DesignConfig from_file = loadDesignConfig(path);
   EXPECT_EQ(from_file.source, path);
-  expectSameDesign(from_file, DesignConfig{});
+  EXPECT_TRUE(static_cast<const DesignDefaults&>(from_file) == kDesignDefaults);  // every field
   // ... and it writes every key out, so that equal is not merely "absent, hence the default". The one
   // exception is road_model.corner, meaningful only for kind = "first-order" (the comment on `kind` names
   // it); `lpvfe reproduce` copies the file into its inputs, so adding a key would change those outputs.

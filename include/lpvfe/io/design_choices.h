@@ -66,6 +66,8 @@ struct DesignDefaults {
   double min_damping_ratio = 0.0;      // 0: off
   double sample_time = 0.001;          // s
   int verification_points = 1001;      // frozen rho values of the independent check
+
+  bool operator==(const DesignDefaults&) const = default;  // every field (tests compare configs by it)
 };
 inline constexpr DesignDefaults kDesignDefaults{};
 

@@ -19,30 +19,10 @@
 
 namespace lpvfe::io {
 
-// Every member starts at its built-in default, io::kDesignDefaults (io/design_choices.h).
-struct DesignConfig {
+// The design choices, each starting at its built-in default (io::kDesignDefaults, io/design_choices.h, where
+// every field is documented), and the file they came from.
+struct DesignConfig : DesignDefaults {
   std::string source;  // file it came from ("" for the built-in defaults)
-  RoadKind road_kind = kDesignDefaults.road_kind;
-  double road_frequency = kDesignDefaults.road_frequency;  // Hz (sine)
-  double road_corner = kDesignDefaults.road_corner;        // rad/s (first-order)
-  double noise_z_def = kDesignDefaults.noise_z_def;        // m
-  double noise_zs_ddot = kDesignDefaults.noise_zs_ddot;    // m/s^2
-  double noise_road = kDesignDefaults.noise_road;
-  double noise_force = kDesignDefaults.noise_force;        // N: damper model error weight (lpv/augmented_model.h)
-  Scheduling scheduling = kDesignDefaults.scheduling;
-  Objective objective = kDesignDefaults.objective;
-  double gamma_inf = kDesignDefaults.gamma_inf;
-  double gamma_inf_factor = kDesignDefaults.gamma_inf_factor;
-  double theta = kDesignDefaults.theta;
-  double rho_max = kDesignDefaults.rho_max;
-  double rho_eps = kDesignDefaults.rho_eps;
-  double decay_rate = kDesignDefaults.decay_rate;
-  double max_pole_magnitude = kDesignDefaults.max_pole_magnitude;
-  double margin = kDesignDefaults.margin;
-  double sample_time = kDesignDefaults.sample_time;
-  int verification_points = kDesignDefaults.verification_points;
-  double pole_disk_center = kDesignDefaults.pole_disk_center;    // 1/s: the pole disk |lambda + center| <= max_pole_magnitude
-  double min_damping_ratio = kDesignDefaults.min_damping_ratio;  // the damping sector (0: off)
 };
 
 // InputError naming the file and key for a bad value or an unknown key.
