@@ -1,4 +1,4 @@
-// lpvfe stress [CAMPAIGN.toml] [--out DIR] [--quick] [--only A,B] [--no-calibrate] [--check] [--json]: runs a
+// lpvfe stress [CAMPAIGN.toml] [--out DIR] [--quick] [--only A,B] [--no-calibrate] [--check] [--traces] [--json]: runs a
 // stress campaign (io/stress_campaign_file.h; default scenarios/stress/stress.toml), each case as
 // "calibrate on a healthy drive of that plant, design, estimate" (stress/stress_case.h), writes
 // DIR/stress.csv (one row per case and estimator) and checks the targets (stress/stress_targets.h).
@@ -39,6 +39,7 @@ void registerStress(CLI::App& app) {
   sub->add_flag("--check", options.check, "exit 1 if a target is missed");
   sub->add_option("--decay-rate", options.run.decay_rate,
                   "every design's guaranteed decay rate beta, 1/s, replacing the campaign's (what the guarantee costs)");
+  sub->add_flag("--traces", options.run.traces, "also write each case's run with every estimator's columns as OUT/traces/<case>.csv");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");
   addCommand(sub, [] { return guarded("stress", &options.json, [] { return runStress(options); }); });
 }

@@ -8,6 +8,7 @@
 #include "lpvfe/error.h"
 #include "lpvfe/io/atomic_file.h"
 #include "lpvfe/io/stress_campaign_file.h"
+#include "lpvfe/io/time_series.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/number_text.h"
 #include "lpvfe/workflow/verdict_defaults.h"
@@ -104,9 +105,19 @@ StressCampaignResult runStressCampaign(const StressCampaignOptions& options, std
   const io::StressCampaign campaign = io::loadStressCampaign(result.campaign);
   const std::vector<io::StressCaseSpec> cases = selectedCases(campaign, result.campaign, options);
   std::filesystem::create_directories(options.out);
-  const stress::StressOptions stress_options = stressOptions(options);
+  if (options.traces) std::filesystem::create_directories(std::filesystem::path(options.out) / "traces");
+  stress::StressOptions stress_options = stressOptions(options);
+  std::string trace_name;  // the case whose run is still to be written (inspect is called once per estimator)
+  if (options.traces) {
+    stress_options.inspect = [&](const io::TimeSeries& run, const std::string&, const stress::StressCaseResultView&) {
+      if (trace_name.empty()) return;
+      io::writeTimeSeriesCsv(run, (std::filesystem::path(options.out) / "traces" / (trace_name + ".csv")).string());
+      trace_name.clear();
+    };
+  }
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < cases.size(); ++i) {
+    trace_name = cases[i].name;
     result.results.push_back(stress::runStressCase(cases[i], campaign.estimators, stress_options));
     logCase(result.results.back(), i, cases.size(),
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), log);

@@ -21,6 +21,7 @@ struct StressCampaignOptions {
   bool quick = false;              // only the cases marked quick = true
   bool no_calibrate = false;       // design for the vehicle file's damper (what an uncalibrated user gets)
   std::optional<double> decay_rate;  // 1/s, > 0: replaces every case's and the campaign's
+  bool traces = false;  // also write each case's run (plant, sensors, every estimator's columns) as OUT/traces/<case>.csv
 };
 
 struct StressCampaignResult {
