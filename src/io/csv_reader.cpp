@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -51,6 +52,15 @@ double parseCell(std::string_view cell, CellError& error) {
   return value;
 }
 
+// The first buffer: a file smaller than a block gets one of its own size (a small log, or the fuzzer's
+// thousands of inputs a second, need not clear a MiB each); a pipe, or a file whose size is unknown, a block.
+std::size_t firstBufferBytes(const std::string& path) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) return CsvReader::kBlockBytes;
+  return static_cast<std::size_t>(std::clamp<std::uintmax_t>(size + 1, 4096, CsvReader::kBlockBytes));
+}
+
 }  // namespace
 
 CsvReader::CsvReader(const std::string& path) : path_(path) {
@@ -59,7 +69,7 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
   if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a file");
   file_.reset(std::fopen(path.c_str(), "rb"));
   if (file_ == nullptr) throw InputError(path + ": cannot open the file for reading");
-  buffer_.resize(kBlockBytes);
+  buffer_.resize(firstBufferBytes(path));
   std::string_view line;
   if (!nextLine(line)) throw InputError(path + ": the file is empty; expected a header row of column names");
   if (line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);  // UTF-8 byte-order mark (Excel)
@@ -102,7 +112,10 @@ bool CsvReader::nextLine(std::string_view& line) {
     std::memmove(buffer_.data(), start, end_ - begin_);
     end_ -= begin_;
     begin_ = 0;
-    if (buffer_.size() - end_ < kBlockBytes / 2) buffer_.resize(buffer_.size() + kBlockBytes);  // a very long line
+    // Grow when less than half a step is free (a file that grew since it was opened, or a very long line):
+    // doubling up to a block, then a block at a time.
+    const std::size_t step = std::min(buffer_.size(), kBlockBytes);
+    if (buffer_.size() - end_ < step / 2) buffer_.resize(buffer_.size() + step);
     const std::size_t got = std::fread(buffer_.data() + end_, 1, buffer_.size() - end_, file_.get());
     if (got == 0) {
       if (std::ferror(file_.get()) != 0) throw InputError(path_ + ": cannot read the file");

@@ -1,7 +1,7 @@
 // io::CsvReader (csv_reader.h): a long log is read in constant memory (the buffer never grows past the
 // block size and the longest line), its last time stamp is read from the end before the rows, lines that
 // straddle block boundaries are parsed whole, a bad cell deep in the file is named by its line, and a file
-// the constructor refuses leaves no descriptor open.
+// the constructor refuses leaves no descriptor open; a small file gets a buffer of its own size.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -72,6 +72,31 @@ TEST(CsvReader, ReadsALongLogInABoundedBufferWithItsLastTimeKnownFirst) {
   }
   EXPECT_EQ(k, n);
   EXPECT_LE(largest, CsvReader::kBlockBytes);  // ~9 MiB read through one 1 MiB block
+}
+
+TEST(CsvReader, ASmallFileGetsABufferOfItsOwnSize) {
+  TemporaryDirectory dir;
+  const std::string tiny = dir.file("tiny.csv");
+  std::ofstream(tiny) << "t,x\n0,0\n1,1\n";
+  CsvReader small(tiny);
+  EXPECT_LE(small.bufferCapacity(), 4096u);  // not a 1 MiB block for a 12-byte file
+  // 2000 rows, row 1000's x written with 20,000 leading zeros: a line five times the smallest buffer.
+  const std::string path = dir.file("long-line.csv");
+  {
+    std::ofstream out(path);
+    out << "t,x\n";
+    for (int k = 0; k < 2000; ++k) out << k << "," << (k == 1000 ? std::string(20000, '0') : "") << k << "\n";
+  }
+  CsvReader reader(path);
+  double row[2];
+  int k = 0;
+  while (reader.next(row)) {
+    ASSERT_EQ(row[0], static_cast<double>(k)) << "row " << k;
+    ASSERT_EQ(row[1], static_cast<double>(k)) << "row " << k;
+    ++k;
+  }
+  EXPECT_EQ(k, 2000);
+  EXPECT_LT(reader.bufferCapacity(), CsvReader::kBlockBytes / 16);  // the file's size, about 40 kB
 }
 
 TEST(CsvReader, ABadCellDeepInTheFileNamesItsLineAndColumn) {

@@ -2,7 +2,7 @@
 // A CSV time series read in blocks of kBlockBytes, one row at a time: the one CSV parser of the project
 // (readTimeSeriesCsv reads through it too), so a streamed log and a loaded one follow the same conventions
 // (io/time_series.h) and give the same messages. Memory: one block plus the longest line, whatever the
-// file's length. Cells are parsed with std::from_chars (locale-independent, exact).
+// file's length (a file smaller than a block: a buffer of its size). Cells are parsed with std::from_chars (locale-independent, exact).
 #include <cstddef>
 #include <cstdio>
 #include <memory>
