@@ -192,6 +192,10 @@ void registerGains(py::module_& module) {
       .def_property_readonly("max_pole_magnitude", [](const Gains& g) { return g.file.max_pole_magnitude; }, "rad/s")
       .def_property_readonly("trace_n", [](const Gains& g) { return g.file.trace_n; }, "||T_{e_alpha nu}||_2^2 bound")
       .def_property_readonly("gamma_inf", [](const Gains& g) { return g.file.gamma_inf; }, "||T_{e_alpha dw}||_inf bound, 1/m")
+      .def_property_readonly("certified_h2", [](const Gains& g) { return g.file.certified_h2; },
+                             "the delivered gains' own ||T_{e_alpha nu}||_2 bound (a norm; inf: not certified)")
+      .def_property_readonly("certified_hinf", [](const Gains& g) { return g.file.certified_hinf; },
+                             "the delivered gains' own ||T_{e_alpha dw}||_inf bound, 1/m (inf: not certified)")
       .def_property_readonly("solver_status", [](const Gains& g) { return g.file.solver_status; })
       .def_property_readonly("guarantee", [](const Gains& g) { return g.file.guarantee; })
       .def_property_readonly("sample_time", [](const Gains& g) { return g.file.sample_time; }, "s")

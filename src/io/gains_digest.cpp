@@ -113,6 +113,9 @@ std::string canonicalGainsContent(const GainsFile& g) {
   c.number("design.theta", g.theta);
   c.number("design.trace_n", g.trace_n);
   c.number("design.gamma_inf", g.gamma_inf);
+  // Only when certified: a file from before these keys existed keeps its digest (absent means not certified).
+  if (std::isfinite(g.certified_h2)) c.number("design.certified_h2", g.certified_h2);
+  if (std::isfinite(g.certified_hinf)) c.number("design.certified_hinf", g.certified_hinf);
   c.string("design.solver_status", g.solver_status);
   c.string("design.solver_report", g.solver_report);
   c.string("design.guarantee", g.guarantee);

@@ -28,6 +28,9 @@ std::string number(double value) {
   return text;
 }
 
+// A limit or a bound that may be absent: the number, or "none" (+inf) as limitOrNone reads it.
+std::string limitText(double value) { return std::isfinite(value) ? number(value) : std::string("\"none\""); }
+
 std::string quoted(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
@@ -135,7 +138,7 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
         << "\nbump_stop_k = " << number(v.spring.bump_stop_k) << "\n\n";
     const vehicle::DamperParameters& d = v.damper;
     out << "[damper]\nk_nom = " << number(d.k_nom) << "\nc_nom = " << number(d.c_nom) << "\ntau = " << number(d.tau)
-        << "\nbeta1 = " << number(d.beta1) << "\nbeta2 = " << number(d.beta2) << "\nforce_max = " << (std::isfinite(d.force_max) ? number(d.force_max) : std::string("\"none\""))
+        << "\nbeta1 = " << number(d.beta1) << "\nbeta2 = " << number(d.beta2) << "\nforce_max = " << limitText(d.force_max)
         << "\nsmooth_sign_velocity = " << number(d.smooth_sign_velocity) << "\n\n";
     out << "[road_model]\nkind = " << quoted(toName(g.road_model)) << "\nparameter = " << number(g.road_parameter)
         << "  # sine: angular frequency, rad/s; first-order: corner, rad/s\n\n";
@@ -146,6 +149,8 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
         << "\nmax_pole_magnitude = " << number(g.max_pole_magnitude) << "\ntheta = " << number(g.theta)
         << "\ntrace_n = " << number(g.trace_n) << "  # bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)"
         << "\ngamma_inf = " << number(g.gamma_inf) << "  # bound on ||T_{e_alpha dw}||_inf, 1/m"
+        << "\ncertified_h2 = " << limitText(g.certified_h2) << "  # the delivered gains' own bound on ||T_{e_alpha nu}||_2 (a norm)"
+        << "\ncertified_hinf = " << limitText(g.certified_hinf) << "  # the delivered gains' own bound on ||T_{e_alpha dw}||_inf, 1/m"
         << "\nsolver_status = " << quoted(g.solver_status) << "\nsolver_report = " << quoted(g.solver_report)
         << "\nguarantee = " << quoted(g.guarantee) << "\n\n";
     out << "[verification]\npoints = " << g.verification_points << "\nfailures_in_scope = " << g.verification_failures_in_scope
@@ -223,6 +228,8 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   g.theta = design.number("theta", NumberRule::kNonNegative);
   g.trace_n = design.number("trace_n", NumberRule::kNonNegative);
   g.gamma_inf = design.number("gamma_inf", NumberRule::kNonNegative);
+  g.certified_h2 = design.limitOrNone("certified_h2", std::numeric_limits<double>::infinity());
+  g.certified_hinf = design.limitOrNone("certified_hinf", std::numeric_limits<double>::infinity());
   g.solver_status = design.string("solver_status");
   g.solver_report = design.string("solver_report");
   g.guarantee = design.string("guarantee");

@@ -94,6 +94,8 @@ io::GainsFile toGainsFile(const ObserverDesign& design, const VerificationReport
   g.theta = s.objective == Objective::kWeightedSum ? s.theta : 0.0;
   g.trace_n = design.trace_n;
   g.gamma_inf = design.gamma_inf;
+  g.certified_h2 = design.certified.h2;
+  g.certified_hinf = design.certified.hinf;
   g.solver_status = lmi::toString(design.summary.status);
   g.solver_report = design.summary.BriefReport();
   g.guarantee = design.guarantee();
@@ -183,6 +185,10 @@ ObserverDesign designFromGainsFile(const io::GainsFile& g) {
   design.vertex_gain = g.vertex_gain;
   design.trace_n = g.trace_n;
   design.gamma_inf = g.gamma_inf;
+  // The delivered gains' own bounds, so that analyze checks the frozen norms against what the design
+  // reported as its guarantee (h2Bound(), hinfBound()), not the looser synthesis bounds.
+  design.certified.h2 = g.certified_h2;
+  design.certified.hinf = g.certified_hinf;
   return design;
 }
 

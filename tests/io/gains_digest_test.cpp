@@ -66,6 +66,8 @@ TEST(GainsDigest, AnyChangedValueChangesItButNotTheSourceOrTheSignOfZero) {
       [](GainsFile& g) { g.verification_failures_in_scope = 1; },
       [](GainsFile& g) { g.noise_force = 0.5; },
       [](GainsFile& g) { g.vehicle.damper.force_max = std::numeric_limits<double>::infinity(); },
+      [](GainsFile& g) { g.certified_h2 = 0.0857; },
+      [](GainsFile& g) { g.certified_hinf = 8.86e-4; },
       // The same numbers in another shape, or a string that imitates the next key, are other content.
       [](GainsFile& g) { g.B_w = Eigen::MatrixXd::Ones(1, 7); },
       [](GainsFile& g) { g.software_version = "0.1.0\ncreated=2026-12-17T00:00:00Z"; },
@@ -81,6 +83,17 @@ TEST(GainsDigest, AnyChangedValueChangesItButNotTheSourceOrTheSignOfZero) {
   same.load_warnings = {"x"};
   same.A1(0, 4) = -0.0;  // TOML reads "-0" back as the integer 0
   EXPECT_EQ(gainsDigest(same), gainsDigest(base));
+}
+
+// A file written before the certified bounds were stored has no such keys; it reads them as not certified
+// (+inf) and its digest, which covers them only when certified, still matches: it loads without a warning.
+TEST(GainsDigest, AFileFromBeforeTheCertifiedBoundsStillMatchesItsDigest) {
+  const std::string older = std::string(LPVFE_SOURCE_DIR) + "/fuzz/corpus/gains/default.toml";
+  const GainsFile g = readGainsFile(older);
+  EXPECT_TRUE(g.load_warnings.empty());
+  EXPECT_EQ(g.certified_h2, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(g.certified_hinf, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(gainsDigest(g), g.digest);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "cli/cli_test_support.h"
@@ -146,6 +147,24 @@ TEST(DesignWorkflow, TheDefaultDesignPassesItsVerificationAndAnalysis) {
   EXPECT_TRUE(analysis.guaranteeHolds());
   EXPECT_GE(analysis.report.points.size(), 51u);  // the grid, and the band edges
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "analysis" / "sigma_noise.csv"));
+
+  // The certified bounds travel in the file, bit for bit, and analyze checks against them: with the H-inf
+  // bound set to half the worst frozen norm it finds failures (the synthesis level gamma_inf alone, 50x
+  // looser, would pass); without certified bounds (a file from before they were stored) it holds.
+  ASSERT_TRUE(result.design.certified.ok());
+  EXPECT_EQ(gains.certified_h2, result.design.certified.h2);
+  EXPECT_EQ(gains.certified_hinf, result.design.certified.hinf);
+  const io::Json analysis_summary = summaryJson(analysis, gains, options.output, analyze_options);
+  EXPECT_EQ(analysis_summary["certified_hinf"].get<double>(), gains.certified_hinf);
+  io::GainsFile tightened = gains;
+  tightened.certified_hinf = 0.5 * analysis.report.worst_hinf_in_scope;
+  ASSERT_GT(tightened.gamma_inf, analysis.report.worst_hinf_in_scope);
+  EXPECT_FALSE(analyze(tightened, analyze_options).guaranteeHolds());
+  io::GainsFile uncertified = gains;
+  uncertified.certified_h2 = uncertified.certified_hinf = std::numeric_limits<double>::infinity();
+  const AnalyzeResult against_synthesis = analyze(uncertified, analyze_options);
+  EXPECT_TRUE(against_synthesis.guaranteeHolds());
+  EXPECT_TRUE(summaryJson(against_synthesis, uncertified, options.output, analyze_options)["certified_hinf"].is_null());
 }
 
 TEST(DesignWorkflow, ContradictingSettingsAreBadInputNamingFileAndKey) {

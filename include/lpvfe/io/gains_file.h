@@ -16,6 +16,7 @@
 // with Phi, Gamma tabulated on rho_grid (ascending, covering [-rho_max, rho_max], its points include
 // +-rho_eps on both sides of each band edge) and interpolated linearly in rho between grid points of the
 // same segment (gains_file.cpp documents the interpolation error bound that the design checked).
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,11 @@ struct GainsFile {
   double theta = 0.0;
   double trace_n = 0.0;          // ||T_{e_alpha nu}||_2^2 bound
   double gamma_inf = 0.0;        // ||T_{e_alpha dw}||_inf bound, 1/m
+  // The delivered gains' own bounds (lpv/certified_bounds.h: each norm certified with its own Lyapunov
+  // matrix once L is fixed), ||T_{e_alpha nu}||_2 (a norm, not squared) and ||T_{e_alpha dw}||_inf (1/m).
+  // +inf: not certified, or a file from before lpvfe stored them (the keys are optional; "none" in the file).
+  double certified_h2 = std::numeric_limits<double>::infinity();
+  double certified_hinf = std::numeric_limits<double>::infinity();
   std::string solver_status;
   std::string solver_report;
   std::string guarantee;

@@ -65,6 +65,13 @@ io::Json curvesJson(const std::vector<lpv::SigmaCurve>& curves) {
   return list;
 }
 
+std::string boundText(double bound) {
+  if (!std::isfinite(bound)) return "none (not certified)";
+  std::ostringstream text;
+  text << bound;
+  return text.str();
+}
+
 }  // namespace
 
 void checkAnalyzeOptions(const AnalyzeOptions& options) {
@@ -96,7 +103,9 @@ void printAnalysis(const AnalyzeResult& result, const io::GainsFile& gains, cons
   text << "gains " << gains_path << ": " << io::toName(gains.scheduling) << " design for " << gains.vehicle.name << ", made by lpvfe "
        << gains.software_version << " on " << gains.created << "\n"
        << "bounds: trace(N) = " << gains.trace_n << ", gamma_inf = " << gains.gamma_inf << " 1/m, decay rate "
-       << gains.decay_rate << " 1/s\n\n"
+       << gains.decay_rate << " 1/s\n"
+       << "certified bounds of the delivered gains (the frozen norms are checked against the tighter): ||T_nu||_2 <= "
+       << boundText(gains.certified_h2) << ", ||T_dw||_inf <= " << boundText(gains.certified_hinf) << " 1/m\n\n"
        << std::setw(10) << "rho (N)" << std::setw(10) << "scope" << std::setw(14) << "max Re(eig)" << std::setw(13)
        << "||T_nu||_2" << std::setw(15) << "||T_dw||_inf" << "  verdict\n";
   // The table shows the figure rhos and the band edges; the CSV has every point.
@@ -129,6 +138,9 @@ io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, co
   j["scheduling"] = io::toName(gains.scheduling);
   j["trace_n"] = gains.trace_n;
   j["gamma_inf"] = gains.gamma_inf;
+  // null: not certified (or a gains file from before lpvfe stored them)
+  j["certified_h2"] = std::isfinite(gains.certified_h2) ? io::Json(gains.certified_h2) : io::Json(nullptr);
+  j["certified_hinf"] = std::isfinite(gains.certified_hinf) ? io::Json(gains.certified_hinf) : io::Json(nullptr);
   j["verification"] = {{"points", report.points.size()},
                        {"failures_in_scope", report.failures_in_scope},
                        {"failures_out_of_scope", report.failures_out_of_scope},
