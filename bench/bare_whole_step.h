@@ -145,7 +145,7 @@ class BareWholeStep {
     double change[2];
     for (unsigned c = 0; c < 2; ++c) change[c] = input[c] - previous_input_[c];
     // x[k] = M(r) z, z = [x; v[k-1]; v[k] - v[k-1]] in the reordered columns, each entry a constant or a
-    // quadratic in t (Horner); a mirrored segment negates the alpha entry of z and of the result
+    // quadratic in t; a mirrored segment negates the alpha entry of z and of the result
     const double t = ((segment.mirror ? -r : r) - segment.centre) * segment.scale;
     double z[kColumns];
     for (unsigned c = 0; c < kStates; ++c) z[position_[c]] = x_[c];
@@ -156,19 +156,28 @@ class BareWholeStep {
     }
     const double* constant = segment.constant.data();
     const double* p = segment.varying.data();
+    // per row the sums of products per power of t, then Horner on the sums (as the kernel)
     for (unsigned row = 0; row < kStates; ++row) {
-      double y = 0.0;
+      double y0 = 0.0, y1 = 0.0, y2 = 0.0;
       unsigned c = 0;
       if (!row_varying_[row]) {
-        for (; c < constants_; ++c) y += constant[c] * z[c];
+        for (; c < constants_; ++c) y0 = constant[c] * z[c] + y0;
         constant += constants_;
       }
       if (segment.degree == 2) {
-        for (; c < kColumns; ++c, p += 3) y += (p[0] + t * (p[1] + t * p[2])) * z[c];
+        for (; c < kColumns; ++c, p += 3) {
+          y0 = p[0] * z[c] + y0;
+          y1 = p[1] * z[c] + y1;
+          y2 = p[2] * z[c] + y2;
+        }
+        x_[row] = t * (t * y2 + y1) + y0;
       } else {
-        for (; c < kColumns; ++c, p += 2) y += (p[0] + t * p[1]) * z[c];
+        for (; c < kColumns; ++c, p += 2) {
+          y0 = p[0] * z[c] + y0;
+          y1 = p[1] * z[c] + y1;
+        }
+        x_[row] = t * y1 + y0;
       }
-      x_[row] = y;
     }
     if (segment.mirror) x_[a_] = -x_[a_];
     x_[a_] = updating ? x_[a_] / scale : alpha_before;

@@ -143,16 +143,21 @@ FlopCount countFlops(const Design& d) {
   // 3 multiplies, 2 adds each, 2 adds to combine; the low-pass (3).
   if (lpv.smooth) {
     // interval rho (2), nearest-segment distances, t (2), input change (2 or 3), per constant entry a multiply
-    // and an add, per quadratic entry its Horner form (2 multiplies, 2 adds) then a multiply and an add; the
-    // low-pass (3).
-    int constants = 0, quadratics = 0;
+    // and an add, per polynomial entry a multiply and an add per coefficient (the sums per power of t), per row
+    // Horner on the sums (a multiply and an add per degree); the low-pass (3). A fused multiply-add counts 2.
+    int constants = 0, quadratics = 0, degree = 1;
     for (unsigned r = 0; r < lpv.states; ++r) {
       const int c = lpv.row_varying[r] ? 0 : static_cast<int>(lpv.constant_columns);
       constants += c;
       quadratics += static_cast<int>(lpv.columns) - c;
     }
+    for (unsigned k = 0; k < lpv.segment_count; ++k) {
+      degree = std::max(degree, static_cast<int>(lpv.smooth_blocks[lpv.smooth_segments[k].block].degree));
+    }
     f.blocks.push_back({"LPV observer update (compact schedule)",
-                        2 + most_segments + 2 + (lpv.spring.compensate ? 3 : 2) + 2 * constants + 6 * quadratics + 3, 0});
+                        2 + most_segments + 2 + (lpv.spring.compensate ? 3 : 2) + 2 * constants + 2 * (degree + 1) * quadratics +
+                            2 * degree * n + 3,
+                        0});
   } else {
     f.blocks.push_back({"LPV observer update", 2 + most_segments + 4 + 3 + n * ((5 * n - 1) + 2 * 14 + 2) + 3, 0});
   }
@@ -200,6 +205,11 @@ std::string configFile(const Design& d, const Target& t) {
     << "#define LPVFE_USE_MATH " << (d.usesMath() ? 1 : 0)
     << (d.usesMath() ? " /* the damper model needs tanh or pow: link libm on a hosted target */\n"
                      : " /* no <math.h>: exact sign, beta2 = 1 */\n")
+    << "#define LPVFE_FMA " << (t.single() ? 1 : 0)
+    << (t.single() ? " /* the schedule's sums of products as fmaf (<math.h>): one VFMA each where the compiler inlines it\n"
+                     " * (GCC at -O1 and above with an FPU that has it, e.g. -mfpu=fpv4-sp-d16); elsewhere a libm call (link -lm):\n"
+                     " * docs/embedded.md. 0: a * b + c */\n"
+                   : " /* a * b + c, as the library computes it */\n")
     << "#define LPVFE_MAX_STATES " << lpv.states << " /* this design's observer states */\n"
     << "#define LPVFE_MAX_RATE_WINDOW " << lpv.damper.rate.window << " /* samples of this design's rate estimate */\n"
     << "#define LPVFE_STATES " << lpv.states << " /* the state count fixed at compile time */\n"

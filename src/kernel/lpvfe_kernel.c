@@ -2,8 +2,10 @@
  * Compiled into the C++ library and copied unchanged by `lpvfe codegen`: edit it here only. */
 #include "lpvfe_kernel.h"
 
-#if LPVFE_USE_MATH
+#if LPVFE_USE_MATH || (LPVFE_FLOAT && LPVFE_FMA)
 #include <math.h>
+#endif
+#if LPVFE_USE_MATH
 #if LPVFE_FLOAT
 #define LPVFE_TANH tanhf
 #define LPVFE_POW powf
@@ -40,6 +42,19 @@
 #else
 #define LPVFE_WINDOW(d) ((d)->window)
 #define LPVFE_DELAY(d) ((d)->delay)
+#endif
+
+/* a * b + c: fused (one rounding, fmaf) in the float build when LPVFE_FMA is 1, else the plain expression,
+ * which C99 evaluates with two roundings (no contraction under -std=c99). */
+#if LPVFE_FLOAT && LPVFE_FMA
+#define LPVFE_MAC(a, b, c) fmaf((a), (b), (c))
+#else
+#define LPVFE_MAC(a, b, c) ((a) * (b) + (c))
+#endif
+#if LPVFE_SMOOTH_COLUMNS > 0 && defined(__GNUC__)
+#define LPVFE_UNROLL _Pragma("GCC unroll 16")
+#else
+#define LPVFE_UNROLL
 #endif
 
 /* A literal of the real type: exact for the few constants used (0, 0.5, 1, 2), and no double arithmetic in
@@ -343,8 +358,11 @@ static void lpvfe_lpv_table_update(const lpvfe_lpv_design *d, unsigned k, lpvfe_
 #endif
 
 #if LPVFE_SMOOTH_SCHEDULE
-/* x[k] = M(r) z on the compact schedule: per row the constants, then the quadratics in t (Horner). A mirrored
- * segment: S M(-r) diag(S, I) z, i.e. the alpha entry of z and of the result negated (exact). */
+/* x[k] = M(r) z on the compact schedule. Per row the sums of the coefficients' products with z, one per power
+ * of t: y0 = sum c0 z (the constants and the quadratics' c0), y1 = sum c1 z, y2 = sum c2 z, then
+ * y0 + t (y1 + t y2) (Horner on the sums: the same polynomial as each entry's, with two multiplies per row
+ * instead of per entry). A mirrored segment: S M(-r) diag(S, I) z, i.e. the alpha entry of z and of the
+ * result negated (exact). */
 static void lpvfe_lpv_smooth_update(const lpvfe_lpv_design *d, unsigned k, lpvfe_real r, const lpvfe_real *x,
                                     const lpvfe_real *previous, const lpvfe_real *change, lpvfe_real *next)
 {
@@ -353,6 +371,7 @@ static void lpvfe_lpv_smooth_update(const lpvfe_lpv_design *d, unsigned k, lpvfe
   const lpvfe_smooth_segment *segment = &d->smooth_segments[k];
   const lpvfe_smooth_block *block = &d->smooth_blocks[segment->block];
   const lpvfe_real *c = block->constant, *p = block->varying;
+  const unsigned stride = block->degree + 1u; /* coefficients per polynomial entry */
   const lpvfe_real t = ((segment->mirror ? -r : r) - segment->centre) * segment->scale;
   const unsigned char *position = d->column_position;
   lpvfe_real ordered[LPVFE_SMOOTH_MAX_COLUMNS];
@@ -365,18 +384,35 @@ static void lpvfe_lpv_smooth_update(const lpvfe_lpv_design *d, unsigned k, lpvfe
     ordered[position[n + inputs + col]] = change[col];
   }
   for (row = 0; row < n; ++row) {
-    lpvfe_real y = LPVFE_C(0);
-    col = 0;
-    if (!d->row_varying[row]) {
-      for (; col < constants; ++col) y += c[col] * ordered[col];
+    lpvfe_real y0 = LPVFE_C(0), y1 = LPVFE_C(0), y2 = LPVFE_C(0);
+    if (d->row_varying[row]) {
+      /* a row of polynomials only (rare: not unrolled) */
+      for (col = 0; col < constants; ++col, p += stride) {
+        y0 = LPVFE_MAC(p[0], ordered[col], y0);
+        y1 = LPVFE_MAC(p[1], ordered[col], y1);
+        if (stride == 3u) y2 = LPVFE_MAC(p[2], ordered[col], y2);
+      }
+    } else {
+      LPVFE_UNROLL
+      for (col = 0; col < constants; ++col) y0 = LPVFE_MAC(c[col], ordered[col], y0);
       c += constants;
     }
-    if (block->degree == 2u) {
-      for (; col < columns; ++col, p += 3) y += (p[0] + t * (p[1] + t * p[2])) * ordered[col];
+    if (stride == 3u) {
+      LPVFE_UNROLL
+      for (col = constants; col < columns; ++col, p += 3) {
+        y0 = LPVFE_MAC(p[0], ordered[col], y0);
+        y1 = LPVFE_MAC(p[1], ordered[col], y1);
+        y2 = LPVFE_MAC(p[2], ordered[col], y2);
+      }
+      next[row] = LPVFE_MAC(t, LPVFE_MAC(t, y2, y1), y0);
     } else {
-      for (; col < columns; ++col, p += 2) y += (p[0] + t * p[1]) * ordered[col];
+      LPVFE_UNROLL
+      for (col = constants; col < columns; ++col, p += 2) {
+        y0 = LPVFE_MAC(p[0], ordered[col], y0);
+        y1 = LPVFE_MAC(p[1], ordered[col], y1);
+      }
+      next[row] = LPVFE_MAC(t, y1, y0);
     }
-    next[row] = y;
   }
   if (segment->mirror) next[a] = -next[a];
 }

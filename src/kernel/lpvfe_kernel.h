@@ -50,6 +50,9 @@
 #ifndef LPVFE_FULL_API
 #define LPVFE_FULL_API 1 /* 0: only lpvfe_estimator_* and lpvfe_gate_ring_bytes are callable; the parts are static */
 #endif
+#ifndef LPVFE_FMA
+#define LPVFE_FMA 0 /* 1 (float only): the products' sums as fmaf, a fused multiply-add (<math.h>) */
+#endif
 #ifndef LPVFE_STATES
 #define LPVFE_STATES 0 /* > 0: the state count fixed at compile time (lpvfe_lpv_design.states must equal it) */
 #endif
