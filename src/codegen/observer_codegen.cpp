@@ -227,8 +227,14 @@ std::string configFile(const Design& d, const Target& t) {
     << "#define LPVFE_SCHEDULE_MATRICES 0 /* the library's checks only */\n"
     << "#define LPVFE_FULL_API 0 /* only lpvfe_estimator_* callable: the parts are static, inlined once */\n";
   if (lpv.smooth) {
+    unsigned varying_rows = 0;
+    for (unsigned r = 0; r < lpv.states; ++r) varying_rows += lpv.row_varying[r] ? 1u : 0u;
     c << "#define LPVFE_SMOOTH_MAX_COLUMNS " << lpv.columns << "\n#define LPVFE_SMOOTH_COLUMNS " << lpv.columns
-      << " /* of z */\n#define LPVFE_SMOOTH_CONSTANTS " << lpv.constant_columns << " /* constant columns */\n";
+      << " /* of z */\n#define LPVFE_SMOOTH_CONSTANTS " << lpv.constant_columns << " /* constant columns */\n"
+      << "#define LPVFE_SMOOTH_POSITIONS {";
+    for (unsigned j = 0; j < lpv.columns; ++j) c << (j ? ", " : "") << static_cast<int>(lpv.column_position[j]) << "u";
+    c << "} /* = lpvfe_column_position */\n#define LPVFE_SMOOTH_VARYING_ROWS " << (varying_rows > 0 ? 1 : 0)
+      << " /* rows of polynomials only: " << varying_rows << " */\n";
   }
   c << "\n#endif /* LPVFE_CONFIG_H */\n";
   return c.str();

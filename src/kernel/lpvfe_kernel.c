@@ -51,10 +51,17 @@
 #else
 #define LPVFE_MAC(a, b, c) ((a) * (b) + (c))
 #endif
+/* Loops of a size fixed at compile time (generated code) unrolled where the compiler takes GCC's pragma: the
+ * schedule's products keep z in registers, the rate window's shift is a row of loads and stores. */
 #if LPVFE_SMOOTH_COLUMNS > 0 && defined(__GNUC__)
 #define LPVFE_UNROLL _Pragma("GCC unroll 16")
 #else
 #define LPVFE_UNROLL
+#endif
+#if LPVFE_FIXED_RATE_WINDOW && defined(__GNUC__)
+#define LPVFE_UNROLL_WINDOW _Pragma("GCC unroll 32")
+#else
+#define LPVFE_UNROLL_WINDOW
 #endif
 
 /* A literal of the real type: exact for the few constants used (0, 0.5, 1, 2), and no double arithmetic in
@@ -101,14 +108,14 @@ LPVFE_PART void lpvfe_rate_reset(lpvfe_rate_state *s)
 #endif
   s->started = 0;
 #if LPVFE_CENTRED_RATE
-  s->newest = s->oldest_lagged = 0;
+  s->oldest_lagged = 0;
 #endif
 }
 
 LPVFE_PART const lpvfe_input *lpvfe_rate_step(const lpvfe_rate_design *d, lpvfe_rate_state *s, const lpvfe_input *raw)
 {
 #if LPVFE_CENTRED_RATE
-  unsigned i, j, ahead, behind, lagged;
+  unsigned i, j, lagged;
   const unsigned window = LPVFE_WINDOW(d), lags = LPVFE_DELAY(d);
   lpvfe_real rate = LPVFE_C(0);
 #endif
@@ -140,20 +147,15 @@ LPVFE_PART const lpvfe_input *lpvfe_rate_step(const lpvfe_rate_design *d, lpvfe_
     }
     s->started = 1;
   }
-  /* indices advance by a compare, not a division (%) */
-  s->newest = (unsigned short)(s->newest + 1u == window ? 0u : s->newest + 1u);
-  s->z_def[s->newest] = raw->z_def;
+  /* the window in order, oldest first: shifted by one (a fixed-size shift is unrolled into loads and stores) */
+  LPVFE_UNROLL_WINDOW
+  for (i = 0; i + 1u < window; ++i) s->z_def[i] = s->z_def[i + 1u];
+  s->z_def[window - 1u] = raw->z_def;
   /* v = sum_{j=1..h} c_j (z[c + j] - z[c - j]) around the centre c = k - h: antisymmetric weights on
    * differences, so a constant (or a large static offset) cancels exactly. */
-  ahead = s->newest + window - lags;
-  if (ahead >= window) ahead -= window;
-  behind = ahead;
-  s->aligned.z_def = s->z_def[ahead];
-  for (j = 1u; j <= lags; ++j) {
-    ahead = ahead + 1u == window ? 0u : ahead + 1u;
-    behind = behind == 0u ? window - 1u : behind - 1u;
-    rate += d->coefficients[j] * (s->z_def[ahead] - s->z_def[behind]);
-  }
+  s->aligned.z_def = s->z_def[lags];
+  LPVFE_UNROLL_WINDOW
+  for (j = 1u; j <= lags; ++j) rate = LPVFE_MAC(d->coefficients[j], s->z_def[lags + j] - s->z_def[lags - j], rate);
   s->aligned.z_def_dot = rate;
   if (lags == 0u) {
     s->aligned.zs_ddot = raw->zs_ddot;
@@ -358,6 +360,14 @@ static void lpvfe_lpv_table_update(const lpvfe_lpv_design *d, unsigned k, lpvfe_
 #endif
 
 #if LPVFE_SMOOTH_SCHEDULE
+/* The column layout fixed at compile time (generated code: lpvfe_config.h gives the places and says whether any
+ * row holds polynomials only), else the design's. */
+#ifdef LPVFE_SMOOTH_POSITIONS
+static const unsigned char lpvfe_smooth_positions[LPVFE_SMOOTH_COLUMNS] = LPVFE_SMOOTH_POSITIONS;
+#define LPVFE_POSITIONS(d) lpvfe_smooth_positions
+#else
+#define LPVFE_POSITIONS(d) ((d)->column_position)
+#endif
 /* x[k] = M(r) z on the compact schedule. Per row the sums of the coefficients' products with z, one per power
  * of t: y0 = sum c0 z (the constants and the quadratics' c0), y1 = sum c1 z, y2 = sum c2 z, then
  * y0 + t (y1 + t y2) (Horner on the sums: the same polynomial as each entry's, with two multiplies per row
@@ -373,26 +383,32 @@ static void lpvfe_lpv_smooth_update(const lpvfe_lpv_design *d, unsigned k, lpvfe
   const lpvfe_real *c = block->constant, *p = block->varying;
   const unsigned stride = block->degree + 1u; /* coefficients per polynomial entry */
   const lpvfe_real t = ((segment->mirror ? -r : r) - segment->centre) * segment->scale;
-  const unsigned char *position = d->column_position;
+  const unsigned char *position = LPVFE_POSITIONS(d);
   lpvfe_real ordered[LPVFE_SMOOTH_MAX_COLUMNS];
   unsigned row, col;
-  /* z = [x; v[k-1]; v[k] - v[k-1]] written straight into its reordered places */
+  /* z = [x; v[k-1]; v[k] - v[k-1]] written straight into its reordered places (registers, where the places
+   * are known at compile time) */
+  LPVFE_UNROLL
   for (col = 0; col < n; ++col) ordered[position[col]] = x[col];
   if (segment->mirror) ordered[position[a]] = -x[a];
+  LPVFE_UNROLL
   for (col = 0; col < inputs; ++col) {
     ordered[position[n + col]] = previous[col];
     ordered[position[n + inputs + col]] = change[col];
   }
   for (row = 0; row < n; ++row) {
     lpvfe_real y0 = LPVFE_C(0), y1 = LPVFE_C(0), y2 = LPVFE_C(0);
+#if LPVFE_SMOOTH_VARYING_ROWS
     if (d->row_varying[row]) {
-      /* a row of polynomials only (rare: not unrolled) */
+      /* a row of polynomials only */
       for (col = 0; col < constants; ++col, p += stride) {
         y0 = LPVFE_MAC(p[0], ordered[col], y0);
         y1 = LPVFE_MAC(p[1], ordered[col], y1);
         if (stride == 3u) y2 = LPVFE_MAC(p[2], ordered[col], y2);
       }
-    } else {
+    } else
+#endif
+    {
       LPVFE_UNROLL
       for (col = 0; col < constants; ++col) y0 = LPVFE_MAC(c[col], ordered[col], y0);
       c += constants;

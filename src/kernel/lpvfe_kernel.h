@@ -69,6 +69,10 @@
 #ifndef LPVFE_SMOOTH_CONSTANTS
 #define LPVFE_SMOOTH_CONSTANTS 0
 #endif
+#ifndef LPVFE_SMOOTH_VARYING_ROWS
+#define LPVFE_SMOOTH_VARYING_ROWS 1 /* 0: no row of the compact schedule holds polynomials only (row_varying all 0) */
+#endif
+/* LPVFE_SMOOTH_POSITIONS, if defined (with LPVFE_SMOOTH_COLUMNS > 0): the initialiser {..} of .column_position */
 #ifndef LPVFE_FIXED_RATE_WINDOW
 #define LPVFE_FIXED_RATE_WINDOW 0
 #endif
@@ -146,14 +150,14 @@ typedef struct {
 #define LPVFE_RATE_LAGS (LPVFE_MAX_RATE_DELAY > 0 ? LPVFE_MAX_RATE_DELAY : 1)
 typedef struct {
 #if LPVFE_CENTRED_RATE
-  lpvfe_real z_def[LPVFE_MAX_RATE_WINDOW]; /* m: the last `window` deflections */
+  lpvfe_real z_def[LPVFE_MAX_RATE_WINDOW]; /* m: the last `window` deflections, oldest first */
   lpvfe_real zs_ddot[LPVFE_RATE_LAGS];     /* m/s^2: samples k - delay .. k - 1 */
   lpvfe_real d_c[LPVFE_RATE_LAGS];
 #if LPVFE_MEASURED_RATE
   lpvfe_real z_def_dot[LPVFE_RATE_LAGS];   /* m/s */
   unsigned char has_z_def_dot[LPVFE_RATE_LAGS];
 #endif
-  unsigned short newest, oldest_lagged; /* z_def[newest]: sample k; zs_ddot[oldest_lagged]: k - delay */
+  unsigned short oldest_lagged;           /* zs_ddot[oldest_lagged]: sample k - delay */
 #endif
   int started;
 #if LPVFE_CAUSAL_RATE
