@@ -86,6 +86,8 @@ struct Design {
     const lpvfe_damper_design& d = lpv().damper;
     return d.sign_velocity > 0.0 || d.beta2 != 1.0;
   }
+  // The float build's fused multiply-adds: fmaf of <math.h> (LPVFE_FMA).
+  bool fused() const { return options.precision == Precision::kFloat; }
 };
 
 // The library's checks first (the definition of a usable gains file and options), then the generator's own.
@@ -204,12 +206,12 @@ std::string configFile(const Design& d, const Target& t) {
     << "#define LPVFE_FLOAT " << (t.single() ? 1 : 0) << " /* lpvfe_real is " << t.real() << " */\n"
     << "#define LPVFE_USE_MATH " << (d.usesMath() ? 1 : 0)
     << (d.usesMath() ? " /* the damper model needs tanh or pow: link libm on a hosted target */\n"
-                     : " /* no <math.h>: exact sign, beta2 = 1 */\n")
-    << "#define LPVFE_FMA " << (t.single() ? 1 : 0)
-    << (t.single() ? " /* the schedule's sums of products as fmaf (<math.h>): one VFMA each where the compiler inlines it\n"
-                     " * (GCC at -O1 and above with an FPU that has it, e.g. -mfpu=fpv4-sp-d16); elsewhere a libm call (link -lm):\n"
-                     " * docs/embedded.md. 0: a * b + c */\n"
-                   : " /* a * b + c, as the library computes it */\n")
+                     : " /* no tanh or pow: exact sign, beta2 = 1 */\n")
+    << "#define LPVFE_FMA " << (d.fused() ? 1 : 0)
+    << (d.fused() ? " /* the sums of products as fmaf (<math.h>): one VFMA each where the compiler inlines it (GCC at\n"
+                    " * -O1 and above for an FPU that has it, e.g. -mfpu=fpv4-sp-d16); elsewhere a call into libm (link -lm):\n"
+                    " * docs/embedded.md. 0: a * b + c */\n"
+                  : " /* a * b + c, as the library computes it */\n")
     << "#define LPVFE_MAX_STATES " << lpv.states << " /* this design's observer states */\n"
     << "#define LPVFE_MAX_RATE_WINDOW " << lpv.damper.rate.window << " /* samples of this design's rate estimate */\n"
     << "#define LPVFE_STATES " << lpv.states << " /* the state count fixed at compile time */\n"
@@ -450,7 +452,11 @@ std::string apiHeader(const Design& d, const Target& t, const FlopCount& flops, 
                                 : " * has_z_def_dot and z_def_dot are ignored: the rate is always estimated (regenerate with\n"
                                   " * lpvfe codegen --measured-rate to pass a measured one).\n")
     << " * Files: lpvfe_observer.h/.c (this design), lpvfe_kernel.h/.c (the code), lpvfe_config.h; compile both .c files.\n"
-    << " * Dependencies: " << (d.usesMath() ? "<math.h> (tanh or pow: the damper model's smooth sign or beta2 != 1)" : "none")
+    << " * Dependencies: "
+    << (d.usesMath() ? std::string("<math.h> (tanh or pow: the damper model's smooth sign or beta2 != 1") + (d.fused() ? "; fmaf)" : ")")
+                     : d.fused() ? std::string("<math.h> for fmaf (LPVFE_FMA): GCC inlines it as one instruction for an FPU\n"
+                                               " *   with fused multiply-add (-O1 and up, e.g. the Cortex-M4F's); elsewhere it is libm's (link -lm)")
+                                 : std::string("none"))
     << "; no malloc, no global state.\n */\n"
     << "#ifndef LPVFE_OBSERVER_H\n#define LPVFE_OBSERVER_H\n\n#include \"lpvfe_kernel.h\"\n\n"
     << "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n"
@@ -459,7 +465,7 @@ std::string apiHeader(const Design& d, const Target& t, const FlopCount& flops, 
     << "#define LPVFE_OBSERVER_DELAY " << lpv.damper.rate.delay
     << " /* samples: each step's outputs are those of the sample this many steps ago */\n"
     << "#define LPVFE_OBSERVER_FLOPS_PER_STEP " << flops.total() << "\n"
-    << "#define LPVFE_OBSERVER_USES_MATH_H " << (d.usesMath() ? 1 : 0) << "\n"
+    << "#define LPVFE_OBSERVER_USES_MATH_H " << (d.usesMath() || d.fused() ? 1 : 0) << "\n"
     << "#define LPVFE_ALARM_WINDOW " << d.verdict.kernelDesign().gate.window << "u /* samples: the excitation window */\n\n"
     << R"(typedef lpvfe_input lpvfe_observer_input;   /* one sample of the sensors (lpvfe_kernel.h) */
 typedef lpvfe_output lpvfe_observer_output; /* the estimate after the sample (lpvfe_kernel.h) */
@@ -498,7 +504,7 @@ GeneratedObserver generateObserver(const io::GainsFile& gains, const CodegenOpti
   const Target t(options.precision, gains.source);
   GeneratedObserver out;
   out.flops = countFlops(*d);
-  out.needs_math_library = d->usesMath();
+  out.needs_math_library = d->usesMath() || d->fused();
   out.source = dataSource(*d, t, out.flops, &out.table_bytes);
   out.header = apiHeader(*d, t, out.flops, out.table_bytes);
   out.config = configFile(*d, t);

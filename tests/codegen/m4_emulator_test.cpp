@@ -129,7 +129,12 @@ TEST(GeneratedObserverOnCortexM4, FitsFourKilobytesOfFlashAndHalfAKilobyteOfStat
   options.precision = Precision::kFloat;
   const auto dir = scratch.path() / "m4";
   std::filesystem::create_directories(dir);
-  writeObserver(generateObserver(*l.gains, options), dir.string());
+  const GeneratedObserver generated = generateObserver(*l.gains, options);
+  // The float build's sums of products are fmaf calls (LPVFE_FMA): GCC must inline them (the nm check below
+  // finds no fmaf), and a hosted build links -lm for them.
+  EXPECT_NE(generated.config.find("#define LPVFE_FMA 1"), std::string::npos);
+  EXPECT_TRUE(generated.needs_math_library);
+  writeObserver(generated, dir.string());
   const std::string flags = "arm-none-eabi-gcc -std=c99 -Wall -Wextra -Werror -pedantic -mcpu=cortex-m4 -mthumb "
                             "-mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2 -c ";
   const std::regex sizes(R"(\n\s*(\d+)\s+(\d+)\s+(\d+)\s+(\d+))");

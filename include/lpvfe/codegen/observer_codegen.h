@@ -12,7 +12,7 @@
 // doubles (or the nearest floats with --float). The double version therefore runs the library's arithmetic
 // on the library's numbers: alpha_hat is equal bit for bit (tests/codegen). Fixed-size arrays, no malloc,
 // static const tables, a caller-owned state struct; <math.h> only when the damper model needs tanh (smooth
-// sign) or pow (beta2 != 1).
+// sign) or pow (beta2 != 1), and for fmaf in the float version (docs/embedded.md).
 //
 // The run-time options (rate estimate, rate hold, output low-pass, alarm) are the library's defaults unless
 // given: the CLI's `codegen` uses the same defaults as `estimate` and `simulate`.
@@ -64,7 +64,7 @@ struct GeneratedObserver {
   std::vector<std::pair<std::string, const std::string*>> files() const;
   FlopCount flops;
   std::size_t table_bytes = 0;  // const data of the generated tables (rho grid, Phi, Gamma, GammaRamp, segments)
-  bool needs_math_library = false;  // <math.h> (tanh or pow) is used: link with -lm on a hosted target
+  bool needs_math_library = false;  // <math.h> (tanh, pow, or float's fmaf) is used: link with -lm on a hosted target
 };
 
 inline constexpr const char* kHeaderName = "lpvfe_observer.h";
