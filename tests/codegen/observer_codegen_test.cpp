@@ -144,6 +144,11 @@ TEST(GeneratedObserver, EveryModelBranchMatchesTheLibraryAndResetRestartsExactly
     const bool math = v.name == "smooth-sign-and-pow";
     EXPECT_EQ(generated.needs_math_library, math) << v.name;
     EXPECT_NE(generated.config.find(math ? "#define LPVFE_USE_MATH 1" : "#define LPVFE_USE_MATH 0"), std::string::npos) << v.name;
+    // The spring's known force u (a third input) makes rows of polynomials only: that variant covers the
+    // kernel's code for them, which generated code leaves out where no row has any.
+    EXPECT_NE(generated.config.find(v.name == "nonlinear-spring" ? "#define LPVFE_SMOOTH_VARYING_ROWS 1" : "#define LPVFE_SMOOTH_VARYING_ROWS 0"),
+              std::string::npos)
+        << v.name;
     ASSERT_TRUE(buildDriver(generated, scratch, v.name));
     const Outputs library = runLibrary(gains, l.run, "", v.measured_rate);
     const Outputs twice = runDriver(scratch, v.name, sensorText(l.run, "", v.measured_rate), 2);
