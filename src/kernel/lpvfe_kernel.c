@@ -370,9 +370,9 @@ static const unsigned char lpvfe_smooth_positions[LPVFE_SMOOTH_COLUMNS] = LPVFE_
 #endif
 /* x[k] = M(r) z on the compact schedule. Per row the sums of the coefficients' products with z, one per power
  * of t: y0 = sum c0 z (the constants and the quadratics' c0), y1 = sum c1 z, y2 = sum c2 z, then
- * y0 + t (y1 + t y2) (Horner on the sums: the same polynomial as each entry's, with two multiplies per row
- * instead of per entry). A mirrored segment: S M(-r) diag(S, I) z, i.e. the alpha entry of z and of the
- * result negated (exact). */
+ * y0 + t (y1 + t y2) (Horner on the sums: the same polynomial as each entry's; t multiplies once per row, not
+ * per entry, and every product is a multiply-add into a sum). A mirrored segment: S M(-r) diag(S, I) z, i.e.
+ * the alpha entry of z and of the result negated (exact). */
 static void lpvfe_lpv_smooth_update(const lpvfe_lpv_design *d, unsigned k, lpvfe_real r, const lpvfe_real *x,
                                     const lpvfe_real *previous, const lpvfe_real *change, lpvfe_real *next)
 {
