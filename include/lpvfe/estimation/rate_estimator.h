@@ -26,7 +26,8 @@
 // step() takes the raw sample k and returns sample k - delay() with z_def_dot filled in: the measured rate
 // of that sample when it is finite (a log with a rate sensor), else the estimate. Before the window has
 // filled, the stream starts as if the first sample had held forever (at rest: rate 0, no transient).
-// No allocation (a fixed ring buffer). The per-sample step is the run-time kernel's (src/kernel/lpvfe_kernel.c,
+// No allocation (fixed-size state: the deflection window as a shift register, oldest first, and rings for
+// the lagged inputs). The per-sample step is the run-time kernel's (src/kernel/lpvfe_kernel.c,
 // lpvfe_rate_step), the one the generated C code runs; this class derives its constants and converts samples.
 #include <array>
 
