@@ -1,5 +1,6 @@
-// lpvfe simulate SCENARIO [--gains G] [-o RUN.csv] [--json]: runs a scenario file (workflow/simulate.h) and
-// writes the time series of docs/interfaces.md and the metrics. Without --gains the LPV observer is designed
+// lpvfe simulate SCENARIO [--gains G] [-o RUN.csv | --no-output] [--json]: runs a scenario file
+// (workflow/simulate.h) and writes the time series of docs/interfaces.md (not with --no-output: the metrics
+// and the JSON summary only) and the metrics. Without --gains the LPV observer is designed
 // with the built-in defaults for the scenario's vehicle and a road model whose frequency is off by the
 // scenario's observer.road_frequency_error (the paper's 15 %).
 #include <filesystem>
@@ -18,6 +19,7 @@ struct SimulateCommandOptions {
   std::string scenario;
   workflow::SimulateOptions run;
   bool overwrite_input = false;
+  bool no_output = false;  // metrics and summary only: no time series written, not even the default one
   bool json = false;
 };
 
@@ -27,10 +29,10 @@ int runSimulate(const SimulateCommandOptions& options) {
   const sim::Scenario scenario = io::loadScenario(scenario_path);
   workflow::SimulateOptions run = options.run;
   const bool named = !run.output.empty();
-  if (!named) run.output = (std::filesystem::path("out") / (std::filesystem::path(options.scenario).stem().string() + ".csv")).string();
+  if (!named && !options.no_output) run.output = (std::filesystem::path("out") / (std::filesystem::path(options.scenario).stem().string() + ".csv")).string();
   workflow::refuseUnsafeOutput(scenario, scenario_path, run, named ? "-o" : "the default output", options.overwrite_input);
   // The default out/ directory is created; a directory the user names must exist (a typo is bad input).
-  if (!named) std::filesystem::create_directories(std::filesystem::path(run.output).parent_path());
+  if (!named && !options.no_output) std::filesystem::create_directories(std::filesystem::path(run.output).parent_path());
   run.default_design = [](const workflow::DefaultDesignRequest& request) { return workflow::defaultDesign(request); };
   const workflow::SimulateResult result = workflow::simulate(scenario, run, std::cerr);
   if (options.json) std::cout << workflow::summaryJson(result, scenario, options.scenario, run.output).dump() << "\n";
@@ -44,7 +46,8 @@ void registerSimulate(CLI::App& app) {
   auto* sub = app.add_subcommand("simulate", "Simulate a scenario file and write the time series (CSV or MAT)");
   sub->add_option("SCENARIO", options.scenario, "scenario file (TOML), or a built-in scenario's name (paper-sim)")->required();
   sub->add_option("--gains", options.run.gains, "gains file for the LPV observer (default: designed with the defaults)");
-  sub->add_option("-o,--output", options.run.output, "output time series, .csv or .mat (default out/<scenario>.csv)");
+  auto* output = sub->add_option("-o,--output", options.run.output, "output time series, .csv or .mat (default out/<scenario>.csv)");
+  sub->add_flag("--no-output", options.no_output, "write no time series (the metrics and the JSON summary only)")->excludes(output);
   addAllowEditedGainsFlag(sub, options.run.allow_edited_gains);
   sub->add_flag("--overwrite-input", options.overwrite_input, "allow -o to name the scenario or the gains file itself");
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout");

@@ -227,7 +227,7 @@ io::Json summaryJson(const SimulateResult& result, const sim::Scenario& scenario
   }
   io::Json summary;
   summary["scenario"] = scenario_path;
-  summary["output"] = output;
+  summary["output"] = output.empty() ? io::Json(nullptr) : io::Json(output);  // null: no time series written
   summary["samples"] = result.series.rows();
   summary["duration"] = scenario.duration;
   summary["dt"] = scenario.dt;

@@ -2,6 +2,9 @@
 // that name the file and the key, the JSON summary, and the time series it writes.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.h"
@@ -33,6 +36,26 @@ TEST(SimulateCli, WritesTheTimeSeriesAndAJsonSummary) {
   EXPECT_DOUBLE_EQ(series.column("alpha").front(), 1.0);
   EXPECT_DOUBLE_EQ(series.column("alpha").back(), 0.7);
   EXPECT_DOUBLE_EQ(series.column("d_c")[100], 0.2);
+}
+
+// --no-output: the metrics and the summary, no time series anywhere (not even the default out/<scenario>.csv);
+// with -o it is a contradiction, refused before any work.
+TEST(SimulateCli, NoOutputWritesNoTimeSeriesButTheSummary) {
+  TemporaryDirectory scratch;
+  const auto scenario = scratch.write("run.toml", kValidScenario);
+  const CommandResult result = runShellCommand("cd '" + scratch.path().string() + "' && " + std::string(LPVFE_CLI) +
+                                                   " simulate run.toml --no-output --json", scratch);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json summary = nlohmann::json::parse(result.out);
+  EXPECT_TRUE(summary["output"].is_null());
+  EXPECT_EQ(summary["samples"], 501);
+  EXPECT_TRUE(summary["estimators"].contains("lpv"));
+  EXPECT_TRUE(std::isfinite(summary["estimators"]["lpv"]["rmse"].get<double>()));
+  EXPECT_FALSE(std::filesystem::exists(scratch.path() / "out")) << "a time series was written";
+  const CommandResult both = runCli("simulate '" + scenario.string() + "' --no-output -o '" + (scratch.path() / "x.csv").string() + "'", scratch);
+  EXPECT_EQ(both.exit_code, 2) << both.err;
+  EXPECT_NE(both.err.find("--no-output"), std::string::npos) << both.err;
+  EXPECT_FALSE(std::filesystem::exists(scratch.path() / "x.csv"));
 }
 
 struct BadScenario {
