@@ -112,8 +112,9 @@ bool CsvReader::nextLine(std::string_view& line) {
     std::memmove(buffer_.data(), start, end_ - begin_);
     end_ -= begin_;
     begin_ = 0;
-    // Grow when less than half a step is free (a file that grew since it was opened, or a very long line):
-    // doubling up to a block, then a block at a time.
+    // Grow when less than half a step is free (a line longer than the free space): doubling up to a block,
+    // then a block at a time. (A file appended to after it was opened is not followed: stdio keeps its
+    // end-of-file flag once a read has reached the end.)
     const std::size_t step = std::min(buffer_.size(), kBlockBytes);
     if (buffer_.size() - end_ < step / 2) buffer_.resize(buffer_.size() + step);
     const std::size_t got = std::fread(buffer_.data() + end_, 1, buffer_.size() - end_, file_.get());

@@ -1,5 +1,5 @@
-// `lpvfe stress --traces` (workflow::StressCampaignOptions::traces): each case's run is written beside
-// stress.csv, and it is the run the table's metrics came from: the rmse recomputed from the written trace
+// `lpvfe stress --traces` (workflow::StressCampaignOptions::traces): each case's run is written as
+// OUT/traces/<case>.csv, and it is the run the table's metrics came from: the rmse recomputed from the written trace
 // over the case's metrics window is the table's, to rounding, for every estimator.
 #include <gtest/gtest.h>
 
