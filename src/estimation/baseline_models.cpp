@@ -22,10 +22,12 @@ void requirePositive(const std::string& what, double value, bool allow_zero) {
 }
 
 void validateCommon(const std::string& estimator, const vehicle::VehicleParameters& vehicle, double sample_time,
-                    double omega_road) {
+                    const BaselineRoad& road) {
   const std::string prefix = estimator + ": ";
   requirePositive(prefix + "sample_time (s)", sample_time);
-  requirePositive(prefix + "omega_road (rad/s)", omega_road);
+  std::ostringstream road_rate;  // not prefix + name: GCC 12 reports a false -Wrestrict on that concatenation
+  road_rate << prefix << road.rateName();
+  requirePositive(road_rate.str(), road.rate());
   requirePositive(prefix + "vehicle m_s (kg)", vehicle.corner.m_s);
   requirePositive(prefix + "vehicle m_us (kg)", vehicle.corner.m_us);
   requirePositive(prefix + "vehicle k_s (N/m)", vehicle.corner.k_s);
@@ -34,14 +36,13 @@ void validateCommon(const std::string& estimator, const vehicle::VehicleParamete
   requirePositive(prefix + "damper force range (N)", vehicle::forceRange(vehicle.damper));
 }
 
-RoadQuarterCar roadQuarterCar(const vehicle::CornerParameters& corner, double omega_road) {
+RoadQuarterCar roadQuarterCar(const vehicle::CornerParameters& corner, const BaselineRoad& road) {
   const vehicle::QuarterCarMatrices q = vehicle::linearQuarterCarMatrices(corner);
   RoadQuarterCar m;
   m.A.setZero();
   m.A.topLeftCorner<4, 4>() = q.A;
   m.A.block<4, 1>(0, 4) = q.B1;  // z_r = first road-model state
-  m.A(4, 5) = 1.0;
-  m.A(5, 4) = -omega_road * omega_road;
+  m.A.bottomRightCorner<2, 2>() = road.dynamics();
   m.B_force.setZero();
   m.B_force.head<4>() = q.B2;
   m.C.setZero();

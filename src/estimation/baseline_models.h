@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "lpvfe/estimation/baseline_road.h"
 #include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::estimation::detail {
@@ -18,13 +19,13 @@ std::string describeValue(const std::string& what, double value, const std::stri
 // Throws std::invalid_argument(describeValue(...)) unless value is finite and > 0 (>= 0 when allow_zero).
 void requirePositive(const std::string& what, double value, bool allow_zero = false);
 // Checks the vehicle numbers a baseline divides by (m_s, m_us, k_s, k_t, tau, force_max > 0) and the
-// common constructor arguments (sample_time > 0, omega_road > 0), naming `estimator` in the message.
+// common constructor arguments (sample_time > 0, the road model's rate > 0), naming `estimator` in the message.
 void validateCommon(const std::string& estimator, const vehicle::VehicleParameters& vehicle, double sample_time,
-                    double omega_road);
+                    const BaselineRoad& road);
 
-// Quarter-car with the sine road model appended (docs/paper-notes.md 1 and 2), 6 states
-//   s = [z_s, z_s', z_us, z_us', z_r, z_r'],   s' = A s + B_force u_f,   y = [z_def, z_s''] = C s + D u_f,
-// with z_r'' = -omega_road^2 z_r. B_force = [B2; 0; 0], D = D2: the damper force u_f = alpha F_ER enters
+// Quarter-car with the road model appended (docs/paper-notes.md 1 and 2), 6 states
+//   s = [z_s, z_s', z_us, z_us', z_r, r2],   s' = A s + B_force u_f,   y = [z_def, z_s''] = C s + D u_f,
+// with [z_r, r2]' = road.dynamics() [z_r, r2] (baseline_road.h; r2 = z_r' on the sine road). B_force = [B2; 0; 0], D = D2: the damper force u_f = alpha F_ER enters
 // exactly like the paper's B2 / D2.
 struct RoadQuarterCar {
   Eigen::Matrix<double, 6, 6> A;
@@ -32,7 +33,7 @@ struct RoadQuarterCar {
   Eigen::Matrix<double, 2, 6> C;
   Eigen::Vector2d D;
 };
-RoadQuarterCar roadQuarterCar(const vehicle::CornerParameters& corner, double omega_road);
+RoadQuarterCar roadQuarterCar(const vehicle::CornerParameters& corner, const BaselineRoad& road);
 
 // Characteristic scales used to make every default gain follow the vehicle (a 2 kg model car and a 300 kg
 // corner get the same behaviour relative to their own size):

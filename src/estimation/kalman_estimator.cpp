@@ -10,8 +10,8 @@ namespace {
 constexpr const char* kWho = "KalmanEstimator";
 
 const KalmanEstimatorOptions& validated(const KalmanEstimatorOptions& o, const vehicle::VehicleParameters& vehicle,
-                                        double sample_time, double omega_road) {
-  detail::validateCommon(kWho, vehicle, sample_time, omega_road);
+                                        double sample_time, const BaselineRoad& road) {
+  detail::validateCommon(kWho, vehicle, sample_time, road);
   const std::string prefix = std::string(kWho) + ": ";
   detail::requirePositive(prefix + "alpha_noise_intensity (1/s)", o.alpha_noise_intensity);
   detail::requirePositive(prefix + "force_noise_intensity (N^2 s)", o.force_noise_intensity, true);
@@ -28,12 +28,12 @@ constexpr int kOrder[6] = {0, 1, 2, 3, 5, 6};
 
 }  // namespace
 
-KalmanEstimator::KalmanEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
+KalmanEstimator::KalmanEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, const BaselineRoad& road_model,
                                  const KalmanEstimatorOptions& options)
-    : options_(validated(options, vehicle, sample_time, omega_road)),
+    : options_(validated(options, vehicle, sample_time, road_model)),
       rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle::forceRange(vehicle.damper) / 10.0),
       damper_(vehicle.damper, options.rate, sample_time) {
-  const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, omega_road);
+  const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, road_model);
   const detail::VehicleScales scales = detail::vehicleScales(vehicle);
 
   Eigen::MatrixXd F0 = Eigen::MatrixXd::Zero(kStates, kStates);
@@ -54,7 +54,7 @@ KalmanEstimator::KalmanEstimator(const vehicle::VehicleParameters& vehicle, doub
   Eigen::MatrixXd GWGt = force_intensity * G_force * G_force.transpose();
   GWGt(kAlphaIndex, kAlphaIndex) += options.alpha_noise_intensity;
   GWGt(5, 5) += options.road_noise * options.road_noise;
-  GWGt(6, 6) += std::pow(options.road_noise * omega_road, 2);
+  GWGt(6, 6) += std::pow(options.road_noise * road_model.rate(), 2);
 
   // Phi and Q_d are affine / quadratic in rho (see the header): three Van Loan evaluations give them exactly.
   const double r = scales.force;
@@ -80,7 +80,7 @@ KalmanEstimator::KalmanEstimator(const vehicle::VehicleParameters& vehicle, doub
   initial_covariance_.setZero();
   initial_covariance_.diagonal() << position * position, std::pow(position * scales.body, 2), position * position,
       std::pow(position * scales.body, 2), options.initial_alpha_std * options.initial_alpha_std, position * position,
-      std::pow(position * omega_road, 2);
+      std::pow(position * road_model.rate(), 2);
   reset();
 }
 

@@ -10,8 +10,8 @@ namespace {
 constexpr const char* kWho = "LtiEstimator";
 
 const LtiEstimatorOptions& validated(const LtiEstimatorOptions& o, const vehicle::VehicleParameters& vehicle,
-                                     double sample_time, double omega_road) {
-  detail::validateCommon(kWho, vehicle, sample_time, omega_road);
+                                     double sample_time, const BaselineRoad& road) {
+  detail::validateCommon(kWho, vehicle, sample_time, road);
   const std::string prefix = std::string(kWho) + ": ";
   detail::requirePositive(prefix + "force_noise_intensity (N^2/s)", o.force_noise_intensity, true);
   detail::requirePositive(prefix + "road_noise (m/sqrt(s))", o.road_noise, true);
@@ -24,13 +24,13 @@ const LtiEstimatorOptions& validated(const LtiEstimatorOptions& o, const vehicle
 
 }  // namespace
 
-LtiEstimator::LtiEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
+LtiEstimator::LtiEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, const BaselineRoad& road_model,
                            const LtiEstimatorOptions& options)
-    : options_(validated(options, vehicle, sample_time, omega_road)),
+    : options_(validated(options, vehicle, sample_time, road_model)),
       rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle::forceRange(vehicle.damper) / 10.0),
       damper_(vehicle.damper, options.rate, sample_time),
       alpha_filter_decay_(options.alpha_filter_time > 0.0 ? std::exp(-sample_time / options.alpha_filter_time) : 0.0) {
-  const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, omega_road);
+  const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, road_model);
   const detail::VehicleScales scales = detail::vehicleScales(vehicle);
   // Reorder [x(4), z_r, z_r'] + f into [x(4), f, z_r, z_r'].
   const int order[6] = {0, 1, 2, 3, 5, 6};
@@ -50,7 +50,7 @@ LtiEstimator::LtiEstimator(const vehicle::VehicleParameters& vehicle, double sam
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(kStates, kStates);
   W(kForceIndex, kForceIndex) = q_force;
   W(5, 5) = options.road_noise * options.road_noise;
-  W(6, 6) = std::pow(options.road_noise * omega_road, 2);
+  W(6, 6) = std::pow(options.road_noise * road_model.rate(), 2);
   const detail::DiscreteNoiseModel discrete = detail::vanLoan(F, W, sample_time);
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(2, 2);
   R(0, 0) = options.z_def_noise * options.z_def_noise;

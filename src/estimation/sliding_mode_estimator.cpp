@@ -17,8 +17,8 @@ constexpr const char* kWho = "SlidingModeEstimator";
 
 const SlidingModeEstimatorOptions& validated(const SlidingModeEstimatorOptions& o,
                                              const vehicle::VehicleParameters& vehicle, double sample_time,
-                                             double omega_road) {
-  detail::validateCommon(kWho, vehicle, sample_time, omega_road);
+                                             const BaselineRoad& road) {
+  detail::validateCommon(kWho, vehicle, sample_time, road);
   const std::string prefix = std::string(kWho) + ": ";
   detail::requirePositive(prefix + "output_filter_bandwidth (rad/s)", o.output_filter_bandwidth, true);
   if (!(std::isfinite(o.injection_margin) && o.injection_margin > 1.0)) {
@@ -86,11 +86,11 @@ Eigen::VectorXd placeSlidingPoles(const Eigen::MatrixXd& A11, const Eigen::RowVe
 }  // namespace
 
 SlidingModeEstimator::SlidingModeEstimator(const vehicle::VehicleParameters& vehicle, double sample_time,
-                                           double omega_road, const SlidingModeEstimatorOptions& options)
-    : options_(validated(options, vehicle, sample_time, omega_road)),
+                                           const BaselineRoad& road_model, const SlidingModeEstimatorOptions& options)
+    : options_(validated(options, vehicle, sample_time, road_model)),
       rho_eps_(options.rho_eps > 0.0 ? options.rho_eps : vehicle::forceRange(vehicle.damper) / 10.0),
       damper_(vehicle.damper, options.rate, sample_time) {
-  const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, omega_road);
+  const detail::RoadQuarterCar road = detail::roadQuarterCar(vehicle.corner, road_model);
   const detail::VehicleScales scales = detail::vehicleScales(vehicle);
   const double h = sample_time / options.substeps;
   a_f_ = options.output_filter_bandwidth > 0.0 ? options.output_filter_bandwidth : scales.wheel_hop;
@@ -98,7 +98,7 @@ SlidingModeEstimator::SlidingModeEstimator(const vehicle::VehicleParameters& veh
   delta_ = options.boundary_layer > 0.0 ? options.boundary_layer : 2.0 * rho_s_ * h;
   lambda_ = options.output_error_pole > 0.0 ? options.output_error_pole : scales.wheel_hop;
   const double radius = options.sliding_pole_radius > 0.0 ? options.sliding_pole_radius
-                                                           : 2.0 * std::max(scales.body, omega_road);
+                                                           : 2.0 * std::max(scales.body, road_model.rate());
   const double tau_eq = options.equivalent_injection_time > 0.0 ? options.equivalent_injection_time
                                                                 : 1.0 / scales.wheel_hop;
   force_scale_ = scales.force;

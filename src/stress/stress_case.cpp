@@ -73,19 +73,15 @@ StressCaseResult runStressCase(const io::StressCaseSpec& spec, const std::vector
                                                : lpv::defaultGains(vehicle, label, observerRoadModel(spec.drive), spec.drive.dt, synthesis);
 
     io::TimeSeries run = options.simulate ? options.simulate(spec.drive) : sim::simulatePlant(spec.drive);
-    const bool sine = gains.roadKind() == io::RoadKind::kSine;
-    std::vector<std::string> names;
-    for (const std::string& name : estimators) {
-      if (name == "lpv" || sine) names.push_back(name);
-    }
-    auto running = estimation::makeEstimators(names, gains);
+    // Every estimator runs with the gains file's road model, sine or first-order (baseline_road.h).
+    auto running = estimation::makeEstimators(estimators, gains);
     sim::runEstimators(run, running, options.verdict, spec.drive.dt);
 
     const vehicle::FaultProfile fault(spec.drive.fault);
     result.onset = fault.onset();
     result.faulty = std::isfinite(result.onset);
     trueFault(run, result);
-    for (const std::string& name : names) {
+    for (const std::string& name : estimators) {
       EstimatorOutcome outcome;
       outcome.estimator = name;
       outcome.metrics = sim::computeMetrics(run, name, spec.drive.metrics_window[0], spec.drive.metrics_window[1],

@@ -236,6 +236,56 @@ TEST_P(Baselines, FullSizeCornerWorksWithDefaults) {
   EXPECT_LT(before.rmse, 0.05);
 }
 
+// On a random road the baselines are told the LPV observer's first-order road model (baseline_road.h), as
+// `estimate` and the stress campaign give it them from the gains file: an ISO 8608 class C road (the 1/5 car's
+// geometric scale, as the stress campaign's ISO cases), linear plant, no noise, true rate, a step to 0.7.
+// The road model is wrong by construction here (a first-order height against a broadband road), so the
+// tolerance is looser than on the exact sine; what it shows is that each estimator follows the fault on a
+// road it could not run on before, and does not drift off while healthy.
+TEST_P(Baselines, FollowTheStepFaultOnARandomRoadWithTheFirstOrderRoadModel) {
+  io::setDataDirectory(LPVFE_SOURCE_DIR);
+  sim::Scenario scenario = stepFaultScenario(io::resolveVehicle("soben-car", ""), false, kRoadHz, 0.0);
+  scenario.road.kind = vehicle::RoadSpec::Kind::kIso8608;
+  scenario.road.iso_class = 'C';
+  scenario.road.speed = 14.9;
+  scenario.road.iso_n_max = 4.0;
+  scenario.road.iso_geometric_scale = 0.2;
+  const io::TimeSeries& series = run("iso-c-clean", scenario);
+  const double corner = 2 * kPi * scenario.road.iso_n_min * scenario.road.speed;  // stress_case.cpp's choice
+  const auto estimator = makeBaseline(GetParam(), sobenCar(), 1e-3, BaselineRoad::firstOrder(corner));
+  const Trace trace = feed(*estimator, series, true);
+  for (double a : trace.alpha_hat) ASSERT_TRUE(std::isfinite(a));
+  const ErrorStats before = errorBetween(trace, 2.0, kFaultTime - 0.01);
+  const ErrorStats after = errorBetween(trace, kFaultTime + 2.0, kDuration);
+  report("ISO C, first-order", GetParam(), before, after);
+  EXPECT_LT(before.rmse, 0.05);
+  EXPECT_LT(std::abs(before.bias), 0.03);
+  EXPECT_LT(after.rmse, 0.05);
+  EXPECT_LT(std::abs(after.bias), 0.03);
+}
+
+// The first-order road block is observable through z_r, and with it the sliding motion can be placed as on
+// the sine road (the SMO's canonical form would throw on an invariant zero).
+TEST(BaselineRoadModel, TheFirstOrderBlockIsAStableJordanBlockObservableThroughTheHeight) {
+  const BaselineRoad road = BaselineRoad::firstOrder(0.5);
+  const Eigen::Matrix2d A = road.dynamics();
+  EXPECT_EQ(A(0, 0), -0.5);
+  EXPECT_EQ(A(1, 1), -0.5);
+  EXPECT_EQ(A(1, 0), 0.0);
+  Eigen::Matrix2d observability;
+  observability.row(0) = Eigen::RowVector2d(1.0, 0.0);
+  observability.row(1) = Eigen::RowVector2d(1.0, 0.0) * A;
+  EXPECT_GT(std::abs(observability.determinant()), 0.5);
+  EXPECT_NO_THROW(SlidingModeEstimator(sobenCar(), 1e-3, road));
+  const detail::RoadQuarterCar model = detail::roadQuarterCar(sobenCar().corner, road);
+  EXPECT_TRUE((model.A.bottomRightCorner<2, 2>() - A).isZero(0.0));
+  EXPECT_EQ(model.A(5, 4), 0.0);
+  // The sine block is the undamped oscillator [z_r, z_r'].
+  const Eigen::Matrix2d sine = BaselineRoad::sine(3.0).dynamics();
+  EXPECT_EQ(sine(1, 0), -9.0);
+  EXPECT_EQ(sine(0, 1), 1.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllBaselines, Baselines, ::testing::Values("smo", "ekf", "lti"),
                          [](const auto& param_info) { return param_info.param; });
 
@@ -268,6 +318,7 @@ TEST(BaselineArguments, BadCommonArgumentsNameTheValue) {
     expectInvalid([&] { makeBaseline(name, car, -1e-3, 30.0); }, "sample_time (s) = -0.001");
     expectInvalid([&] { makeBaseline(name, car, 1e-3, 0.0); }, "omega_road (rad/s) = 0");
     expectInvalid([&] { makeBaseline(name, car, 1e-3, std::nan("")); }, "omega_road (rad/s) = nan");
+    expectInvalid([&] { makeBaseline(name, car, 1e-3, BaselineRoad::firstOrder(-1.0)); }, "road corner (rad/s) = -1");
     vehicle::VehicleParameters bad = car;
     bad.corner.m_s = 0.0;
     expectInvalid([&] { makeBaseline(name, bad, 1e-3, 30.0); }, "m_s (kg) = 0");
@@ -348,7 +399,7 @@ TEST(KalmanEstimatorModel, TransitionIsExactlyAffineInRho) {
   const vehicle::VehicleParameters car = sobenCar();
   const double omega = 2 * kPi * kRoadHz, T = 1e-3;
   const KalmanEstimator ekf(car, T, omega);
-  const detail::RoadQuarterCar road = detail::roadQuarterCar(car.corner, omega);
+  const detail::RoadQuarterCar road = detail::roadQuarterCar(car.corner, BaselineRoad::sine(omega));
   const int order[6] = {0, 1, 2, 3, 5, 6};
   for (double rho : {-21.0, -3.0, 0.0, 7.5, 21.0}) {
     Eigen::Matrix<double, 7, 7> F = Eigen::Matrix<double, 7, 7>::Zero();
@@ -365,7 +416,7 @@ TEST(LtiEstimatorModel, GainIsAStableSteadyStateKalmanGain) {
   const LtiEstimator lti(sobenCar(), 1e-3, 2 * kPi * kRoadHz);
   // The a-posteriori error propagates as (I - K H) Phi: all its eigenvalues inside the unit circle.
   Eigen::Matrix<double, 2, 7> H = Eigen::Matrix<double, 2, 7>::Zero();
-  const detail::RoadQuarterCar road = detail::roadQuarterCar(sobenCar().corner, 2 * kPi * kRoadHz);
+  const detail::RoadQuarterCar road = detail::roadQuarterCar(sobenCar().corner, BaselineRoad::sine(2 * kPi * kRoadHz));
   const int order[6] = {0, 1, 2, 3, 5, 6};
   for (int i = 0; i < 6; ++i) H.col(order[i]) = road.C.col(i);
   H.col(4) = road.D;

@@ -5,7 +5,7 @@
 //
 //   seed = 2026                     the seed of every random draw (campaign/sampling.h); default 1
 //   scenarios = ["a.toml", ...]     base scenarios (relative to this file); may be empty with [stress]
-//   estimators = ["lpv", "smo"]     run on every case (the baselines only on sine roads); default ["lpv"]
+//   estimators = ["lpv", "smo"]     run on every case (each with the design's road model); default ["lpv"]
 //   samples = 10                    random draws per (base, grid point); default 1
 //   duration = 12.0                 (optional) s: replaces every base scenario's duration
 //   vary_seeds = true               (default true) each case's road, duty and sensor noise seeds are drawn

@@ -1,8 +1,8 @@
 #pragma once
 // The estimators of a run by name, all built from one gains file so that they share its vehicle, sample
 // time, road model and frozen band: "lpv" is the LPV observer of the gains file (lpv_observer.h); "smo",
-// "ekf", "lti" are the baselines (baselines.h) for the gains file's vehicle, with its sine road model and
-// its rho_eps (every estimator holds alpha in the same band).
+// "ekf", "lti" are the baselines (baselines.h) for the gains file's vehicle, with its road model (sine or
+// first-order: baseline_road.h) and its rho_eps (every estimator holds alpha in the same band).
 #include <memory>
 #include <string>
 #include <vector>

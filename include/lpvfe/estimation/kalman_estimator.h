@@ -38,6 +38,7 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "lpvfe/estimation/baseline_road.h"
 #include "lpvfe/estimation/derivative_filter.h"
 #include "lpvfe/estimation/fault_estimator.h"
 #include "lpvfe/estimation/online_damper_model.h"
@@ -53,7 +54,7 @@ struct KalmanEstimatorOptions {
   // errors near every zero crossing of rho and triples the rmse.
   double alpha_noise_intensity = 1e-5;
   double force_noise_intensity = 0.0;   // N^2 s: unmodelled force through B2; 0: (0.02 force_max)^2 / omega_hop
-  double road_noise = 1e-4;             // m/sqrt(s) on z_r; z_r' gets road_noise * omega_road
+  double road_noise = 1e-4;             // m/sqrt(s) on z_r; r2 gets road_noise * the road model's rate
   double z_def_noise = 1e-4;            // m, per-sample std
   double zs_ddot_noise = 0.05;          // m/s^2, per-sample std
   double initial_alpha_std = 0.1;       // prior std of alpha around 1
@@ -68,10 +69,14 @@ class KalmanEstimator final : public FaultEstimator {
   using StateVector = Eigen::Matrix<double, kStates, 1>;
   using StateMatrix = Eigen::Matrix<double, kStates, kStates>;
 
-  // sample_time (s): the rate step() is called at; omega_road (rad/s, > 0): the sine road model. Throws
-  // std::invalid_argument naming any bad value.
-  KalmanEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
+  // sample_time (s): the rate step() is called at; road: the road model (baseline_road.h; z_r' above is its
+  // second state r2). Throws std::invalid_argument naming any bad value.
+  KalmanEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, const BaselineRoad& road,
                   const KalmanEstimatorOptions& options = {});
+  // The sine road model of angular frequency omega_road (rad/s, > 0).
+  KalmanEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
+                  const KalmanEstimatorOptions& options = {})
+      : KalmanEstimator(vehicle, sample_time, BaselineRoad::sine(omega_road), options) {}
 
   std::string name() const override { return "ekf"; }
   void reset() override;

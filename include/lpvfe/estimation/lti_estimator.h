@@ -38,6 +38,7 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "lpvfe/estimation/baseline_road.h"
 #include "lpvfe/estimation/derivative_filter.h"
 #include "lpvfe/estimation/fault_estimator.h"
 #include "lpvfe/estimation/online_damper_model.h"
@@ -48,7 +49,7 @@ namespace lpvfe::estimation {
 struct LtiEstimatorOptions {
   // Random-walk intensity of the additive force f, N^2/s; 0: force_max^2 * omega_wheel_hop (vehicle-scaled).
   double force_noise_intensity = 0.0;
-  // Process noise on the road model: z_r gets road_noise^2 (m^2/s), z_r' gets (road_noise omega_road)^2.
+  // Process noise on the road model: z_r gets road_noise^2 (m^2/s), r2 gets (road_noise rate)^2.
   double road_noise = 1e-4;  // m/sqrt(s)
   double z_def_noise = 1e-4;    // m, per-sample std of the deflection sensor
   double zs_ddot_noise = 0.05;  // m/s^2, per-sample std of the accelerometer
@@ -66,11 +67,15 @@ class LtiEstimator final : public FaultEstimator {
   using StateMatrix = Eigen::Matrix<double, kStates, kStates>;
   using Gain = Eigen::Matrix<double, kStates, 2>;
 
-  // sample_time (s) is the rate step() is called at; omega_road (rad/s, > 0) the sine road model's angular
-  // frequency. Throws std::invalid_argument naming any bad value (non-positive sample time, omega_road,
-  // vehicle masses / stiffnesses / force range, negative noise levels or times).
-  LtiEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
+  // sample_time (s) is the rate step() is called at; road: the road model (baseline_road.h; z_r' above is
+  // its second state r2). Throws std::invalid_argument naming any bad value (non-positive sample time, road
+  // rate, vehicle masses / stiffnesses / force range, negative noise levels or times).
+  LtiEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, const BaselineRoad& road,
                const LtiEstimatorOptions& options = {});
+  // The sine road model of angular frequency omega_road (rad/s, > 0).
+  LtiEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
+               const LtiEstimatorOptions& options = {})
+      : LtiEstimator(vehicle, sample_time, BaselineRoad::sine(omega_road), options) {}
 
   std::string name() const override { return "lti"; }
   void reset() override;

@@ -10,6 +10,8 @@
 // Plant for the observer (7 states, SI), docs/paper-notes.md 1 conventions and the LPV observer's sine road model:
 //   xi = [z_s, z_s', z_us, z_us', z_r, z_r', z_f],   xi' = A xi + B (rho + f),   y_o = [z_def, z_f] = C xi
 //   z_r'' = -omega_road^2 z_r;  z_f' = a_f (z_s'' - z_f)  (z_s'' = -(k_s z_def + u_f) / m_s).
+// (On a first-order road model, [z_r, r2]' = [[-c, 1], [0, -c]] [z_r, r2] takes the place of the sine's two
+// states: baseline_road.h; it has no invariant zero of the fault channel either.)
 // Why the filtered acceleration z_f: the accelerometer sees u_f through the feed-through D2 (relative degree
 // 0) and z_def only at relative degree 2, while Edwards-Spurgeon needs rank(C B) = rank(B) (relative degree
 // 1). Passing z_s'' through a first-order filter of bandwidth a_f, run on the measured signal and
@@ -62,6 +64,7 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "lpvfe/estimation/baseline_road.h"
 #include "lpvfe/estimation/derivative_filter.h"
 #include "lpvfe/estimation/fault_estimator.h"
 #include "lpvfe/estimation/online_damper_model.h"
@@ -77,7 +80,7 @@ struct SlidingModeEstimatorOptions {
                                          // force); 0: 2 rho_s h, i.e. layer gain k = rho_s / delta = 0.5 / h
   double output_error_pole = 0.0;        // lambda, 1/s: A22s = -lambda I; 0: omega_wheel_hop
   double sliding_pole_radius = 0.0;      // rad/s: radius of the sliding motion's Butterworth poles;
-                                         // 0: 2 max(omega_body, omega_road)
+                                         // 0: 2 max(omega_body, the road model's rate)
   int substeps = 8;                      // ZOH substeps per sample, 1..1000
   double equivalent_injection_time = 0.0;  // tau_eq, s: low-pass giving nu_eq; 0: 1 / omega_wheel_hop
   double alpha_filter_time = 0.3;  // s: low-pass on alpha_raw; 0: none. 0.3 s: the EKF's default time
@@ -93,11 +96,15 @@ class SlidingModeEstimator final : public FaultEstimator {
   static constexpr int kInputs = 5;        // rho, z_def, z_s'', nu (2)
   using StateVector = Eigen::Matrix<double, kLinearStates, 1>;
 
-  // sample_time (s): the rate step() is called at; omega_road (rad/s, > 0): the sine road model. Throws
+  // sample_time (s): the rate step() is called at; road: the road model (baseline_road.h). Throws
   // std::invalid_argument naming any bad value; std::runtime_error if the canonical-form design fails
   // (it cannot for a physical quarter-car: the checks guard the numerics).
-  SlidingModeEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
+  SlidingModeEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, const BaselineRoad& road,
                        const SlidingModeEstimatorOptions& options = {});
+  // The sine road model of angular frequency omega_road (rad/s, > 0).
+  SlidingModeEstimator(const vehicle::VehicleParameters& vehicle, double sample_time, double omega_road,
+                       const SlidingModeEstimatorOptions& options = {})
+      : SlidingModeEstimator(vehicle, sample_time, BaselineRoad::sine(omega_road), options) {}
 
   std::string name() const override { return "smo"; }
   void reset() override;

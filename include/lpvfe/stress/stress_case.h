@@ -7,8 +7,8 @@
 //      with calibrate = false, keep the vehicle file's damper (what an uncalibrated user gets);
 //   3. design the default observer for the calibrated vehicle and the drive's road model
 //      (lpv/default_design.h; the road model as `lpvfe simulate` chooses it);
-//   4. simulate the case's drive (its fault) and run every estimator on it (the baselines only on sine
-//      roads: their road model is a sine), with the verdicts (estimation/fault_verdict.h);
+//   4. simulate the case's drive (its fault) and run every estimator on it, each with the design's road
+//      model (sine or first-order: estimation/baseline_road.h), with the verdicts (estimation/fault_verdict.h);
 //   5. the metrics (sim/metrics.h) and the verdict summary (sim/verdict_summary.h) per estimator.
 // A failing case is recorded with its error; it does not stop the others.
 #include <functional>
