@@ -369,7 +369,9 @@ TEST(BadInputTable, SimulateRefusesARunThatDoesNotFitInMemory) {
 }
 
 // The content checks refuse no real design: the paper's vertex design (alpha unobservable at rho = 0, a
-// unit eigenvalue there by construction) and a first-order road model load and run.
+// unit eigenvalue there by construction) and a first-order road model load and run, every estimator with
+// them (the baselines take the design's road model, estimation/baseline_road.h; a first-order design was
+// refused for them, exit 2, before 2026-12-24).
 TEST(BadInputTable, RealDesignsOfEveryKindPassTheContentChecks) {
   const Fixture& f = fixture();
   TemporaryDirectory dir;
@@ -378,10 +380,16 @@ TEST(BadInputTable, RealDesignsOfEveryKindPassTheContentChecks) {
     const fs::path gains = dir.path() / "g.toml";
     const CommandResult design = runCli("design --config '" + config + "' -o '" + gains.string() + "'", dir);
     ASSERT_EQ(design.exit_code, 0) << design.err;
+    const fs::path output = dir.path() / "o.csv";
     const CommandResult run = runCli("estimate --gains '" + gains.string() + "' --data '" + f.run.string() + "' -o '" +
-                                         (dir.path() / "o.csv").string() + "'", dir);
+                                         output.string() + "' --estimators lpv,smo,ekf,lti", dir);
     EXPECT_EQ(run.exit_code, 0) << config << ": " << run.err;
     EXPECT_EQ(run.err.find("warning: " + gains.string()), std::string::npos) << run.err;  // no load warning
+    const std::string text = readWhole(output);
+    const std::string header = text.substr(0, text.find('\n'));
+    for (const char* name : {"lpv", "smo", "ekf", "lti"}) {
+      EXPECT_NE(header.find(std::string("alpha_hat_") + name), std::string::npos) << config << ": " << header;
+    }
   }
 }
 
