@@ -10,6 +10,7 @@
 #include "lpvfe/lmi/problem.h"
 #include "lpvfe/lti/norms.h"
 #include "lpvfe/lti/state_space.h"
+#include "lpvfe/vehicle/er_damper.h"
 
 namespace lpvfe::lpv {
 namespace {
@@ -29,9 +30,11 @@ struct ScaledErrorSystem {
   Eigen::RowVectorXd E;
 };
 
-ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const SynthesisScaling& scaling, double rho) {
+// With the gain L given (the rate-bounded analysis needs the band's gain at its edge rho_eps, where
+// design.gain switches to the outside one).
+ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const SynthesisScaling& scaling, double rho,
+                                    const Eigen::MatrixXd& L) {
   const AugmentedModel& m = design.model;
-  const Eigen::MatrixXd L = design.gain(rho);
   const Eigen::MatrixXd S = scaling.s.asDiagonal(), S_inv = scaling.s.cwiseInverse().asDiagonal();
   ScaledErrorSystem out;
   out.A = S * (m.A(rho) - L * m.C(rho)) * S_inv;
@@ -39,6 +42,10 @@ ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const Synthesi
   out.B_w = S * (m.B_w - L * m.D_w) * scaling.dw_scale;
   out.E = m.E * S_inv;
   return out;
+}
+
+ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const SynthesisScaling& scaling, double rho) {
+  return scaledErrorSystem(design, scaling, rho, design.gain(rho));
 }
 
 // The Lyapunov variable: banded: block-diagonal in (non-alpha, alpha), so that T P T = P (what lets one P
@@ -156,6 +163,40 @@ double solveAndCheck(lmi::Problem& problem, const AffineMatrix& objective, const
   return bestRepair(values, P_syn, certified);
 }
 
+// The scaled error systems at `count` values of theta = (rho - rho_eps) / (rho_max - rho_eps) in [0, 1]
+// (the gain outside the band, which is constant there), with the thetas.
+std::vector<ScaledErrorSystem> rateBoundedPoints(const ObserverDesign& design, const SynthesisScaling& scaling, int count,
+                                                 std::vector<double>& thetas) {
+  const double lo = design.settings.rho_eps, hi = design.settings.rho_max;
+  std::vector<ScaledErrorSystem> systems;
+  for (int k = 0; k < count; ++k) {
+    thetas.push_back(k / (count - 1.0));
+    systems.push_back(scaledErrorSystem(design, scaling, lo + (hi - lo) * thetas.back()));
+  }
+  return systems;
+}
+
+// The squared, normalised H-inf bound that P(theta) = P0 + theta P1 certifies in double precision at every
+// point and both rate signs (certifyRateBoundedHinf's header), or +inf: P(theta) >= 0 (eigenvalues),
+// R = -(He(P A) + s nu P1 + E^T E / w) > 0 (Cholesky), h >= lambda_max(B^T P R^-1 P B / w).
+double rateBoundedCertified(const Eigen::MatrixXd& P0, const Eigen::MatrixXd& P1, const std::vector<ScaledErrorSystem>& systems,
+                            const std::vector<double>& thetas, double nu, double w_scale) {
+  double h = 0.0;
+  for (std::size_t k = 0; k < systems.size(); ++k) {
+    const ScaledErrorSystem& s = systems[k];
+    const Eigen::MatrixXd P = P0 + thetas[k] * P1;
+    if (-maxEigenvalue(-P) < 0.0) return std::numeric_limits<double>::infinity();
+    const Eigen::MatrixXd PB = P * s.B_w / std::sqrt(w_scale);
+    for (const double sign : {-1.0, 1.0}) {
+      const Eigen::MatrixXd R = -(P * s.A + s.A.transpose() * P + (sign * nu) * P1 + s.E.transpose() * s.E / w_scale);
+      const Eigen::LLT<Eigen::MatrixXd> cholesky(0.5 * (R + R.transpose()));
+      if (cholesky.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+      h = std::max(h, maxEigenvalue(PB.transpose() * cholesky.solve(PB)));
+    }
+  }
+  return h;
+}
+
 }  // namespace
 
 CertifiedBounds certifyBounds(const ObserverDesign& design, const SolveHook& hook) {
@@ -226,6 +267,72 @@ CertifiedBounds certifyBounds(const ObserverDesign& design, const SolveHook& hoo
     bounds.hinf = std::sqrt(squared) * w_scale / scaling.dw_scale;  // 1/m
   }
   return bounds;
+}
+
+double damperForceRateBound(const vehicle::DamperParameters& damper) {
+  return 2.0 * vehicle::forceRange(damper) / damper.tau;
+}
+
+RateBoundedHinf certifyRateBoundedHinf(const ObserverDesign& design, double rate_bound, const SolveHook& hook, int grid,
+                                       int check_points) {
+  if (design.settings.scheduling != Scheduling::kBanded || design.vertex_gain.empty())
+    throw std::invalid_argument("certifyRateBoundedHinf: needs a banded design with gains");
+  if (!(std::isfinite(rate_bound) && rate_bound >= 0.0))
+    throw std::invalid_argument("certifyRateBoundedHinf: the rate bound must be finite and >= 0 N/s");
+  if (grid < 2 || check_points < grid) throw std::invalid_argument("certifyRateBoundedHinf: grid >= 2 and check_points >= grid");
+  // A design rebuilt from a gains file has no force reference (0): the synthesis's default, rho_max. The
+  // scaling only conditions the problem; the bound is checked in double precision either way.
+  const double force_reference = design.settings.force_reference > 0.0 ? design.settings.force_reference : design.settings.rho_max;
+  const SynthesisScaling scaling = synthesisScaling(design.model, force_reference);
+  const double nu = rate_bound / (design.settings.rho_max - design.settings.rho_eps);  // 1/s, the bound on |theta'|
+  std::vector<double> grid_theta, check_theta;
+  const std::vector<ScaledErrorSystem> systems = rateBoundedPoints(design, scaling, grid, grid_theta);
+  const std::vector<ScaledErrorSystem> checks = rateBoundedPoints(design, scaling, check_points, check_theta);
+  RateBoundedHinf result;
+  result.rate_bound = rate_bound;
+  result.grid = grid;
+  result.check_points = check_points;
+  double worst = 0.0;  // scaled units
+  for (const ScaledErrorSystem& s : checks) {
+    try {
+      worst = std::max(worst, lti::hinfNorm(lti::StateSpace::strictlyProper(s.A, s.B_w, s.E)).norm);
+    } catch (const std::exception&) {
+      return result;  // not stable at a frozen point: nothing to certify (the verification says so too)
+    }
+  }
+  result.worst_frozen_hinf = worst / scaling.dw_scale;
+  const double w_scale = worst > 0.0 ? worst : 1.0;
+
+  // P0 and P1 are full: one side of the band needs no symmetry (a P commuting with T, as the common-P bound
+  // needs for sign changes, keeps this bound at the common P's, measured).
+  lmi::Problem problem;
+  const auto h = problem.scalar("h");
+  const int n = design.model.states();
+  const AffineMatrix P0 = problem.symmetric(n, "P0"), P1 = problem.symmetric(n, "P1");
+  for (int k = 0; k < grid; ++k) {
+    const ScaledErrorSystem& s = systems[k];
+    const double rho = design.settings.rho_eps + (design.settings.rho_max - design.settings.rho_eps) * grid_theta[k];
+    const AffineMatrix P = P0 + grid_theta[k] * P1;
+    problem.addPositiveDefinite(P, atRho("P(rho) >= 0", rho), 0.0);
+    const AffineMatrix PB = P * AffineMatrix(s.B_w / std::sqrt(w_scale));
+    for (const double sign : {-1.0, 1.0}) {
+      problem.addNegativeDefinite(
+          lmi::block({{lmi::He(P * AffineMatrix(s.A)) + (sign * nu) * P1 + AffineMatrix(s.E.transpose() * s.E / w_scale), PB},
+                      {transpose(PB), -1.0 * h}}),
+          atRho(sign > 0.0 ? "rate-bounded real (rho' > 0)" : "rate-bounded real (rho' < 0)", rho), 0.0);
+    }
+  }
+  problem.minimize(h);
+  if (hook) hook("certify-hinf-rate-bounded", problem, design.settings.solver);
+  result.summary = problem.solve(design.settings.solver);
+  if (!result.summary.ok()) return result;
+  const Eigen::MatrixXd P0v = problem.value(P0, result.summary), P1v = problem.value(P1, result.summary);
+  double squared = std::numeric_limits<double>::infinity();
+  for (const double c : {1.0, 1.0 + 1e-6, 1.0 + 1e-4, 1.01, 1.1, 2.0}) {
+    squared = std::min(squared, rateBoundedCertified(c * P0v, c * P1v, checks, check_theta, nu, w_scale));
+  }
+  result.hinf = std::sqrt(squared) * w_scale / scaling.dw_scale;  // 1/m (infinite if nothing certified)
+  return result;
 }
 
 }  // namespace lpvfe::lpv

@@ -156,6 +156,16 @@ TEST(DesignWorkflow, TheDefaultDesignPassesItsVerificationAndAnalysis) {
   EXPECT_EQ(gains.certified_hinf, result.design.certified.hinf);
   const io::Json analysis_summary = summaryJson(analysis, gains, options.output, analyze_options);
   EXPECT_EQ(analysis_summary["certified_hinf"].get<double>(), gains.certified_hinf);
+  // The rate-bounded bound (rho of one sign, at the damper's own rate 2 force_max / tau), from the file alone.
+  const io::Json& rate_bounded = analysis_summary["rate_bounded_hinf"];
+  ASSERT_TRUE(rate_bounded.is_object()) << analysis_summary.dump();
+  EXPECT_DOUBLE_EQ(rate_bounded["rate_bound"].get<double>(), 2.0 * gains.vehicle.damper.force_max / gains.vehicle.damper.tau);
+  EXPECT_GE(rate_bounded["bound"].get<double>(), rate_bounded["worst_frozen"].get<double>());
+  EXPECT_LE(rate_bounded["ratio"].get<double>(), 3.0);
+  EXPECT_LT(rate_bounded["bound"].get<double>(), gains.certified_hinf);
+  AnalyzeOptions bad_rate = analyze_options;
+  bad_rate.rate_bound = -1.0;
+  EXPECT_THROW(checkAnalyzeOptions(bad_rate), InputError);
   io::GainsFile tightened = gains;
   tightened.certified_hinf = 0.5 * analysis.report.worst_hinf_in_scope;
   ASSERT_GT(tightened.gamma_inf, analysis.report.worst_hinf_in_scope);

@@ -30,11 +30,52 @@
 // CSDP: H2 divides the input by w, H-inf the input and the output each by sqrt(w). This scales the problem
 // only; the certificate is the double-precision check above.
 // Units: h2 dimensionless (nu is unit white noise), hinf in 1/m (alpha per metre of road error).
+#include <limits>
 #include <string>
 
 #include "lpvfe/lpv/observer_synthesis.h"
+#include "lpvfe/vehicle/parameters.h"
 
 namespace lpvfe::lpv {
+
+// The H-inf bound for a damper force that varies at a bounded rate (banded designs), certified with a
+// parameter-dependent Lyapunov function, which one common P (above: rho may jump anywhere at any rate) is
+// not. The grid-based analysis of Wu, Yang, Packard and Becker (1996), as in the grid LPV designs of
+// Sename's LPV book (ch. 5), on the delivered gains:
+//   theta = (rho - rho_eps) / (rho_max - rho_eps) in [0, 1],  P(theta) = P0 + theta P1  (P0, P1 commute with T),
+//   [[He(P(theta) A_cl(theta)) + s nu P1 + E^T E, P(theta) B], [*, -h I]] <= 0,  P(theta) >= 0,
+// at `grid` values of theta and both signs s = +-1 of the rate, nu = rate_bound / (rho_max - rho_eps) (1/s),
+// B = B_w - L D_w; minimise h. Along any rho(t) in [rho_eps, rho_max] with |rho'| <= rate_bound, V = e^T P e
+// then has V' = e^T (He(P A_cl) + theta' P1) e + 2 e^T P B dw <= -|e_alpha|^2 + h |dw|^2 (the inequality is
+// affine in theta', so its two extremes cover every rate between), hence ||e_alpha||_2 <= sqrt(h) ||dw||_2 from
+// e(0) = 0. By T (A_cl(-rho) = T A_cl(rho) T, T B = B, E T = -E) the same holds on [-rho_max, -rho_eps]
+// with P(-rho) = T P(rho) T = P(rho), and a jump between the two band edges +-rho_eps leaves V unchanged.
+// Not covered: time spent inside the band |rho| < rho_eps, where alpha is held (its error does not decay,
+// so no L2 gain to e_alpha holds there), and rates above the bound.
+// Solver status is not proof: the bound reported is what the solver's P0, P1 certify in double precision
+// (the Schur complement, as for the common-P bound above, with the smallest scaling c >= 1 of (P0, P1)
+// that works) at `check_points` values of theta, 20 times the solver's grid, and both rate signs. Between
+// those points it is not proven (the inequality is quadratic in theta there); the worst frozen norm at the
+// same points is reported beside it. Scaled coordinates and normalisation as above.
+struct RateBoundedHinf {
+  double rate_bound = 0.0;                                   // N/s, |rho'| <= rate_bound
+  double hinf = std::numeric_limits<double>::infinity();     // 1/m; infinite where not certified
+  double worst_frozen_hinf = 0.0;                            // 1/m, the largest frozen norm at the check points
+  int grid = 0, check_points = 0;
+  lmi::SolveSummary summary;
+  bool ok() const { return std::isfinite(hinf); }
+  double ratio() const { return worst_frozen_hinf > 0.0 ? hinf / worst_frozen_hinf : std::numeric_limits<double>::quiet_NaN(); }
+};
+
+// Throws std::invalid_argument for a design that is not banded or has no gains, a negative or non-finite
+// rate bound, grid < 2 or check_points < grid.
+RateBoundedHinf certifyRateBoundedHinf(const ObserverDesign& design, double rate_bound, const SolveHook& hook = {},
+                                       int grid = 11, int check_points = 221);
+
+// The largest |dF_ER/dt| the damper model allows, N/s: tau F' = sat(static force) - F with both terms
+// within the force range, so |F'| <= 2 force_range / tau (vehicle::forceRange: force_max, or the unlimited
+// damper's scale). The rate bound `lpvfe analyze` uses unless told one.
+double damperForceRateBound(const vehicle::DamperParameters& damper);
 
 // The two analysis solves for a design with gains (throws std::invalid_argument without them). `hook`
 // sees each problem before it is solved, named "certify-h2" / "certify-hinf". The solver

@@ -76,6 +76,11 @@ std::string boundText(double bound) {
 
 void checkAnalyzeOptions(const AnalyzeOptions& options) {
   if (options.points < 3) throw InputError("--points must be at least 3, got " + std::to_string(options.points));
+  if (!(std::isfinite(options.rate_bound) && options.rate_bound >= 0.0)) {
+    std::ostringstream text;
+    text << "--rate-bound must be finite and >= 0 N/s (0: the damper's own), got " << options.rate_bound;
+    throw InputError(text.str());
+  }
 }
 
 AnalyzeResult analyze(const io::GainsFile& gains, const AnalyzeOptions& options) {
@@ -93,6 +98,10 @@ AnalyzeResult analyze(const io::GainsFile& gains, const AnalyzeOptions& options)
   result.noise_curves = lpv::sigmaCurves(design, result.figure_rhos, omegas, lpv::ErrorInput::kNoise);
   writeSigma(result.road_curves, omegas, options.out + "/sigma_road_error.csv");
   writeSigma(result.noise_curves, omegas, options.out + "/sigma_noise.csv");
+  if (design.settings.scheduling == lpv::Scheduling::kBanded) {
+    const double rate = options.rate_bound > 0.0 ? options.rate_bound : lpv::damperForceRateBound(gains.vehicle.damper);
+    result.rate_bounded = lpv::certifyRateBoundedHinf(design, rate);
+  }
   outputs.commit();
   return result;
 }
@@ -127,7 +136,14 @@ void printAnalysis(const AnalyzeResult& result, const io::GainsFile& gains, cons
   }
   text << "\n" << report.points.size() << " frozen rho values checked: " << report.failures_in_scope
        << " failures where the design claims its guarantee, " << report.failures_out_of_scope << " outside\n"
-       << gains.guarantee << "\nwrote " << options.out << "/{verification,sigma_road_error,sigma_noise}.csv\n";
+       << gains.guarantee << "\n";
+  if (result.rate_bounded) {
+    const lpv::RateBoundedHinf& r = *result.rate_bounded;
+    text << "rho of one sign varying at |rho'| <= " << r.rate_bound << " N/s (a parameter-dependent Lyapunov function): ||T_dw||_inf <= "
+         << boundText(r.hinf) << " 1/m, " << r.ratio() << " x the worst frozen norm " << r.worst_frozen_hinf
+         << " (not across a sign change of rho: there the certified bound above holds)\n";
+  }
+  text << "wrote " << options.out << "/{verification,sigma_road_error,sigma_noise}.csv\n";
 }
 
 io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
@@ -148,6 +164,16 @@ io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, co
                        {"worst_abscissa_in_scope", report.worst_abscissa_in_scope},
                        {"worst_h2_in_scope", report.worst_h2_in_scope},
                        {"worst_hinf_in_scope", report.worst_hinf_in_scope}};
+  if (result.rate_bounded) {
+    const lpv::RateBoundedHinf& r = *result.rate_bounded;
+    j["rate_bounded_hinf"] = {{"rate_bound", r.rate_bound},
+                              {"bound", r.ok() ? io::Json(r.hinf) : io::Json(nullptr)},
+                              {"worst_frozen", r.worst_frozen_hinf},
+                              {"ratio", r.ok() ? io::Json(r.ratio()) : io::Json(nullptr)},
+                              {"scope", "rho of one sign in [rho_eps, rho_max], |rho'| <= rate_bound"}};
+  } else {
+    j["rate_bounded_hinf"] = nullptr;
+  }
   j["figure_6"] = curvesJson(result.road_curves);
   j["figure_7"] = curvesJson(result.noise_curves);
   j["out"] = options.out;

@@ -7,12 +7,14 @@
 //   OUT/sigma_noise.csv         omega (rad/s), then sigma_max of T_{e_alpha nu} per frozen rho (Fig 7)
 // A rho where the curve has no meaning (alpha frozen, or unobservable at rho = 0) gets no column; the
 // table and the JSON say why. The three files appear together or not at all (io/output_transaction.h).
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "lpvfe/io/gains_file.h"
 #include "lpvfe/io/json.h"
+#include "lpvfe/lpv/certified_bounds.h"
 #include "lpvfe/lpv/frequency_analysis.h"
 #include "lpvfe/lpv/verification.h"
 
@@ -21,6 +23,9 @@ namespace lpvfe::workflow {
 struct AnalyzeOptions {
   std::string out = "out/analysis";  // directory of the three CSVs (created, with its parents)
   int points = lpv::kDefaultVerificationPoints;  // frozen rho values verified, >= 3 (InputError otherwise)
+  // N/s, the bound on |rho'| of the rate-bounded H-inf bound (banded designs, lpv/certified_bounds.h);
+  // 0: the gains file's damper's own, 2 force_range / tau. Negative or not finite: InputError.
+  double rate_bound = 0.0;
 };
 
 struct AnalyzeResult {
@@ -28,6 +33,8 @@ struct AnalyzeResult {
   std::vector<double> figure_rhos;                // N, the rho values of Figs 6-7
   std::vector<lpv::SigmaCurve> road_curves;       // Fig 6: e_alpha from the road-model error dw
   std::vector<lpv::SigmaCurve> noise_curves;      // Fig 7: e_alpha from the noise nu
+  // Banded designs: the H-inf bound for rho of one sign varying at |rho'| <= rate_bound (certified_bounds.h).
+  std::optional<lpv::RateBoundedHinf> rate_bounded;
   bool guaranteeHolds() const { return report.guaranteeHolds(); }
 };
 
@@ -41,8 +48,10 @@ AnalyzeResult analyze(const io::GainsFile& gains, const AnalyzeOptions& options)
 void printAnalysis(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
                    const AnalyzeOptions& options, std::ostream& text);
 
-// The JSON summary of `lpvfe analyze --json`: gains, scheduling, trace_n, gamma_inf, verification,
-// figure_6, figure_7 (rho, status and peak per curve), out.
+// The JSON summary of `lpvfe analyze --json`: gains, scheduling, trace_n, gamma_inf, certified_h2,
+// certified_hinf, rate_bounded_hinf (null for a paper-vertex design: rate_bound N/s, bound 1/m or null if
+// not certified, worst_frozen 1/m, ratio, scope), verification, figure_6, figure_7 (rho, status and peak
+// per curve), out.
 io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
                      const AnalyzeOptions& options);
 
