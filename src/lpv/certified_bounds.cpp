@@ -30,8 +30,7 @@ struct ScaledErrorSystem {
   Eigen::RowVectorXd E;
 };
 
-// With the gain L given (the rate-bounded analysis needs the band's gain at its edge rho_eps, where
-// design.gain switches to the outside one).
+// With the gain L given; the overload below takes the run-time observer's L(rho).
 ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const SynthesisScaling& scaling, double rho,
                                     const Eigen::MatrixXd& L) {
   const AugmentedModel& m = design.model;

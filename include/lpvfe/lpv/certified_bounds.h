@@ -38,20 +38,23 @@
 
 namespace lpvfe::lpv {
 
-// The H-inf bound for a damper force that varies at a bounded rate (banded designs), certified with a
-// parameter-dependent Lyapunov function, which one common P (above: rho may jump anywhere at any rate) is
-// not. The grid-based analysis of Wu, Yang, Packard and Becker (1996), as in the grid LPV designs of
-// Sename's LPV book (ch. 5), on the delivered gains:
-//   theta = (rho - rho_eps) / (rho_max - rho_eps) in [0, 1],  P(theta) = P0 + theta P1  (P0, P1 commute with T),
+// The H-inf bound for a damper force of one sign that varies at a bounded rate (banded designs), certified
+// with a parameter-dependent Lyapunov function. The grid-based analysis of Wu, Yang, Packard and Becker
+// (1996), as in the grid LPV designs of Sename's LPV book (ch. 5), on the delivered gains:
+//   theta = (rho - rho_eps) / (rho_max - rho_eps) in [0, 1],  P(theta) = P0 + theta P1  (P0, P1 full),
 //   [[He(P(theta) A_cl(theta)) + s nu P1 + E^T E, P(theta) B], [*, -h I]] <= 0,  P(theta) >= 0,
 // at `grid` values of theta and both signs s = +-1 of the rate, nu = rate_bound / (rho_max - rho_eps) (1/s),
 // B = B_w - L D_w; minimise h. Along any rho(t) in [rho_eps, rho_max] with |rho'| <= rate_bound, V = e^T P e
 // then has V' = e^T (He(P A_cl) + theta' P1) e + 2 e^T P B dw <= -|e_alpha|^2 + h |dw|^2 (the inequality is
 // affine in theta', so its two extremes cover every rate between), hence ||e_alpha||_2 <= sqrt(h) ||dw||_2 from
 // e(0) = 0. By T (A_cl(-rho) = T A_cl(rho) T, T B = B, E T = -E) the same holds on [-rho_max, -rho_eps]
-// with P(-rho) = T P(rho) T = P(rho), and a jump between the two band edges +-rho_eps leaves V unchanged.
-// Not covered: time spent inside the band |rho| < rho_eps, where alpha is held (its error does not decay,
-// so no L2 gain to e_alpha holds there), and rates above the bound.
+// with the Lyapunov function T P(|rho|) T.
+// Not covered: a change of sign of rho. The two sides' Lyapunov functions differ (P does not commute with
+// T), so V may jump at a crossing, and inside the band |rho| < rho_eps alpha is held (its error does not
+// decay, so no L2 gain to e_alpha holds there). Requiring P0, P1 to commute with T, which would make V
+// continuous across a jump between the band edges +-rho_eps, brings the bound back to the common P's
+// (measured: 49.6 x the worst frozen norm at rates 0 and 2100 N/s; docs/synthesis.md). Nor rates above the
+// bound.
 // Solver status is not proof: the bound reported is what the solver's P0, P1 certify in double precision
 // (the Schur complement, as for the common-P bound above, with the smallest scaling c >= 1 of (P0, P1)
 // that works) at `check_points` values of theta, 20 times the solver's grid, and both rate signs. Between
