@@ -21,6 +21,14 @@ def test_analyze_equals_the_cli(cli, gains_path, scratch):
     assert len(analysis["verification"]["rho"]) == expected["verification"]["points"]
     curve = next(c for c in analysis["road_error"] if c["status"] == "ok")
     assert len(curve["sigma"]) == len(analysis["omega_road_error"]) and max(curve["sigma"]) == curve["peak"]
+    # The rate-bounded bound: the damper's own rate by default, a user's with rate_bound (as --rate-bound).
+    default = analysis["summary"]["rate_bounded_hinf"]
+    assert default["worst_frozen"] <= default["bound"] <= 3.0 * default["worst_frozen"]
+    faster = lpvfe.analyze(gains_path, out=scratch / "an-py-rate", points=3, rate_bound=10 * default["rate_bound"])
+    assert faster["summary"]["rate_bounded_hinf"]["rate_bound"] == 10 * default["rate_bound"]
+    assert faster["summary"]["rate_bounded_hinf"]["bound"] >= default["bound"] * (1 - 1e-3)
+    with pytest.raises(ValueError, match="--rate-bound"):
+        lpvfe.analyze(gains_path, out=scratch / "an-py-bad", points=3, rate_bound=-1.0)
 
 
 def test_identify_equals_the_cli(cli, log_csv, scratch):
