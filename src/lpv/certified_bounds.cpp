@@ -30,10 +30,9 @@ struct ScaledErrorSystem {
   Eigen::RowVectorXd E;
 };
 
-// With the gain L given; the overload below takes the run-time observer's L(rho).
-ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const SynthesisScaling& scaling, double rho,
-                                    const Eigen::MatrixXd& L) {
+ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const SynthesisScaling& scaling, double rho) {
   const AugmentedModel& m = design.model;
+  const Eigen::MatrixXd L = design.gain(rho);
   const Eigen::MatrixXd S = scaling.s.asDiagonal(), S_inv = scaling.s.cwiseInverse().asDiagonal();
   ScaledErrorSystem out;
   out.A = S * (m.A(rho) - L * m.C(rho)) * S_inv;
@@ -41,10 +40,6 @@ ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const Synthesi
   out.B_w = S * (m.B_w - L * m.D_w) * scaling.dw_scale;
   out.E = m.E * S_inv;
   return out;
-}
-
-ScaledErrorSystem scaledErrorSystem(const ObserverDesign& design, const SynthesisScaling& scaling, double rho) {
-  return scaledErrorSystem(design, scaling, rho, design.gain(rho));
 }
 
 // The Lyapunov variable: banded: block-diagonal in (non-alpha, alpha), so that T P T = P (what lets one P

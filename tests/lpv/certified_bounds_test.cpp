@@ -221,6 +221,7 @@ TEST(RateBoundedHinf, RefusesWhatItCannotCertify) {
   ASSERT_TRUE(vertex.ok()) << vertex.failure;
   EXPECT_THROW(certifyRateBoundedHinf(vertex, 100.0), std::invalid_argument);
   const ObserverDesign banded = synthesizeObserver(sobenModel(), kSobenForceMax, SynthesisSettings{});
+  ASSERT_TRUE(banded.ok()) << banded.failure;
   EXPECT_THROW(certifyRateBoundedHinf(banded, -1.0), std::invalid_argument);
   EXPECT_THROW(certifyRateBoundedHinf(banded, std::nan("")), std::invalid_argument);
   EXPECT_THROW(certifyRateBoundedHinf(banded, 100.0, {}, 1), std::invalid_argument);
