@@ -310,7 +310,8 @@ double drawFactor(const RandomFactor& factor, std::uint64_t seed, std::uint64_t 
   return factor.a;
 }
 
-Campaign loadCampaign(const std::string& path) {
+Campaign loadCampaign(const std::string& path, std::size_t max_cases) {
+  max_cases = std::min(max_cases, kMaxCampaignCases);
   const TomlTable root = TomlTable::parseFile(path);
   root.rejectUnknownKeys({"seed", "scenarios", "estimators", "samples", "duration", "vary_seeds", "calibrate", "calibration",
                           "decay_rate", "detection_window", "roc_thresholds", "stress", "grid", "random"});
@@ -393,10 +394,10 @@ Campaign loadCampaign(const std::string& path) {
   // is built: found by the campaign fuzzer, samples = 10^8 took the reader minutes towards terabytes.
   double case_count = static_cast<double>(bases.size()) * static_cast<double>(samples);
   for (const GridFactor& g : c.grid) case_count *= static_cast<double>(g.values.size());
-  if (case_count > static_cast<double>(kMaxCampaignCases)) {
+  if (case_count > static_cast<double>(max_cases)) {
     std::ostringstream what;
     what << "gives " << std::setprecision(15) << case_count << " cases (" << bases.size() << " scenarios x "
-         << samples << " samples x the grid's points); a campaign file holds at most " << kMaxCampaignCases
+         << samples << " samples x the grid's points); a campaign file holds at most " << max_cases
          << ": split the study into several files";
     root.fail("samples", what.str());
   }

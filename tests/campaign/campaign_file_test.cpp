@@ -170,8 +170,11 @@ TEST(CampaignFile, BadFilesNameTheFileAndTheKey) {
       {"samplez = 3\n", "samplez", "unknown key"},
       {"duration = 8.0\n[grid]\nfault.onset = [4.0, 9.0]\nfault.size = [0.2]\n", "fault.onset", "not before the end"},
       // found by the campaign fuzzer: every case is built on reading, so the count is bounded first
-      {"samples = 100000000\n", "samples", "at most 1000000"},
-      {"samples = 1001\n[grid]\nfault.size = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]\n"
+      {"samples = 100000000\n", "samples", "at most 100000"},
+      // found by the campaign fuzzer: 3 x 174763 cases, read whole, passed 2 GB (about 3 KB a case)
+      {"samples = 174763\n[grid]\nfault.size = [0.0, 0.2, 0.5]\n", "samples", "524289 cases"},
+      {"samples = 33334\n[grid]\nfault.size = [0.0, 0.2, 0.5]\n", "samples", "100002 cases"},  // one past the bound
+      {"samples = 101\n[grid]\nfault.size = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]\n"
        "fault.onset = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]\n"
        "road.frequency = [3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0]\n", "samples", "split the study"},
   };
@@ -183,6 +186,26 @@ TEST(CampaignFile, BadFilesNameTheFileAndTheKey) {
     EXPECT_NE(message.find(path), std::string::npos) << message;
     EXPECT_NE(message.find(bad[i].key), std::string::npos) << message;
     EXPECT_NE(message.find(bad[i].what), std::string::npos) << message;
+  }
+}
+
+// A caller's smaller bound (the fuzz harness's) refuses a file one case past it, names it, and reads the file
+// at it whole; a larger one is held to the users' bound.
+TEST(CampaignFile, ACallersCaseBoundIsKeptExactly) {
+  const std::string path = writeCampaign("bound.toml", "samples = 4\n[grid]\nfault.size = [0.0, 0.2, 0.5]\n");
+  EXPECT_EQ(loadCampaign(path, 12).cases.size(), 12u);
+  try {
+    (void)loadCampaign(path, 11);
+    ADD_FAILURE() << "12 cases read with a bound of 11";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 11"), std::string::npos) << e.what();
+  }
+  const std::string over = writeCampaign("over.toml", "samples = 33334\n[grid]\nfault.size = [0.0, 0.2, 0.5]\n");
+  try {
+    (void)loadCampaign(over, 10 * kMaxCampaignCases);
+    ADD_FAILURE() << "a caller raised the bound past kMaxCampaignCases";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 100000"), std::string::npos) << e.what();
   }
 }
 

@@ -96,13 +96,17 @@ struct Campaign {
 };
 
 // The most cases one campaign file may hold: every case is built (and its scenario copied) when the file is
-// read, so the count is bounded before that. 10^6 cases of 30 s are about 8,300 hours of driving and, at
-// 15 cases/s on two cores (docs/campaigns.md), 18 hours of work: split a larger study into several files.
-inline constexpr std::size_t kMaxCampaignCases = 1000000;
+// read, about 3 KB each (measured on campaigns/quick.toml: 318 MB of resident memory for 10^5 cases), so the
+// count is bounded before that. 10^5 cases of 30 s are about 830 hours of driving and, at 15 cases/s on two
+// cores (docs/campaigns.md), 2 hours of work: split a larger study into several files. (The bound was 10^6
+// until the campaign fuzzer read 524,289 cases past its 2 GB memory limit.)
+inline constexpr std::size_t kMaxCampaignCases = 100000;
 
-// InputError naming the file and key for a bad campaign, among them one of more than kMaxCampaignCases
-// cases (named at `samples`).
-Campaign loadCampaign(const std::string& path);
+// InputError naming the file and key for a bad campaign, among them one of more than `max_cases` cases
+// (named at `samples`). A smaller `max_cases` is for callers that read many files under a time budget (the
+// fuzz harness: a case costs about 100 us to build under AddressSanitizer, so 10^5 cases reach libFuzzer's
+// 10 s timeout); it cannot be raised above kMaxCampaignCases.
+Campaign loadCampaign(const std::string& path, std::size_t max_cases = kMaxCampaignCases);
 
 // The factor names the file may use, in the order they are applied to a case.
 const std::vector<std::string>& factorNames();
