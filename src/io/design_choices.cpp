@@ -28,6 +28,12 @@ struct Names<RoadKind> {
       {{RoadKind::kSine, "sine"}, {RoadKind::kFirstOrder, "first-order"}}};
 };
 
+template <>
+struct Names<PerformanceOutput> {
+  static constexpr std::array<std::pair<PerformanceOutput, const char*>, 2> kTable{
+      {{PerformanceOutput::kAlpha, "alpha"}, {PerformanceOutput::kAllStates, "all-states"}}};
+};
+
 template <typename E>
 const char* nameOf(E value) {
   for (const auto& [v, name] : Names<E>::kTable) {
@@ -70,10 +76,12 @@ E parseOrThrow(std::string_view name, const std::string& file, const std::string
 const char* toName(Scheduling scheduling) { return nameOf(scheduling); }
 const char* toName(Objective objective) { return nameOf(objective); }
 const char* toName(RoadKind road) { return nameOf(road); }
+const char* toName(PerformanceOutput output) { return nameOf(output); }
 
 bool tryParse(std::string_view name, Scheduling& out) { return parseName(name, out); }
 bool tryParse(std::string_view name, Objective& out) { return parseName(name, out); }
 bool tryParse(std::string_view name, RoadKind& out) { return parseName(name, out); }
+bool tryParse(std::string_view name, PerformanceOutput& out) { return parseName(name, out); }
 
 Scheduling parseScheduling(std::string_view name, const std::string& file, const std::string& key) {
   return parseOrThrow<Scheduling>(name, file, key);
@@ -84,9 +92,13 @@ Objective parseObjective(std::string_view name, const std::string& file, const s
 RoadKind parseRoadKind(std::string_view name, const std::string& file, const std::string& key) {
   return parseOrThrow<RoadKind>(name, file, key);
 }
+PerformanceOutput parsePerformanceOutput(std::string_view name, const std::string& file, const std::string& key) {
+  return parseOrThrow<PerformanceOutput>(name, file, key);
+}
 
 std::string choiceList(Scheduling) { return listOf<Scheduling>(); }
 std::string choiceList(Objective) { return listOf<Objective>(); }
 std::string choiceList(RoadKind) { return listOf<RoadKind>(); }
+std::string choiceList(PerformanceOutput) { return listOf<PerformanceOutput>(); }
 
 }  // namespace lpvfe::io

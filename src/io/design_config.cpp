@@ -27,8 +27,11 @@ DesignConfig loadDesignConfig(const std::string& path) {
   }
   if (const auto s = root.optionalTable("synthesis")) {
     s->rejectUnknownKeys({"scheduling", "objective", "gamma_inf", "gamma_inf_factor", "theta", "rho_max", "rho_eps",
-                          "decay_rate", "max_pole_magnitude", "margin", "pole_disk_center", "min_damping_ratio"});
+                          "decay_rate", "max_pole_magnitude", "margin", "pole_disk_center", "min_damping_ratio",
+                          "performance_output"});
     if (s->contains("scheduling")) c.scheduling = parseScheduling(s->string("scheduling"), s->file(), s->keyPath("scheduling"));
+    if (s->contains("performance_output"))
+      c.performance_output = parsePerformanceOutput(s->string("performance_output"), s->file(), s->keyPath("performance_output"));
     if (s->contains("objective")) c.objective = parseObjective(s->string("objective"), s->file(), s->keyPath("objective"));
     c.gamma_inf = s->number("gamma_inf", c.gamma_inf, NumberRule::kNonNegative);
     c.gamma_inf_factor = s->number("gamma_inf_factor", c.gamma_inf_factor, NumberRule::kPositive);

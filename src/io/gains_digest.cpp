@@ -111,6 +111,8 @@ std::string canonicalGainsContent(const GainsFile& g) {
   c.number("design.decay_rate", g.decay_rate);
   c.number("design.max_pole_magnitude", g.max_pole_magnitude);
   c.number("design.theta", g.theta);
+  // Only when not the default: files from before the key existed keep their digest.
+  if (g.performance_output != PerformanceOutput::kAlpha) c.string("design.performance_output", toName(g.performance_output));
   c.number("design.trace_n", g.trace_n);
   c.number("design.gamma_inf", g.gamma_inf);
   // Only when certified: a file from before these keys existed keeps its digest (absent means not certified).

@@ -146,8 +146,11 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
         << "\nroad = " << number(g.noise_road) << "\ndamper_force = " << number(g.noise_force) << "\n\n";
     out << "[design]\nscheduling = " << quoted(toName(g.scheduling)) << "\nobjective = " << quoted(toName(g.objective))
         << "\nrho_max = " << number(g.rho_max) << "\nrho_eps = " << number(g.rho_eps) << "\ndecay_rate = " << number(g.decay_rate)
-        << "\nmax_pole_magnitude = " << number(g.max_pole_magnitude) << "\ntheta = " << number(g.theta)
-        << "\ntrace_n = " << number(g.trace_n) << "  # bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)"
+        << "\nmax_pole_magnitude = " << number(g.max_pole_magnitude) << "\ntheta = " << number(g.theta);
+    if (g.performance_output != PerformanceOutput::kAlpha)
+      out << "\nperformance_output = " << quoted(toName(g.performance_output))
+          << "  # the synthesis weighed every error state: trace_n and gamma_inf bound their channel, e_alpha's among them";
+    out << "\ntrace_n = " << number(g.trace_n) << "  # bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)"
         << "\ngamma_inf = " << number(g.gamma_inf) << "  # bound on ||T_{e_alpha dw}||_inf, 1/m"
         << "\ncertified_h2 = " << limitText(g.certified_h2) << "  # the delivered gains' own bound on ||T_{e_alpha nu}||_2 (a norm)"
         << "\ncertified_hinf = " << limitText(g.certified_hinf) << "  # the delivered gains' own bound on ||T_{e_alpha dw}||_inf, 1/m"
@@ -226,6 +229,8 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   g.decay_rate = design.number("decay_rate", NumberRule::kNonNegative);
   g.max_pole_magnitude = design.number("max_pole_magnitude", NumberRule::kNonNegative);
   g.theta = design.number("theta", NumberRule::kNonNegative);
+  if (const auto output = design.optionalString("performance_output"))
+    g.performance_output = parsePerformanceOutput(*output, design.file(), design.keyPath("performance_output"));
   g.trace_n = design.number("trace_n", NumberRule::kNonNegative);
   g.gamma_inf = design.number("gamma_inf", NumberRule::kNonNegative);
   g.certified_h2 = design.limitOrNone("certified_h2", std::numeric_limits<double>::infinity());

@@ -92,6 +92,7 @@ io::GainsFile toGainsFile(const ObserverDesign& design, const VerificationReport
   g.decay_rate = s.decay_rate;
   g.max_pole_magnitude = s.max_pole_magnitude;
   g.theta = s.objective == Objective::kWeightedSum ? s.theta : 0.0;
+  g.performance_output = s.performance_output;
   g.trace_n = design.trace_n;
   g.gamma_inf = design.gamma_inf;
   g.certified_h2 = design.certified.h2;
@@ -181,6 +182,7 @@ ObserverDesign designFromGainsFile(const io::GainsFile& g) {
   s.max_pole_magnitude = g.max_pole_magnitude;
   s.theta = g.theta;
   s.gamma_inf = g.gamma_inf;
+  s.performance_output = g.performance_output;
   design.vertex_rho = g.vertex_rho;
   design.vertex_gain = g.vertex_gain;
   design.trace_n = g.trace_n;

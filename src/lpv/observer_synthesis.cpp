@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "lpvfe/lpv/certified_bounds.h"
 #include "lpvfe/vehicle/quarter_car.h"
@@ -37,10 +38,10 @@ Scaling chooseScaling(const AugmentedModel& m, double force_reference) {
 // The model's matrices in scaled coordinates.
 struct ScaledModel {
   Eigen::MatrixXd A0, A1, C0, C1, B_w, D_w, B_nu, D_nu;
-  Eigen::RowVectorXd E;
+  Eigen::MatrixXd E;  // the performance output: the alpha row, or I (kAllStates)
 };
 
-ScaledModel scale(const AugmentedModel& m, const Scaling& sc) {
+ScaledModel scale(const AugmentedModel& m, const Scaling& sc, io::PerformanceOutput output) {
   const Eigen::MatrixXd S = sc.s.asDiagonal(), S_inv = sc.s.cwiseInverse().asDiagonal(), W = sc.w.asDiagonal();
   ScaledModel out;
   out.A0 = S * m.A0 * S_inv;
@@ -51,7 +52,9 @@ ScaledModel scale(const AugmentedModel& m, const Scaling& sc) {
   out.D_w = W * m.D_w * sc.dw_scale;
   out.B_nu = S * m.B_nu;
   out.D_nu = W * m.D_nu;
-  out.E = m.E * S_inv;
+  // kAllStates: E = I here, i.e. every error state relative to its reference (alpha's scale is 1).
+  out.E = output == io::PerformanceOutput::kAllStates ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(m.states(), m.states()))
+                                                      : Eigen::MatrixXd(m.E * S_inv);
   return out;
 }
 
@@ -81,6 +84,7 @@ void validate(const SynthesisSettings& s) {
   else if (!(s.solver.margin > 0.0)) message << "margin must be > 0 (the decay LMI's strictness), got " << s.solver.margin;
   else if (s.objective == Objective::kWeightedSum && !(s.theta > 0.0 && s.theta < 1.0))
     message << "theta must lie in (0, 1), got " << s.theta;
+
   if (!message.str().empty()) throw std::invalid_argument("observer synthesis: " + message.str());
 }
 
@@ -142,6 +146,9 @@ namespace {
 
 enum class SolveKind {
   kH2Only,      // no H-inf LMI: minimise trace(N) (the smallest reachable trace(N))
+  // Minimise g without the H2 input LMI (N free): the smallest level of the mixed problem (attained for
+  // kAllStates; for the alpha output an infimum 0 that is not attained, so not solved there: header).
+  kHinfMinimum,
   kFixedLevel,  // g fixed, minimise trace(N)
   kWeightedSum,  // g a variable, minimise theta trace(N) + (1 - theta) g
   // Feasibility of the decay and pole LMIs alone. They are homogeneous in (P, Q), so P >= I normalises
@@ -199,7 +206,7 @@ SynthesisLmis buildLmis(const AugmentedModel& model, const ScaledModel& m, const
   } else {
     lmis.P = problem.symmetric(n, "P");
   }
-  lmis.N = problem.symmetric(noise_inputs, "N");
+  if (kind != SolveKind::kHinfMinimum) lmis.N = problem.symmetric(noise_inputs, "N");
   if (settings.scheduling == Scheduling::kBanded) {
     lmis.vertices = {settings.rho_eps, settings.rho_max};
     const auto Q = problem.full(n, outputs, "Q");
@@ -210,13 +217,24 @@ SynthesisLmis buildLmis(const AugmentedModel& model, const ScaledModel& m, const
   }
   if (kind == SolveKind::kFixedLevel) {
     lmis.g = AffineMatrix(Eigen::MatrixXd::Constant(1, 1, settings.gamma_inf * scaling.dw_scale));
-  } else if (kind == SolveKind::kWeightedSum) {
+  } else if (kind == SolveKind::kWeightedSum || kind == SolveKind::kHinfMinimum) {
     lmis.g = problem.scalar("gamma_inf");
   }
-  const Eigen::MatrixXd I_out = Eigen::MatrixXd::Identity(1, 1);
+  const int performance_outputs = static_cast<int>(m.E.rows());
+  const Eigen::MatrixXd I_out = Eigen::MatrixXd::Identity(performance_outputs, performance_outputs);
   const AffineMatrix E(m.E);
+
   const AffineMatrix& P = lmis.P;
   const AffineMatrix& N = lmis.N;
+  // g I over the performance outputs (the H-inf LMI's output block), as sum_i e_i g e_i^T.
+  AffineMatrix level_times_identity;
+  if (kind == SolveKind::kFixedLevel || kind == SolveKind::kWeightedSum || kind == SolveKind::kHinfMinimum) {
+    level_times_identity = AffineMatrix::zero(performance_outputs, performance_outputs);
+    for (int i = 0; i < performance_outputs; ++i) {
+      const Eigen::MatrixXd unit = Eigen::MatrixXd::Identity(performance_outputs, performance_outputs).col(i);
+      level_times_identity = level_times_identity + AffineMatrix(unit) * lmis.g * AffineMatrix(Eigen::MatrixXd(unit.transpose()));
+    }
+  }
 
   if (kind == SolveKind::kConstraintsOnly) {
     problem.addPositiveDefinite(P - AffineMatrix(Eigen::MatrixXd::Identity(n, n)), "P >= I", 0.0);
@@ -238,22 +256,28 @@ SynthesisLmis buildLmis(const AugmentedModel& model, const ScaledModel& m, const
     const AffineMatrix& Q = lmis.Q_at_vertex[k];
     const AffineMatrix PA_QC = P * AffineMatrix(A) - Q * AffineMatrix(C);
     const AffineMatrix H = lmi::He(PA_QC);
+    // The H2 output LMI constrains P and Q (it is not implied by the H-inf LMI for a level above 1 in the
+    // scaled units), so the smallest level keeps it; the input LMI only defines N, which can always grow.
     problem.addNegativeDefinite(lmi::block({{H, transpose(E)}, {E, AffineMatrix(-I_out)}}), "H2 output" + at, 0.0);
-    const AffineMatrix noise_gain = P * AffineMatrix(m.B_nu) - Q * AffineMatrix(m.D_nu);
-    problem.addPositiveDefinite(lmi::block({{N, transpose(noise_gain)}, {noise_gain, P}}), "H2 input" + at, 0.0);
+    if (kind != SolveKind::kHinfMinimum) {
+      const AffineMatrix noise_gain = P * AffineMatrix(m.B_nu) - Q * AffineMatrix(m.D_nu);
+      problem.addPositiveDefinite(lmi::block({{N, transpose(noise_gain)}, {noise_gain, P}}), "H2 input" + at, 0.0);
+    }
     if (kind != SolveKind::kH2Only) {
       const AffineMatrix disturbance_gain = P * AffineMatrix(m.B_w) - Q * AffineMatrix(m.D_w);
       problem.addNegativeDefinite(
           lmi::block({{H, disturbance_gain, transpose(E)},
                       {transpose(disturbance_gain), -1.0 * lmis.g, ZeroBlock{}},
-                      {E, ZeroBlock{}, -1.0 * lmis.g}}),
+                      {E, ZeroBlock{}, -1.0 * level_times_identity}}),
           "H-inf" + at, 0.0);
     }
     // The one strict LMI (beta = 0 included: then it is the Lyapunov inequality H_k < 0).
     problem.addNegativeDefinite(H + (2.0 * settings.decay_rate) * P, "decay rate" + at);
     addPoleRegions(problem, settings, P, PA_QC, at);
   }
-  if (kind == SolveKind::kWeightedSum) {
+  if (kind == SolveKind::kHinfMinimum) {
+    problem.minimize(lmis.g);
+  } else if (kind == SolveKind::kWeightedSum) {
     // g is in scaled units; its physical value is g / dw_scale, which is what the weight applies to.
     problem.minimize(settings.theta * lmi::trace(N) + ((1.0 - settings.theta) / scaling.dw_scale) * lmis.g);
   } else {
@@ -272,7 +296,7 @@ ObserverDesign solveOnce(const AugmentedModel& model, const SynthesisSettings& s
                          const std::string& what, SolveRun& run) {
   validate(settings);
   const Scaling scaling = chooseScaling(model, settings.force_reference);
-  const ScaledModel m = scale(model, scaling);
+  const ScaledModel m = scale(model, scaling, settings.performance_output);
   const SynthesisLmis lmis = buildLmis(model, m, scaling, settings, kind);
   ++run.solves;
   if (run.hook) run.hook(std::to_string(run.solves) + "-" + what, lmis.problem, settings.solver);
@@ -293,7 +317,8 @@ ObserverDesign solveOnce(const AugmentedModel& model, const SynthesisSettings& s
     design.vertex_gain.push_back(scaling.s.cwiseInverse().asDiagonal() * L_scaled * W);  // L = S^-1 L~ W
   }
   if (kind == SolveKind::kConstraintsOnly) return design;
-  design.trace_n = lmis.problem.value(lmi::trace(lmis.N), design.summary)(0, 0);
+  design.trace_n = kind == SolveKind::kHinfMinimum ? std::numeric_limits<double>::infinity()
+                                                    : lmis.problem.value(lmi::trace(lmis.N), design.summary)(0, 0);
   design.gamma_inf = kind == SolveKind::kH2Only
                          ? std::numeric_limits<double>::infinity()
                          : lmis.problem.value(lmis.g, design.summary)(0, 0) / scaling.dw_scale;
@@ -308,7 +333,7 @@ std::string text(double value) {
 
 // What failed, in one sentence, for a design whose solve failed: the constraints alone (H2-only) or the level.
 std::string diagnose(const AugmentedModel& model, const SynthesisSettings& settings, const ObserverDesign& failed,
-                     SolveRun& run) {
+                     double level_minimum, SolveRun& run) {
   const std::string solver = " (CSDP: " + lmi::toString(failed.summary.status) + ")";
   const std::string where = settings.scheduling == Scheduling::kBanded
                                 ? "on [" + text(settings.rho_eps) + ", " + text(settings.rho_max) + "] N"
@@ -326,6 +351,12 @@ std::string diagnose(const AugmentedModel& model, const SynthesisSettings& setti
   if (!h2.ok()) {
     return "no design found: the H2-only solve failed" + std::string(" (CSDP: ") + lmi::toString(h2.summary.status) +
            "; the decay and pole LMIs alone: " + lmi::toString(alone.summary.status) + ") for " + constraints + " " + where;
+  }
+  if (settings.objective == Objective::kFixedHinf && level_minimum > 0.0) {
+    return "gamma_inf " + text(settings.gamma_inf) + " 1/m could not be certified" + solver +
+           (settings.gamma_inf < level_minimum ? ": it is below the smallest reachable level " + text(level_minimum) + " 1/m"
+                                               : ": the smallest reachable level is " + text(level_minimum) + " 1/m") +
+           " for performance_output all-states under " + constraints + " " + where + "; raise gamma_inf";
   }
   if (settings.objective == Objective::kFixedHinf) {
     return "gamma_inf " + text(settings.gamma_inf) + " 1/m could not be certified" + solver + " although " + constraints +
@@ -347,9 +378,17 @@ ObserverDesign synthesizeObserver(const AugmentedModel& model, double force_max,
   if (settings.force_reference == 0.0) settings.force_reference = force_max;
   validate(settings);
   SolveRun run{hook};
+  // The smallest reachable H-inf level: attained only when the H-inf LMI weighs every state (header); for
+  // the alpha output the infimum 0.
+  double level_minimum = 0.0;
+  if (settings.performance_output == io::PerformanceOutput::kAllStates) {
+    const ObserverDesign smallest = solveOnce(model, settings, SolveKind::kHinfMinimum, "hinf-minimum", run);
+    if (smallest.ok()) level_minimum = smallest.gamma_inf;  // else the solves below fail and are diagnosed
+  }
   const auto finish = [&](ObserverDesign design) {
     design.solves = run.solves;
-    if (!design.ok() && design.failure.empty()) design.failure = diagnose(model, design.settings, design, run);
+    design.gamma_inf_minimum = level_minimum;
+    if (!design.ok() && design.failure.empty()) design.failure = diagnose(model, design.settings, design, level_minimum, run);
     if (design.ok()) {
       // The delivered gains' own bounds (certified_bounds.h), counted and exported like the other solves.
       const SolveHook counted = [&run](const std::string& name, const lmi::Problem& problem, const lmi::SolverOptions& options) {
@@ -392,7 +431,9 @@ ObserverDesign synthesizeObserver(const AugmentedModel& model, double force_max,
     if (last.trace_n <= target && (!best || level < best->gamma_inf)) best = last;
     return last.trace_n;
   };
-  double lo = 1.0 / scaling.dw_scale, hi = lo;
+  // From 1 in the scaled units, or just above the smallest reachable level when there is one (below it
+  // nothing is feasible, and an infeasible lower end would stop the refinement at a decade's precision).
+  double lo = std::max(1.0 / scaling.dw_scale, 1.02 * level_minimum), hi = lo;
   double f_lo = traceAt(lo), f_hi = f_lo;
   for (int step = 0; step < 8 && f_hi > target; ++step) {  // upwards until trace(N) <= target
     lo = hi, f_lo = f_hi;

@@ -79,6 +79,28 @@ TEST(DesignCli, BadInputIsExitCodeTwoWithTheKeyNamed) {
   EXPECT_NE(analyze.err.find("x.toml"), std::string::npos) << analyze.err;
 }
 
+// Remark 5.2 from the shell: the config key reaches the synthesis, the summary and the gains file, and
+// analyze (which rebuilds the design from the file alone) confirms the guarantee.
+TEST(DesignCli, AnAllStatesDesignSaysSoAndAnalyzeAcceptsIt) {
+  TemporaryDirectory scratch;
+  const auto config = scratch.write("all.toml", "[synthesis]\nperformance_output = \"all-states\"\n[verification]\npoints = 51\n");
+  const auto gains = scratch.path() / "g.toml";
+  const CommandResult design = runCli("design --config '" + config.string() + "' -o '" + gains.string() + "' --json", scratch);
+  ASSERT_EQ(design.exit_code, 0) << design.err;
+  const auto summary = nlohmann::json::parse(design.out);
+  EXPECT_EQ(summary["performance_output"], "all-states");
+  EXPECT_GT(summary["gamma_inf_minimum"].get<double>(), 0.0);
+  EXPECT_GT(summary["gamma_inf"].get<double>(), summary["gamma_inf_minimum"].get<double>());
+  EXPECT_EQ(io::readGainsFile(gains.string()).performance_output, io::PerformanceOutput::kAllStates);
+  const CommandResult analyze = runCli("analyze '" + gains.string() + "' --points 51 --out '" + (scratch.path() / "a").string() + "' --json", scratch);
+  ASSERT_EQ(analyze.exit_code, 0) << analyze.err;
+  EXPECT_TRUE(nlohmann::json::parse(analyze.out)["verification"]["guarantee_holds"].get<bool>());
+  const auto bad = scratch.write("bad.toml", "[synthesis]\nperformance_output = \"everything\"\n");
+  const CommandResult refused = runCli("design --config '" + bad.string() + "' -o '" + (scratch.path() / "b.toml").string() + "'", scratch);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("synthesis.performance_output"), std::string::npos) << refused.err;
+}
+
 TEST(DesignCli, ExportSdpWritesEverySolveInBothForms) {
   TemporaryDirectory scratch;
   const auto config = scratch.write("quick.toml", "[verification]\npoints = 51\n");

@@ -34,6 +34,8 @@ TEST(DesignChoices, EveryValueRoundTripsUnderItsContractName) {
   expectRoundTrip<Scheduling>({{Scheduling::kBanded, "banded"}, {Scheduling::kPaperVertex, "paper-vertex"}});
   expectRoundTrip<Objective>({{Objective::kFixedHinf, "fixed-hinf"}, {Objective::kWeightedSum, "weighted-sum"}});
   expectRoundTrip<RoadKind>({{RoadKind::kSine, "sine"}, {RoadKind::kFirstOrder, "first-order"}});
+  expectRoundTrip<PerformanceOutput>({{PerformanceOutput::kAlpha, "alpha"}, {PerformanceOutput::kAllStates, "all-states"}});
+  EXPECT_EQ(choiceList(PerformanceOutput{}), "alpha, all-states");
   EXPECT_EQ(parseScheduling("paper-vertex", "f.toml", "synthesis.scheduling"), Scheduling::kPaperVertex);
   EXPECT_EQ(parseObjective("weighted-sum", "f.toml", "synthesis.objective"), Objective::kWeightedSum);
   EXPECT_EQ(parseRoadKind("first-order", "f.toml", "road_model.kind"), RoadKind::kFirstOrder);
@@ -58,8 +60,9 @@ TEST(DesignChoices, TheConfigReaderParsesEveryChoiceAndWordsAnUnknownOneTheSameW
   testing::TemporaryDirectory dir;
   const std::string good = testing::writeText(dir.file("good.toml"),
                                               "[road_model]\nkind = \"first-order\"\n[synthesis]\nscheduling = \"paper-vertex\"\n"
-                                              "objective = \"weighted-sum\"\n");
+                                              "objective = \"weighted-sum\"\nperformance_output = \"all-states\"\n");
   const DesignConfig c = loadDesignConfig(good);
+  EXPECT_EQ(c.performance_output, PerformanceOutput::kAllStates);
   EXPECT_EQ(c.road_kind, RoadKind::kFirstOrder);
   EXPECT_EQ(c.scheduling, Scheduling::kPaperVertex);
   EXPECT_EQ(c.objective, Objective::kWeightedSum);
@@ -69,6 +72,9 @@ TEST(DesignChoices, TheConfigReaderParsesEveryChoiceAndWordsAnUnknownOneTheSameW
   const std::string bad_objective = testing::writeText(dir.file("bad-objective.toml"), "[synthesis]\nobjective = \"hinf\"\n");
   EXPECT_EQ(inputErrorMessage([&] { loadDesignConfig(bad_objective); }),
             bad_objective + ": 'synthesis.objective' is 'hinf'; expected one of fixed-hinf, weighted-sum");
+  const std::string bad_output = testing::writeText(dir.file("bad-output.toml"), "[synthesis]\nperformance_output = \"all\"\n");
+  EXPECT_EQ(inputErrorMessage([&] { loadDesignConfig(bad_output); }),
+            bad_output + ": 'synthesis.performance_output' is 'all'; expected one of alpha, all-states");
 }
 
 TEST(DesignChoices, AGainsFileWithAnUnknownNameIsRefusedNamingTheFileAndKey) {
@@ -107,6 +113,7 @@ TEST(DesignChoices, DesignsDefaultTomlEqualsTheBuiltInDefaults) {
   const std::vector<std::string> keys = {"kind", "frequency", "z_def", "zs_ddot", "road", "damper_force", "scheduling",
                                          "objective", "gamma_inf", "gamma_inf_factor", "theta", "rho_max", "rho_eps",
                                          "decay_rate", "max_pole_magnitude", "pole_disk_center", "min_damping_ratio",
+                                         "performance_output",
                                          "margin", "sample_time", "points"};
   for (const std::string& key : keys) {
     std::string pattern = "(^|\n)";  // appended, not "lit" + key: GCC 12 warns falsely (-Wrestrict)

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -102,6 +103,44 @@ TEST(GainsFile, RoundTripsExactlyAndAnalyzeSeesTheSameDesign) {
   const VerificationReport again = verifyDesign(rebuilt, 201);
   EXPECT_EQ(again.failures_in_scope, 0);
   EXPECT_DOUBLE_EQ(again.worst_hinf_in_scope, f.report.worst_hinf_in_scope);
+}
+
+// design.performance_output is written only for an all-states design (a default design's file is as before)
+// and comes back through the file, the digest check included.
+TEST(GainsFile, KeepsThePerformanceOutputOfAnAllStatesDesign) {
+  const Fixture& f = fixture();
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto default_path = dir / "lpvfe-gains-alpha-output.toml";
+  io::writeGainsFile(f.gains, default_path.string());
+  std::ifstream default_file(default_path);
+  const std::string default_text((std::istreambuf_iterator<char>(default_file)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(default_text.find("performance_output"), std::string::npos);
+  EXPECT_EQ(io::readGainsFile(default_path.string()).performance_output, io::PerformanceOutput::kAlpha);
+  std::filesystem::remove(default_path);
+
+  const vehicle::VehicleParameters vehicle;
+  SynthesisSettings settings;
+  settings.performance_output = io::PerformanceOutput::kAllStates;
+  const ObserverDesign design =
+      synthesizeObserver(buildAugmentedModel(vehicle.corner, sineRoadModel(2 * M_PI * 6.9)), 21.0, settings);
+  ASSERT_TRUE(design.ok()) << design.failure;
+  const io::GainsFile gains = toGainsFile(design, verifyDesign(design, 51), vehicle, GainsExportOptions{0.001, 1e-6, "soben-car"});
+  const auto path = dir / "lpvfe-gains-all-states-output.toml";
+  io::writeGainsFile(gains, path.string());
+  const io::GainsFile back = io::readGainsFile(path.string());
+  EXPECT_EQ(back.performance_output, io::PerformanceOutput::kAllStates);
+  // The digest covers the key: a file whose all-states is edited to alpha is refused as edited.
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const std::string from = "performance_output = \"all-states\"";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "performance_output = \"alpha\"");
+  std::ofstream(path) << text;
+  EXPECT_THROW((void)io::readGainsFile(path.string()), InputError);
+  std::filesystem::remove(path);
+  EXPECT_EQ(designFromGainsFile(back).settings.performance_output, io::PerformanceOutput::kAllStates);
+  EXPECT_EQ(back.trace_n, gains.trace_n);
 }
 
 TEST(GainsFile, RefusesFilesWithMissingFieldsOrMadeForAnotherModel) {

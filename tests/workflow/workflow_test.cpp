@@ -210,6 +210,7 @@ TEST(DesignWorkflow, TheBuiltInConfigGivesTheDefaultSynthesisSettings) {
     EXPECT_EQ(s->solver.margin, d.margin);
     EXPECT_EQ(s->pole_disk_center, d.pole_disk_center);
     EXPECT_EQ(s->min_damping_ratio, d.min_damping_ratio);
+    EXPECT_EQ(s->performance_output, d.performance_output);
     EXPECT_EQ(s->force_reference, 0.0);  // not a design-config key: the scaling follows rho_max
   }
   EXPECT_EQ(lpv::kDefaultVerificationPoints, d.verification_points);

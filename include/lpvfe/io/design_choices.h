@@ -19,16 +19,21 @@ namespace lpvfe::io {
 enum class Scheduling { kBanded, kPaperVertex };  // "banded", "paper-vertex"
 enum class Objective { kFixedHinf, kWeightedSum };  // "fixed-hinf", "weighted-sum"
 enum class RoadKind { kSine, kFirstOrder };         // "sine", "first-order" (the observer's road model)
+// What the H2 and H-inf LMIs weigh (the paper's Remark 5.2): the alpha error only (E = [0 0 0 0 1 0..]) or
+// every estimated state's error (E = I in the synthesis's scaled coordinates, docs/synthesis.md).
+enum class PerformanceOutput { kAlpha, kAllStates };  // "alpha", "all-states"
 
 // The name written to files and JSON.
 const char* toName(Scheduling scheduling);
 const char* toName(Objective objective);
 const char* toName(RoadKind road);
+const char* toName(PerformanceOutput output);
 
 // The value a name stands for; false (and `out` untouched) for an unknown name.
 bool tryParse(std::string_view name, Scheduling& out);
 bool tryParse(std::string_view name, Objective& out);
 bool tryParse(std::string_view name, RoadKind& out);
+bool tryParse(std::string_view name, PerformanceOutput& out);
 
 // The value a name read from `file`, key `key` (a dotted path such as "synthesis.scheduling") stands for.
 // An unknown name is an InputError worded as the config readers word it:
@@ -36,11 +41,13 @@ bool tryParse(std::string_view name, RoadKind& out);
 Scheduling parseScheduling(std::string_view name, const std::string& file, const std::string& key);
 Objective parseObjective(std::string_view name, const std::string& file, const std::string& key);
 RoadKind parseRoadKind(std::string_view name, const std::string& file, const std::string& key);
+PerformanceOutput parsePerformanceOutput(std::string_view name, const std::string& file, const std::string& key);
 
 // "banded, paper-vertex": every name of the enum, in declaration order (for messages).
 std::string choiceList(Scheduling);
 std::string choiceList(Objective);
 std::string choiceList(RoadKind);
+std::string choiceList(PerformanceOutput);
 
 // The built-in defaults of a design (designs/default.toml gives each its reason).
 struct DesignDefaults {
@@ -64,6 +71,7 @@ struct DesignDefaults {
   double margin = 1e-6;                // strictness margin of the decay LMI
   double pole_disk_center = 0.0;       // 1/s
   double min_damping_ratio = 0.0;      // 0: off
+  PerformanceOutput performance_output = PerformanceOutput::kAlpha;
   double sample_time = 0.001;          // s
   int verification_points = 1001;      // frozen rho values of the independent check
 

@@ -10,7 +10,7 @@
 //   [synthesis]    scheduling = "banded" | "paper-vertex", objective = "fixed-hinf" | "weighted-sum",
 //                  gamma_inf (1/m, 0 = automatic), gamma_inf_factor, theta, rho_max (N, 0 = force_max),
 //                  rho_eps (N, 0 = rho_max / 10), decay_rate (1/s), max_pole_magnitude (rad/s), margin,
-//                  pole_disk_center (1/s), min_damping_ratio
+//                  pole_disk_center (1/s), min_damping_ratio, performance_output = "alpha" | "all-states"
 //   [discrete]     sample_time (s)
 //   [verification] points
 #include <string>

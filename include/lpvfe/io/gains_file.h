@@ -50,6 +50,10 @@ struct GainsFile {
   double decay_rate = 0.0;       // 1/s
   double max_pole_magnitude = 0.0;  // rad/s
   double theta = 0.0;
+  // What the synthesis LMIs weighed (key design.performance_output, written only when not "alpha", so
+  // that files of the default design are unchanged): with all-states, trace_n and gamma_inf bound every
+  // scaled error state's channel, e_alpha's among them.
+  PerformanceOutput performance_output = PerformanceOutput::kAlpha;
   double trace_n = 0.0;          // ||T_{e_alpha nu}||_2^2 bound
   double gamma_inf = 0.0;        // ||T_{e_alpha dw}||_inf bound, 1/m
   // The delivered gains' own bounds (lpv/certified_bounds.h: each norm certified with its own Lyapunov

@@ -19,6 +19,12 @@
 // Objectives: kFixedHinf fixes g = gamma_inf and minimises trace(N) (the paper, Remark 5.1);
 // kWeightedSum minimises theta trace(N) + (1 - theta) g (Remark 5.1's convex sum).
 //
+// Performance channel (Remark 5.2; docs/synthesis.md, "Remark 5's options"). E is the alpha row by default;
+// performance_output = kAllStates puts E = I in the scaled coordinates below: every error state relative to
+// its reference (z_ref, v_ref; alpha's scale is 1, so e_alpha is one of the rows, and trace(N) and g still
+// bound the alpha channel that the certified bounds and the verification check). Then the H-inf LMI binds
+// (the road states' errors cannot be decoupled from dw), and gamma_inf_minimum is a real, attained minimum.
+//
 // Strictness (docs/synthesis.md, "Strictness"): only the decay-rate LMI carries the strictness margin
 // (H_k + 2 beta P <= -margin I, added for beta = 0 too: then it is the Lyapunov inequality); every other
 // LMI is solved non-strictly (P >= 0, the H2 and H-inf LMIs <= 0, |lambda| <= r). That is enough: the strict
@@ -100,6 +106,8 @@ struct SynthesisSettings {
   // the conic sector of damping >= min_damping_ratio (|Im lambda| <= tan(acos zeta) |Re lambda|; 0 disables it).
   double pole_disk_center = io::kDesignDefaults.pole_disk_center;
   double min_damping_ratio = io::kDesignDefaults.min_damping_ratio;
+  // The paper's Remark 5.2 ("Performance channel" above): what the H2 and H-inf LMIs weigh.
+  io::PerformanceOutput performance_output = io::kDesignDefaults.performance_output;
 };
 
 // The norm bounds of the delivered gains, each certified by an analysis LMI with its own Lyapunov matrix
@@ -119,10 +127,12 @@ struct ObserverDesign {
   Eigen::MatrixXd P;                       // Lyapunov matrix, SI coordinates
   std::vector<double> vertex_rho;          // design points, N
   std::vector<Eigen::MatrixXd> vertex_gain;  // L at the design points (kBanded: the same L at both)
+  // Bounds on the performance channel's norms (kAllStates: every scaled error state, hence on e_alpha's too).
   double trace_n = 0.0;                    // bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)
   double gamma_inf = 0.0;                  // bound on ||T_{e_alpha dw}||_inf, 1/m: the level used
-  // 1/m: the smallest level reachable under the decay and pole constraints. 0 for this model: an infimum,
-  // not attained (e_alpha can be decoupled from dw exactly, see above).
+  // 1/m: the smallest level reachable under the decay and pole constraints. For the alpha output 0: an
+  // infimum, not attained (e_alpha can be decoupled from dw exactly, see above); for kAllStates attained,
+  // from one more solve.
   double gamma_inf_minimum = 0.0;
   // The smallest trace(N) reachable under the decay and pole constraints (the H2-only design), computed
   // for the automatic level (else 0). Attained and independent of the margin.

@@ -101,10 +101,15 @@ void logBounds(const DesignResult& result, std::ostream& log) {
   const lpv::VerificationReport& report = result.report;
   log << "design: trace(N) = " << design.trace_n << " (||T_nu||_2 <= " << design.gammaH2()
       << "), gamma_inf = " << design.gamma_inf << " 1/m";
-  if (design.trace_n_minimum > 0.0)
+  if (design.trace_n_minimum > 0.0) {
     log << " (automatic: the smallest level with trace(N) <= " << result.settings.gamma_inf_factor << " x its minimum "
-        << design.trace_n_minimum << "; every level > 0 is reachable, the smallest reachable is "
-        << design.gamma_inf_minimum << ")";
+        << design.trace_n_minimum << "; ";
+    if (design.gamma_inf_minimum > 0.0) log << "the smallest reachable level is " << design.gamma_inf_minimum << " 1/m)";
+    else log << "every level > 0 is reachable, the smallest reachable is 0)";
+  }
+  if (design.settings.performance_output == io::PerformanceOutput::kAllStates)
+    log << "\ndesign: performance output all-states (E = I in the scaled coordinates): trace(N) and gamma_inf bound every"
+        << " error state's channel, e_alpha's among them";
   if (design.certified.ok())
     log << "\ndesign: certified for these gains (own Lyapunov matrix each): ||T_nu||_2 <= " << design.certified.h2
         << " (" << design.certified.h2 / report.worst_h2_in_scope << " x the worst frozen), ||T_dw||_inf <= "
@@ -131,6 +136,7 @@ lpv::SynthesisSettings synthesisSettings(const io::DesignConfig& c) {
   s.solver.margin = c.margin;
   s.pole_disk_center = c.pole_disk_center;
   s.min_damping_ratio = c.min_damping_ratio;
+  s.performance_output = c.performance_output;
   return s;
 }
 
@@ -177,6 +183,7 @@ io::Json summaryJson(const DesignResult& result, const std::string& output) {
   j["vehicle"] = result.vehicle.name;
   j["scheduling"] = io::toName(design.settings.scheduling);
   j["objective"] = io::toName(design.settings.objective);
+  j["performance_output"] = io::toName(design.settings.performance_output);
   j["rho_max"] = design.settings.rho_max;
   j["rho_eps"] = result.gains.rho_eps;
   j["decay_rate"] = design.settings.decay_rate;
