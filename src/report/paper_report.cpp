@@ -462,19 +462,61 @@ std::string guaranteesSection(const PaperRun& paper) {
   return body.str();
 }
 
-// Table 3: the LMI solutions beside the paper's.
+// Table 3's rows: the paper's two numbers, then what lpvfe certifies and what the independent check measures
+// (docs/synthesis.md, "Table 3"), each read from a summary by JSON pointer. `paper` is "-" where the paper
+// has no number.
+struct Table3Row {
+  const char* quantity;  // the CSV's name for it
+  const char* label;     // the HTML's, with its unit
+  const char* paper;
+  const char* design_file;    // "design" or "analysis": which summary holds it
+  const char* pointer;
+};
+constexpr Table3Row kTable3Rows[] = {
+    {"gamma_h2 (trace N)", "gamma_H2 = trace(N): the synthesis's H2 bound, squared", "0.0659", "design", "/trace_n"},
+    {"gamma_inf (1/m)", "gamma_inf (1/m): the synthesis's H-inf level", "0.2532", "design", "/gamma_inf"},
+    {"certified_h2", "certified H2 bound of the delivered gains (a norm)", "-", "design", "/certified_h2"},
+    {"worst_frozen_h2", "worst frozen H2 norm in scope (SLICOT)", "-", "analysis", "/verification/worst_h2_in_scope"},
+    {"certified_hinf (1/m)", "certified H-inf bound, any rate of rho (1/m)", "-", "design", "/certified_hinf"},
+    {"rate_bounded_hinf (1/m)", "rate-bounded H-inf bound, one sign of rho, |rho'| <= the damper's rate (1/m)", "-", "analysis",
+     "/rate_bounded_hinf/bound"},
+    {"worst_frozen_hinf (1/m)", "worst frozen H-inf norm in scope (SLICOT, 1/m)", "-", "analysis", "/verification/worst_hinf_in_scope"},
+    {"solver_iterations", "solver iterations (the final solve)", "-", "design", "/solver/iterations"},
+};
+
+// Table 3: the LMI solutions beside the paper's, and what each bound certifies against the measured norms.
 std::string table3Section(const PaperRun& paper) {
   std::ostringstream body;
-  const io::Json& design = paper.summary("design.json");
-  const io::Json& vertex = paper.summary("design-paper-vertex.json");
+  const std::pair<std::string, std::string> banded{"design.json", "analysis.json"};
+  const std::pair<std::string, std::string> vertex{"design-paper-vertex.json", "analysis-paper-vertex.json"};
   body << "<h2 id=\"table3\">Table 3: LMI solutions</h2>\n" << paperCaption("LMI Solutions")
-       << "<table><tr><th>quantity</th><th>paper (MATLAB, YALMIP, SDPT3)</th><th>banded design</th><th>paper-vertex design</th></tr>\n"
-       << "<tr><td>gamma_H2 = trace(N)</td><td class=\"paper\">0.0659</td>" << jsonCell(design, "design.json", "/trace_n")
-       << jsonCell(vertex, "design-paper-vertex.json", "/trace_n") << "</tr>\n<tr><td>gamma_inf (1/m)</td><td class=\"paper\">0.2532</td>"
-       << jsonCell(design, "design.json", "/gamma_inf") << jsonCell(vertex, "design-paper-vertex.json", "/gamma_inf")
-       << "</tr>\n<tr><td>solver iterations</td><td class=\"paper\">-</td>" << jsonCell(design, "design.json", "/solver/iterations")
-       << jsonCell(vertex, "design-paper-vertex.json", "/solver/iterations") << "</tr>\n</table>\n"
+       << "<table><tr><th>quantity</th><th>paper (MATLAB, YALMIP, SDPT3)</th><th>banded design</th><th>paper-vertex design</th></tr>\n";
+  for (const Table3Row& row : kTable3Rows) {
+    body << "<tr><td>" << escapeHtml(row.label) << "</td><td class=\"paper\">" << row.paper << "</td>";
+    for (const auto& [design_file, analysis_file] : {banded, vertex}) {
+      const std::string& file = std::string(row.design_file) == "design" ? design_file : analysis_file;
+      if (!paper.summaries.count(file)) {
+        body << "<td class=\"missing\">n/a</td>";
+        continue;
+      }
+      // A bound the analysis reports as null as a whole (the paper vertex's rate-bounded one) shows that null.
+      const io::Json& summary = paper.summary(file);
+      const io::Json::json_pointer where(row.pointer);
+      const bool null_parent = !summary.contains(where) && summary.contains(where.parent_pointer()) &&
+                               summary.at(where.parent_pointer()).is_null();
+      body << jsonCell(summary, file, null_parent ? where.parent_pointer().to_string() : std::string(row.pointer));
+    }
+    body << "</tr>\n";
+  }
+  body << "</table>\n"
        << "<p class=\"files\">Data: <a href=\"table3.csv\">table3.csv</a>. Made by:</p>" << commandList({paper.stages[0].command, paper.stages[1].command})
+       << "<p>What each row certifies (docs/synthesis.md): trace(N) and gamma_inf are what the one Lyapunov matrix shared "
+          "with the decay LMI certifies while L is chosen; the certified bounds are the delivered gains' own, each with "
+          "its own Lyapunov matrix (banded: for every rho in [rho_eps, rho_max] of either sign, frozen or varying at any "
+          "rate; paper vertex: at its two vertices, frozen); the rate-bounded bound uses P(rho) = P0 + theta P1 and "
+          "covers rho of one sign varying no faster than the damper's force can (null for the paper-vertex design, "
+          "which has no guarantee between its vertices). Every bound is at least the worst frozen norm the "
+          "independent check measures in its scope.</p>\n"
        << "<p class=\"diff\"><b>Differs from the paper:</b> the digits are not expected to match (docs/paper-notes.md 3). The paper "
           "does not state its noise weights B_nu and D_nu, its road model, decay rate, the unit of dw or any margin; "
           "trace(N) scales with the square of the noise weights, gamma_inf with the unit of dw, and the fixed gamma_inf "
@@ -558,14 +600,23 @@ std::vector<PaperFigure> drawPaperFigures(const PaperRun& run, const std::string
     figures.push_back(entry);
   }
   // Table 3.
-  const io::Json& design = run.summary("design.json");
-  const io::Json& vertex = run.summary("design-paper-vertex.json");
+  // Table 3 as data: the same rows; nan where a summary has no number (a null bound, a missing file).
+  const auto number = [&](const std::string& file, const char* pointer) {
+    if (!run.summaries.count(file)) return std::nan("");
+    const io::Json& summary = run.summary(file);
+    const io::Json::json_pointer where(pointer);
+    return summary.contains(where) && summary.at(where).is_number() ? summary.at(where).get<double>() : std::nan("");
+  };
   std::ostringstream t;
-  t << "quantity,paper,banded,paper_vertex\n"
-    << "gamma_h2 (trace N),0.0659," << design.value("trace_n", std::nan("")) << "," << vertex.value("trace_n", std::nan("")) << "\n"
-    << "gamma_inf (1/m),0.2532," << design.value("gamma_inf", std::nan("")) << "," << vertex.value("gamma_inf", std::nan("")) << "\n";
+  t << std::setprecision(17) << "quantity,paper,banded,paper_vertex\n";
+  for (const Table3Row& row : kTable3Rows) {
+    const bool from_design = std::string(row.design_file) == "design";
+    t << row.quantity << "," << (std::string(row.paper) == "-" ? "nan" : row.paper) << ","
+      << number(from_design ? "design.json" : "analysis.json", row.pointer) << ","
+      << number(from_design ? "design-paper-vertex.json" : "analysis-paper-vertex.json", row.pointer) << "\n";
+  }
   const std::string table3 = t.str();
-  io::writeFileAtomically(run.path("table3.csv"), [&](std::ostream& o) { o << std::setprecision(17) << table3; });
+  io::writeFileAtomically(run.path("table3.csv"), [&](std::ostream& o) { o << table3; });
   return figures;
 }
 

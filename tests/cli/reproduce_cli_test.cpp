@@ -4,8 +4,11 @@
 #include <sys/stat.h>
 
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <map>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "cli_test_support.h"
 #include "lpvfe/io/time_series.h"
@@ -118,9 +121,28 @@ void checkEveryCsvHasTheColumnsItsPlotNeeds(const QuickRun& run) {
     }
     EXPECT_GT(curves, 0u) << id;
   }
-  const std::string table3 = readWhole(run.out / "table3.csv");
-  EXPECT_NE(table3.find("gamma_h2"), std::string::npos);
-  EXPECT_NE(table3.find("gamma_inf"), std::string::npos);
+  // Table 3 as data: every bound at least the worst frozen norm the independent check measured in its scope.
+  std::map<std::string, std::pair<double, double>> rows;  // quantity -> (banded, paper vertex)
+  std::istringstream lines(readWhole(run.out / "table3.csv"));
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "quantity,paper,banded,paper_vertex");
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 4u) << line;
+    rows[cells[0]] = {std::stod(cells[2]), std::stod(cells[3])};
+  }
+  ASSERT_TRUE(rows.count("gamma_h2 (trace N)") && rows.count("gamma_inf (1/m)"));
+  const auto& certified_h2 = rows.at("certified_h2");
+  const auto& frozen_h2 = rows.at("worst_frozen_h2");
+  EXPECT_GE(certified_h2.first, frozen_h2.first * (1.0 - 1e-6));    // banded
+  EXPECT_GE(certified_h2.second, frozen_h2.second * (1.0 - 1e-6));  // paper vertex
+  EXPECT_GE(rows.at("certified_hinf (1/m)").first, rows.at("worst_frozen_hinf (1/m)").first * (1.0 - 1e-6));
+  EXPECT_GE(rows.at("rate_bounded_hinf (1/m)").first, rows.at("worst_frozen_hinf (1/m)").first * (1.0 - 1e-6));
+  EXPECT_LE(rows.at("rate_bounded_hinf (1/m)").first, rows.at("certified_hinf (1/m)").first);
+  EXPECT_TRUE(std::isnan(rows.at("rate_bounded_hinf (1/m)").second));  // no guarantee between the vertices
 }
 
 void checkNumbersInTheReportEqualTheirJsonSources(const QuickRun& run) {
