@@ -1,4 +1,4 @@
-// lpvfe analyze GAINS [--out DIR] [--points N] [--rate-bound N/S] [--json]: verifies a gains file on its own, prints the
+// lpvfe analyze GAINS [--out DIR] [--points N] [--rate-bound N/S] [--pareto N] [--json]: verifies a gains file on its own, prints the
 // verification as a table and writes the CSV data behind the paper's Figs 6 and 7 (workflow/design/analyze.h).
 #include <iostream>
 
@@ -35,6 +35,9 @@ void registerAnalyze(CLI::App& app) {
   sub->add_option("--points", options.run.points, "number of frozen rho values to check")->capture_default_str();
   sub->add_option("--rate-bound", options.run.rate_bound,
                   "N/s: bound on |d rho/dt| for the rate-bounded H-inf bound (banded designs); 0: the damper's own, 2 force_max / tau")
+      ->capture_default_str();
+  sub->add_option("--pareto", options.run.pareto_points,
+                  "also solve the weighted-sum Pareto front at this many theta values and write OUT/pareto.csv (0: none)")
       ->capture_default_str();
   addAllowEditedGainsFlag(sub, options.allow_edited_gains);
   sub->add_flag("--json", options.json, "print a one-line JSON summary on stdout (the table goes to stderr)");

@@ -112,16 +112,18 @@ def design(vehicle=None, config=None, output=None, export_sdp=""):
     return gains
 
 
-def analyze(gains, out="out/analysis", points=DEFAULT_VERIFICATION_POINTS, rate_bound=0.0, allow_edited=False):
+def analyze(gains, out="out/analysis", points=DEFAULT_VERIFICATION_POINTS, rate_bound=0.0, pareto=0, allow_edited=False):
     """Verifies a gains file on `points` frozen rho values and computes Figs 6-7, as `lpvfe analyze`.
 
     gains: Gains or a path. rate_bound (N/s, as --rate-bound): the bound on |d rho/dt| of the rate-bounded
     H-inf bound of a banded design (summary["rate_bounded_hinf"]); 0: the damper's own, 2 force_max / tau.
+    pareto (as --pareto): solve the weighted-sum front at this many theta values (summary["pareto"], and
+    out/pareto.csv); 0: none.
     Writes out/verification.csv, sigma_road_error.csv, sigma_noise.csv. Returns a
     dict: summary (the --json), verification (numpy columns rho, in_scope, alpha_frozen,
     alpha_unobservable, spectral_abscissa, h2, hinf, ok), figure_rhos, road_error and noise (a list of
     {rho, status, peak, sigma} per curve), omega_road_error / omega_noise (rad/s), guarantee_holds, log."""
-    analysis, log = _lpvfe.analyze(gains, out, int(points), float(rate_bound), allow_edited)
+    analysis, log = _lpvfe.analyze(gains, out, int(points), float(rate_bound), int(pareto), allow_edited)
     analysis["log"] = log
     return analysis
 

@@ -129,11 +129,13 @@ py::tuple designGains(const py::object& vehicle, const py::object& config, const
   return py::make_tuple(std::move(gains), log.str());
 }
 
-py::tuple analyzeGains(const py::object& gains_argument, const py::object& out, int points, double rate_bound, bool allow_edited) {
+py::tuple analyzeGains(const py::object& gains_argument, const py::object& out, int points, double rate_bound, int pareto,
+                       bool allow_edited) {
   workflow::AnalyzeOptions options;
   options.out = pathArgument(out);
   options.points = points;
   options.rate_bound = rate_bound;
+  options.pareto_points = pareto;
   workflow::checkAnalyzeOptions(options);
   std::ostringstream log;
   std::vector<std::string> warnings;
@@ -247,7 +249,7 @@ void registerGains(py::module_& module) {
       py::arg("path"), py::arg("allow_edited") = false);
   module.def("design", &designGains, py::arg("vehicle"), py::arg("config"), py::arg("output"), py::arg("export_sdp") = "");
   module.def("analyze", &analyzeGains, py::arg("gains"), py::arg("out"), py::arg("points"), py::arg("rate_bound") = 0.0,
-             py::arg("allow_edited") = false);
+             py::arg("pareto") = 0, py::arg("allow_edited") = false);
 }
 
 }  // namespace lpvfe::python

@@ -31,6 +31,17 @@ def test_analyze_equals_the_cli(cli, gains_path, scratch):
         lpvfe.analyze(gains_path, out=scratch / "an-py-bad", points=3, rate_bound=-1.0)
 
 
+def test_analyze_pareto_equals_the_cli(cli, gains_path, scratch):
+    expected = cli_json(cli.run(["analyze", gains_path, "--out", scratch / "pa-cli", "--points", "3", "--pareto", "2",
+                                 "--json"], scratch))
+    analysis = lpvfe.analyze(gains_path, out=scratch / "pa-py", points=3, pareto=2)
+    assert analysis["summary"]["pareto"] == expected["pareto"]
+    assert [p["theta"] for p in expected["pareto"]] == [0.25, 0.75]
+    assert (scratch / "pa-py" / "pareto.csv").exists()
+    with pytest.raises(ValueError, match="--pareto"):
+        lpvfe.analyze(gains_path, out=scratch / "pa-py-bad", points=3, pareto=1)
+
+
 def test_identify_equals_the_cli(cli, log_csv, scratch):
     expected = cli_json(cli.run(["identify", "--data", log_csv, "-o", scratch / "damper-cli.toml", "--json"], scratch))
     summary = lpvfe.identify(log_csv, scratch / "damper-py.toml")

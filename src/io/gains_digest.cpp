@@ -113,6 +113,8 @@ std::string canonicalGainsContent(const GainsFile& g) {
   c.number("design.theta", g.theta);
   // Only when not the default: files from before the key existed keep their digest.
   if (g.performance_output != PerformanceOutput::kAlpha) c.string("design.performance_output", toName(g.performance_output));
+  if (g.pole_disk_center != 0.0) c.number("design.pole_disk_center", g.pole_disk_center);
+  if (g.min_damping_ratio != 0.0) c.number("design.min_damping_ratio", g.min_damping_ratio);
   c.number("design.trace_n", g.trace_n);
   c.number("design.gamma_inf", g.gamma_inf);
   // Only when certified: a file from before these keys existed keeps its digest (absent means not certified).

@@ -147,6 +147,8 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
     out << "[design]\nscheduling = " << quoted(toName(g.scheduling)) << "\nobjective = " << quoted(toName(g.objective))
         << "\nrho_max = " << number(g.rho_max) << "\nrho_eps = " << number(g.rho_eps) << "\ndecay_rate = " << number(g.decay_rate)
         << "\nmax_pole_magnitude = " << number(g.max_pole_magnitude) << "\ntheta = " << number(g.theta);
+    if (g.pole_disk_center != 0.0) out << "\npole_disk_center = " << number(g.pole_disk_center);
+    if (g.min_damping_ratio != 0.0) out << "\nmin_damping_ratio = " << number(g.min_damping_ratio);
     if (g.performance_output != PerformanceOutput::kAlpha)
       out << "\nperformance_output = " << quoted(toName(g.performance_output))
           << "  # the synthesis weighed every error state: trace_n and gamma_inf bound their channel, e_alpha's among them";
@@ -229,6 +231,8 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   g.decay_rate = design.number("decay_rate", NumberRule::kNonNegative);
   g.max_pole_magnitude = design.number("max_pole_magnitude", NumberRule::kNonNegative);
   g.theta = design.number("theta", NumberRule::kNonNegative);
+  g.pole_disk_center = design.number("pole_disk_center", 0.0, NumberRule::kNonNegative);
+  g.min_damping_ratio = design.number("min_damping_ratio", 0.0, NumberRule::kFraction);
   if (const auto output = design.optionalString("performance_output"))
     g.performance_output = parsePerformanceOutput(*output, design.file(), design.keyPath("performance_output"));
   g.trace_n = design.number("trace_n", NumberRule::kNonNegative);

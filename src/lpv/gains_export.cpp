@@ -93,6 +93,8 @@ io::GainsFile toGainsFile(const ObserverDesign& design, const VerificationReport
   g.max_pole_magnitude = s.max_pole_magnitude;
   g.theta = s.objective == Objective::kWeightedSum ? s.theta : 0.0;
   g.performance_output = s.performance_output;
+  g.pole_disk_center = s.pole_disk_center;
+  g.min_damping_ratio = s.min_damping_ratio;
   g.trace_n = design.trace_n;
   g.gamma_inf = design.gamma_inf;
   g.certified_h2 = design.certified.h2;
@@ -183,6 +185,8 @@ ObserverDesign designFromGainsFile(const io::GainsFile& g) {
   s.theta = g.theta;
   s.gamma_inf = g.gamma_inf;
   s.performance_output = g.performance_output;
+  s.pole_disk_center = g.pole_disk_center;
+  s.min_damping_ratio = g.min_damping_ratio;
   design.vertex_rho = g.vertex_rho;
   design.vertex_gain = g.vertex_gain;
   design.trace_n = g.trace_n;

@@ -177,6 +177,46 @@ TEST(DesignWorkflow, TheDefaultDesignPassesItsVerificationAndAnalysis) {
   EXPECT_TRUE(summaryJson(against_synthesis, uncertified, options.output, analyze_options)["certified_hinf"].is_null());
 }
 
+// Remark 5.1's front from a gains file alone: the synthesis bounds trade along it (trace(N) falls and
+// gamma_inf rises with theta), every design's frozen norms stay below its certified bounds, and the front is
+// written whole. For this design the frozen norms hardly move (docs/synthesis.md, "Objectives").
+TEST(DesignWorkflow, AnalyzeSolvesTheParetoFrontWithEachDesignsFrozenNorms) {
+  const TemporaryDirectory dir;
+  DesignOptions options;
+  options.output = (dir.path() / "gains.toml").string();
+  std::ostringstream log;
+  ASSERT_TRUE(design(options, log).ok()) << log.str();
+  const io::GainsFile gains = io::readGainsFile(options.output);
+  AnalyzeOptions analyze_options{(dir.path() / "analysis").string(), 21};
+  analyze_options.pareto_points = 4;
+  analyze_options.pareto_verification_points = 41;
+  const AnalyzeResult analysis = analyze(gains, analyze_options);
+  ASSERT_EQ(analysis.pareto.size(), 4u);
+  for (std::size_t i = 0; i < analysis.pareto.size(); ++i) {
+    const ParetoFrontPoint& p = analysis.pareto[i];
+    ASSERT_TRUE(p.ok) << p.status;
+    EXPECT_EQ(p.failures_in_scope, 0) << p.theta;
+    // Each frozen norm below the tighter bound (a certification that fails leaves the synthesis's: +inf).
+    EXPECT_LE(p.worst_frozen_h2, std::min(p.certified_h2, std::sqrt(p.trace_n)) * (1.0 + 1e-6)) << p.theta;
+    EXPECT_LE(p.worst_frozen_hinf, std::min(p.certified_hinf, p.gamma_inf) * (1.0 + 1e-6)) << p.theta;
+    if (i > 0) {
+      EXPECT_LT(p.trace_n, analysis.pareto[i - 1].trace_n);
+      EXPECT_GT(p.gamma_inf, analysis.pareto[i - 1].gamma_inf);
+    }
+  }
+  const io::TimeSeries csv = io::readTimeSeriesCsv((dir.path() / "analysis" / "pareto.csv").string());
+  ASSERT_EQ(csv.rows(), 4u);
+  EXPECT_DOUBLE_EQ(csv.column("trace_n")[2], analysis.pareto[2].trace_n);
+  const io::Json summary = summaryJson(analysis, gains, options.output, analyze_options);
+  ASSERT_EQ(summary["pareto"].size(), 4u);
+  EXPECT_DOUBLE_EQ(summary["pareto"][3]["worst_frozen_hinf"].get<double>(), analysis.pareto[3].worst_frozen_hinf);
+  AnalyzeOptions one_point = analyze_options;
+  one_point.pareto_points = 1;
+  EXPECT_THROW(checkAnalyzeOptions(one_point), InputError);
+  analyze_options.pareto_points = 0;
+  EXPECT_TRUE(summaryJson(analyze(gains, analyze_options), gains, options.output, analyze_options)["pareto"].is_null());
+}
+
 TEST(DesignWorkflow, ContradictingSettingsAreBadInputNamingFileAndKey) {
   const TemporaryDirectory dir;
   DesignOptions options;

@@ -54,6 +54,11 @@ struct GainsFile {
   // that files of the default design are unchanged): with all-states, trace_n and gamma_inf bound every
   // scaled error state's channel, e_alpha's among them.
   PerformanceOutput performance_output = PerformanceOutput::kAlpha;
+  // The pole regions beyond the decay half-plane and the magnitude (keys design.pole_disk_center, 1/s, and
+  // design.min_damping_ratio, written only when not 0, like performance_output), so that a design can be
+  // solved again from the file alone (`lpvfe analyze --pareto`).
+  double pole_disk_center = 0.0;
+  double min_damping_ratio = 0.0;
   double trace_n = 0.0;          // ||T_{e_alpha nu}||_2^2 bound
   double gamma_inf = 0.0;        // ||T_{e_alpha dw}||_inf bound, 1/m
   // The delivered gains' own bounds (lpv/certified_bounds.h: each norm certified with its own Lyapunov

@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "lpvfe/error.h"
 #include "lpvfe/io/output_transaction.h"
 #include "lpvfe/io/time_series.h"
 #include "lpvfe/lpv/gains_export.h"
+#include "lpvfe/lpv/observer_synthesis.h"
 #include "lpvfe/lti/frequency_response.h"
+#include "lpvfe/vehicle/er_damper.h"
 
 namespace lpvfe::workflow {
 namespace {
@@ -72,9 +75,77 @@ std::string boundText(double bound) {
   return text.str();
 }
 
+// The gains file's design problem again (model, range, decay, pole regions, performance output), as the
+// weighted-sum objective at each theta, each design verified on its own (Remark 5.1's front with the frozen
+// norms beside the bounds: docs/synthesis.md, "Objectives").
+std::vector<ParetoFrontPoint> paretoFront(const io::GainsFile& gains, const lpv::ObserverDesign& file_design,
+                                          const AnalyzeOptions& options) {
+  const lpv::RoadModel road = gains.road_model == io::RoadKind::kSine ? lpv::sineRoadModel(gains.road_parameter)
+                                                                      : lpv::firstOrderRoadModel(gains.road_parameter);
+  const lpv::AugmentedModel model = lpv::buildAugmentedModel(
+      gains.vehicle.corner, road, lpv::NoiseWeights{gains.noise_z_def, gains.noise_zs_ddot, gains.noise_road, gains.noise_force});
+  lpv::SynthesisSettings settings = file_design.settings;
+  settings.objective = lpv::Objective::kWeightedSum;
+  settings.gamma_inf = 0.0;
+  std::vector<ParetoFrontPoint> front;
+  for (int i = 0; i < options.pareto_points; ++i) {
+    ParetoFrontPoint point;
+    point.theta = settings.theta = (i + 0.5) / options.pareto_points;  // midpoints of equal intervals of (0, 1)
+    const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle::forceRange(gains.vehicle.damper), settings);
+    point.ok = design.ok();
+    point.status = design.ok() ? lmi::toString(design.summary.status) : design.failure;
+    if (design.ok()) {
+      point.trace_n = design.trace_n;
+      point.gamma_inf = design.gamma_inf;
+      point.certified_h2 = design.certified.h2;
+      point.certified_hinf = design.certified.hinf;
+      const lpv::VerificationReport report = lpv::verifyDesign(design, options.pareto_verification_points);
+      point.worst_frozen_h2 = report.worst_h2_in_scope;
+      point.worst_frozen_hinf = report.worst_hinf_in_scope;
+      point.failures_in_scope = report.failures_in_scope;
+    }
+    front.push_back(point);
+  }
+  return front;
+}
+
+void writePareto(const std::vector<ParetoFrontPoint>& front, const std::string& path) {
+  io::TimeSeries table;
+  table.source = path;
+  std::vector<double> theta, ok, trace_n, gamma_inf, certified_h2, certified_hinf, frozen_h2, frozen_hinf, failures;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const ParetoFrontPoint& p : front) {
+    theta.push_back(p.theta);
+    ok.push_back(p.ok);
+    trace_n.push_back(p.ok ? p.trace_n : nan);
+    gamma_inf.push_back(p.ok ? p.gamma_inf : nan);
+    certified_h2.push_back(p.ok && std::isfinite(p.certified_h2) ? p.certified_h2 : nan);  // nan: not certified
+    certified_hinf.push_back(p.ok && std::isfinite(p.certified_hinf) ? p.certified_hinf : nan);
+    frozen_h2.push_back(p.ok ? p.worst_frozen_h2 : nan);
+    frozen_hinf.push_back(p.ok ? p.worst_frozen_hinf : nan);
+    failures.push_back(p.failures_in_scope);
+  }
+  table.add("theta", theta);
+  table.add("ok", ok);
+  table.add("trace_n", trace_n);
+  table.add("gamma_inf", gamma_inf);
+  table.add("certified_h2", certified_h2);
+  table.add("certified_hinf", certified_hinf);
+  table.add("worst_frozen_h2", frozen_h2);
+  table.add("worst_frozen_hinf", frozen_hinf);
+  table.add("failures_in_scope", failures);
+  io::writeTimeSeriesCsv(table, table.source);
+}
+
+io::Json finiteOrNull(double value) { return std::isfinite(value) ? io::Json(value) : io::Json(nullptr); }
+
 }  // namespace
 
 void checkAnalyzeOptions(const AnalyzeOptions& options) {
+  if (options.pareto_points < 0 || options.pareto_points == 1)
+    throw InputError("--pareto must be 0 (no front) or at least 2 points, got " + std::to_string(options.pareto_points));
+  if (options.pareto_verification_points < 3)
+    throw InputError("the Pareto front's verification needs at least 3 points, got " + std::to_string(options.pareto_verification_points));
   if (options.points < 3) throw InputError("--points must be at least 3, got " + std::to_string(options.points));
   if (!(std::isfinite(options.rate_bound) && options.rate_bound >= 0.0)) {
     std::ostringstream text;
@@ -101,6 +172,10 @@ AnalyzeResult analyze(const io::GainsFile& gains, const AnalyzeOptions& options)
   if (design.settings.scheduling == lpv::Scheduling::kBanded) {
     const double rate = options.rate_bound > 0.0 ? options.rate_bound : lpv::damperForceRateBound(gains.vehicle.damper);
     result.rate_bounded = lpv::certifyRateBoundedHinf(design, rate);
+  }
+  if (options.pareto_points > 0) {
+    result.pareto = paretoFront(gains, design, options);
+    writePareto(result.pareto, options.out + "/pareto.csv");
   }
   outputs.commit();
   return result;
@@ -143,7 +218,23 @@ void printAnalysis(const AnalyzeResult& result, const io::GainsFile& gains, cons
          << boundText(r.hinf) << " 1/m, " << r.ratio() << " x the worst frozen norm " << r.worst_frozen_hinf
          << " (not across a sign change of rho: there the certified bound above holds)\n";
   }
-  text << "wrote " << options.out << "/{verification,sigma_road_error,sigma_noise}.csv\n";
+  if (!result.pareto.empty()) {
+    text << "\nPareto front (theta trace(N) + (1 - theta) gamma_inf; each design verified on its own):\n"
+         << std::setw(7) << "theta" << std::setw(13) << "trace(N)" << std::setw(13) << "gamma_inf" << std::setw(14)
+         << "cert. H2" << std::setw(14) << "frozen H2" << std::setw(14) << "cert. H-inf" << std::setw(14) << "frozen H-inf\n";
+    for (const ParetoFrontPoint& p : result.pareto) {
+      text << std::setw(7) << p.theta;
+      if (p.ok) {
+        text << std::setw(13) << p.trace_n << std::setw(13) << p.gamma_inf << std::setw(14) << p.certified_h2 << std::setw(14)
+             << p.worst_frozen_h2 << std::setw(14) << p.certified_hinf << std::setw(14) << p.worst_frozen_hinf
+             << (p.failures_in_scope > 0 ? "  FAILS its verification" : "") << "\n";
+      } else {
+        text << "  no design: " << p.status << "\n";
+      }
+    }
+  }
+  text << "wrote " << options.out << "/{verification,sigma_road_error,sigma_noise" << (result.pareto.empty() ? "" : ",pareto")
+       << "}.csv\n";
 }
 
 io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, const std::string& gains_path,
@@ -176,6 +267,20 @@ io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, co
   }
   j["figure_6"] = curvesJson(result.road_curves);
   j["figure_7"] = curvesJson(result.noise_curves);
+  if (result.pareto.empty()) {
+    j["pareto"] = nullptr;
+  } else {
+    io::Json front = io::Json::array();
+    for (const ParetoFrontPoint& p : result.pareto) {
+      front.push_back({{"theta", p.theta}, {"ok", p.ok}, {"status", p.status}, {"trace_n", finiteOrNull(p.ok ? p.trace_n : std::nan(""))},
+                       {"gamma_inf", finiteOrNull(p.ok ? p.gamma_inf : std::nan(""))}, {"certified_h2", finiteOrNull(p.ok ? p.certified_h2 : std::nan(""))},
+                       {"certified_hinf", finiteOrNull(p.ok ? p.certified_hinf : std::nan(""))},
+                       {"worst_frozen_h2", finiteOrNull(p.ok ? p.worst_frozen_h2 : std::nan(""))},
+                       {"worst_frozen_hinf", finiteOrNull(p.ok ? p.worst_frozen_hinf : std::nan(""))},
+                       {"failures_in_scope", p.failures_in_scope}});
+    }
+    j["pareto"] = front;
+  }
   j["out"] = options.out;
   return j;
 }
