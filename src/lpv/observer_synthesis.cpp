@@ -84,7 +84,6 @@ void validate(const SynthesisSettings& s) {
   else if (!(s.solver.margin > 0.0)) message << "margin must be > 0 (the decay LMI's strictness), got " << s.solver.margin;
   else if (s.objective == Objective::kWeightedSum && !(s.theta > 0.0 && s.theta < 1.0))
     message << "theta must lie in (0, 1), got " << s.theta;
-
   if (!message.str().empty()) throw std::invalid_argument("observer synthesis: " + message.str());
 }
 
@@ -223,7 +222,6 @@ SynthesisLmis buildLmis(const AugmentedModel& model, const ScaledModel& m, const
   const int performance_outputs = static_cast<int>(m.E.rows());
   const Eigen::MatrixXd I_out = Eigen::MatrixXd::Identity(performance_outputs, performance_outputs);
   const AffineMatrix E(m.E);
-
   const AffineMatrix& P = lmis.P;
   const AffineMatrix& N = lmis.N;
   // g I over the performance outputs (the H-inf LMI's output block), as sum_i e_i g e_i^T.
