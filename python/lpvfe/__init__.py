@@ -112,7 +112,7 @@ def design(vehicle=None, config=None, output=None, export_sdp=""):
     return gains
 
 
-def analyze(gains, out="out/analysis", points=DEFAULT_VERIFICATION_POINTS, rate_bound=0.0, pareto=0, allow_edited=False):
+def analyze(gains, out="out/analysis", points=DEFAULT_VERIFICATION_POINTS, rate_bound=0.0, allow_edited=False, pareto=0):
     """Verifies a gains file on `points` frozen rho values and computes Figs 6-7, as `lpvfe analyze`.
 
     gains: Gains or a path. rate_bound (N/s, as --rate-bound): the bound on |d rho/dt| of the rate-bounded

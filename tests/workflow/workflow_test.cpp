@@ -210,6 +210,16 @@ TEST(DesignWorkflow, AnalyzeSolvesTheParetoFrontWithEachDesignsFrozenNorms) {
   const io::Json summary = summaryJson(analysis, gains, options.output, analyze_options);
   ASSERT_EQ(summary["pareto"].size(), 4u);
   EXPECT_DOUBLE_EQ(summary["pareto"][3]["worst_frozen_hinf"].get<double>(), analysis.pareto[3].worst_frozen_hinf);
+  // Settings the synthesis refuses (an edited file's damping ratio of 1) give points without a design, each
+  // saying why, not an internal error.
+  io::GainsFile edited = gains;
+  edited.min_damping_ratio = 1.0;
+  AnalyzeOptions two_points = analyze_options;
+  two_points.pareto_points = 2;
+  for (const ParetoFrontPoint& p : analyze(edited, two_points).pareto) {
+    EXPECT_FALSE(p.ok);
+    EXPECT_NE(p.status.find("min_damping_ratio"), std::string::npos) << p.status;
+  }
   AnalyzeOptions one_point = analyze_options;
   one_point.pareto_points = 1;
   EXPECT_THROW(checkAnalyzeOptions(one_point), InputError);

@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "lpvfe/error.h"
 #include "lpvfe/io/output_transaction.h"
@@ -91,7 +92,14 @@ std::vector<ParetoFrontPoint> paretoFront(const io::GainsFile& gains, const lpv:
   for (int i = 0; i < options.pareto_points; ++i) {
     ParetoFrontPoint point;
     point.theta = settings.theta = (i + 0.5) / options.pareto_points;  // midpoints of equal intervals of (0, 1)
-    const lpv::ObserverDesign design = lpv::synthesizeObserver(model, vehicle::forceRange(gains.vehicle.damper), settings);
+    lpv::ObserverDesign design;
+    try {
+      design = lpv::synthesizeObserver(model, vehicle::forceRange(gains.vehicle.damper), settings);
+    } catch (const std::invalid_argument& error) {  // settings of an edited file the synthesis refuses
+      point.status = error.what();
+      front.push_back(point);
+      continue;
+    }
     point.ok = design.ok();
     point.status = design.ok() ? lmi::toString(design.summary.status) : design.failure;
     if (design.ok()) {
