@@ -475,9 +475,10 @@ std::vector<ParetoPoint> paretoSweep(const AugmentedModel& model, double force_m
   settings.objective = Objective::kWeightedSum;
   std::vector<ParetoPoint> front;
   for (int i = 0; i < points; ++i) {
-    settings.theta = (i + 0.5) / points;  // midpoints of equal intervals of (0, 1)
-    const ObserverDesign design = synthesizeObserver(model, force_max, settings);
-    front.push_back({settings.theta, design.trace_n, design.gamma_inf, design.ok(), lmi::toString(design.summary.status)});
+    settings.theta = paretoTheta(i, points);
+    ObserverDesign design = synthesizeObserver(model, force_max, settings);
+    const std::string status = design.ok() || design.failure.empty() ? lmi::toString(design.summary.status) : design.failure;
+    front.push_back({settings.theta, design.trace_n, design.gamma_inf, design.ok(), status, std::move(design)});
   }
   return front;
 }

@@ -183,15 +183,20 @@ struct SynthesisScaling {
 };
 SynthesisScaling synthesisScaling(const AugmentedModel& model, double force_reference);
 
-// Remark 5's Pareto front: the weighted-sum design for `points` values of theta spread over (0, 1).
+// Remark 5's Pareto front: the weighted-sum design for `points` values of theta spread over (0, 1), the
+// midpoints of equal intervals. Each point keeps its design (with its certified bounds) for a caller that
+// verifies or exports it (`lpvfe analyze --pareto`). Throws std::invalid_argument as synthesizeObserver does.
 struct ParetoPoint {
   double theta = 0.0;
   double trace_n = 0.0;
   double gamma_inf = 0.0;
   bool ok = false;
-  std::string status;
+  std::string status;  // the solver's status; for a failed design, what failed (ObserverDesign::failure)
+  ObserverDesign design;
 };
 std::vector<ParetoPoint> paretoSweep(const AugmentedModel& model, double force_max, SynthesisSettings settings,
                                      int points);
+// The sweep's theta at point i of `points`: the midpoint of the i-th of equal intervals of (0, 1).
+inline double paretoTheta(int i, int points) { return (i + 0.5) / points; }
 
 }  // namespace lpvfe::lpv

@@ -86,33 +86,33 @@ std::vector<ParetoFrontPoint> paretoFront(const io::GainsFile& gains, const lpv:
   const lpv::AugmentedModel model = lpv::buildAugmentedModel(
       gains.vehicle.corner, road, lpv::NoiseWeights{gains.noise_z_def, gains.noise_zs_ddot, gains.noise_road, gains.noise_force});
   lpv::SynthesisSettings settings = file_design.settings;
-  settings.objective = lpv::Objective::kWeightedSum;
-  settings.gamma_inf = 0.0;
-  std::vector<ParetoFrontPoint> front;
-  for (int i = 0; i < options.pareto_points; ++i) {
-    ParetoFrontPoint point;
-    point.theta = settings.theta = (i + 0.5) / options.pareto_points;  // midpoints of equal intervals of (0, 1)
-    lpv::ObserverDesign design;
-    try {
-      design = lpv::synthesizeObserver(model, vehicle::forceRange(gains.vehicle.damper), settings);
-    } catch (const std::invalid_argument& error) {  // settings of an edited file the synthesis refuses
-      point.status = error.what();
-      front.push_back(point);
-      continue;
+  settings.gamma_inf = 0.0;  // the weighted sum makes the level a variable
+  std::vector<ParetoFrontPoint> front(static_cast<std::size_t>(options.pareto_points));
+  std::vector<lpv::ParetoPoint> sweep;
+  try {
+    sweep = lpv::paretoSweep(model, vehicle::forceRange(gains.vehicle.damper), settings, options.pareto_points);
+  } catch (const std::invalid_argument& error) {  // settings of an edited file the synthesis refuses
+    for (int i = 0; i < options.pareto_points; ++i) {
+      front[static_cast<std::size_t>(i)].theta = lpv::paretoTheta(i, options.pareto_points);
+      front[static_cast<std::size_t>(i)].status = error.what();
     }
-    point.ok = design.ok();
-    point.status = design.ok() ? lmi::toString(design.summary.status) : design.failure;
-    if (design.ok()) {
-      point.trace_n = design.trace_n;
-      point.gamma_inf = design.gamma_inf;
-      point.certified_h2 = design.certified.h2;
-      point.certified_hinf = design.certified.hinf;
-      const lpv::VerificationReport report = lpv::verifyDesign(design, options.pareto_verification_points);
-      point.worst_frozen_h2 = report.worst_h2_in_scope;
-      point.worst_frozen_hinf = report.worst_hinf_in_scope;
-      point.failures_in_scope = report.failures_in_scope;
-    }
-    front.push_back(point);
+    return front;
+  }
+  for (std::size_t i = 0; i < sweep.size(); ++i) {
+    const lpv::ParetoPoint& swept = sweep[i];
+    ParetoFrontPoint& point = front[i];
+    point.theta = swept.theta;
+    point.ok = swept.ok;
+    point.status = swept.status;
+    if (!swept.ok) continue;
+    point.trace_n = swept.trace_n;
+    point.gamma_inf = swept.gamma_inf;
+    point.certified_h2 = swept.design.certified.h2;
+    point.certified_hinf = swept.design.certified.hinf;
+    const lpv::VerificationReport report = lpv::verifyDesign(swept.design, options.pareto_verification_points);
+    point.worst_frozen_h2 = report.worst_h2_in_scope;
+    point.worst_frozen_hinf = report.worst_hinf_in_scope;
+    point.failures_in_scope = report.failures_in_scope;
   }
   return front;
 }
