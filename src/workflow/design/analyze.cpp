@@ -167,7 +167,8 @@ AnalyzeResult analyze(const io::GainsFile& gains, const AnalyzeOptions& options)
   const lpv::ObserverDesign design = lpv::designFromGainsFile(gains);
   AnalyzeResult result;
   result.report = lpv::verifyDesign(design, options.points);
-  // The three CSVs appear together or not at all, and a directory made for them is removed on failure.
+  // The CSVs (three, four with the front) appear together or not at all, and a directory made for them is
+  // removed on failure.
   io::OutputTransaction outputs;
   outputs.createDirectories(options.out);
   writeVerification(result.report, options.out + "/verification.csv");

@@ -11,7 +11,7 @@
 //                               bounds beside the frozen norms its gains really have (nan: no design, or a
 //                               certified bound the certification could not give)
 // A rho where the curve has no meaning (alpha frozen, or unobservable at rho = 0) gets no column; the
-// table and the JSON say why. The three files appear together or not at all (io/output_transaction.h).
+// table and the JSON say why. The files appear together or not at all (io/output_transaction.h).
 #include <optional>
 #include <ostream>
 #include <string>
@@ -26,7 +26,7 @@
 namespace lpvfe::workflow {
 
 struct AnalyzeOptions {
-  std::string out = "out/analysis";  // directory of the three CSVs (created, with its parents)
+  std::string out = "out/analysis";  // directory of the CSVs (created, with its parents)
   int points = lpv::kDefaultVerificationPoints;  // frozen rho values verified, >= 3 (InputError otherwise)
   // N/s, the bound on |rho'| of the rate-bounded H-inf bound (banded designs, lpv/certified_bounds.h);
   // 0: the gains file's damper's own, 2 force_range / tau. Negative or not finite: InputError.
