@@ -469,32 +469,38 @@ struct Table3Row {
   const char* quantity;  // the CSV's name for it
   const char* label;     // the HTML's, with its unit
   const char* paper;
-  const char* design_file;    // "design" or "analysis": which summary holds it
+  bool from_analysis;  // in the analyze summary (else the design summary)
   const char* pointer;
 };
 constexpr Table3Row kTable3Rows[] = {
-    {"gamma_h2 (trace N)", "gamma_H2 = trace(N): the synthesis's H2 bound, squared", "0.0659", "design", "/trace_n"},
-    {"gamma_inf (1/m)", "gamma_inf (1/m): the synthesis's H-inf level", "0.2532", "design", "/gamma_inf"},
-    {"certified_h2", "certified H2 bound of the delivered gains (a norm)", "-", "design", "/certified_h2"},
-    {"worst_frozen_h2", "worst frozen H2 norm in scope (SLICOT)", "-", "analysis", "/verification/worst_h2_in_scope"},
-    {"certified_hinf (1/m)", "certified H-inf bound, any rate of rho (1/m)", "-", "design", "/certified_hinf"},
-    {"rate_bounded_hinf (1/m)", "rate-bounded H-inf bound, one sign of rho, |rho'| <= the damper's rate (1/m)", "-", "analysis",
+    {"gamma_h2 (trace N)", "gamma_H2 = trace(N): the synthesis's H2 bound, squared", "0.0659", false, "/trace_n"},
+    {"gamma_inf (1/m)", "gamma_inf (1/m): the synthesis's H-inf level", "0.2532", false, "/gamma_inf"},
+    {"certified_h2", "certified H2 bound of the delivered gains (a norm)", "-", false, "/certified_h2"},
+    {"worst_frozen_h2", "worst frozen H2 norm in scope (SLICOT)", "-", true, "/verification/worst_h2_in_scope"},
+    {"certified_hinf (1/m)", "certified H-inf bound, any rate of rho (1/m)", "-", false, "/certified_hinf"},
+    {"rate_bounded_hinf (1/m)", "rate-bounded H-inf bound, one sign of rho, |rho'| <= the damper's rate (1/m)", "-", true,
      "/rate_bounded_hinf/bound"},
-    {"worst_frozen_hinf (1/m)", "worst frozen H-inf norm in scope (SLICOT, 1/m)", "-", "analysis", "/verification/worst_hinf_in_scope"},
-    {"solver_iterations", "solver iterations (the final solve)", "-", "design", "/solver/iterations"},
+    {"worst_frozen_hinf (1/m)", "worst frozen H-inf norm in scope (SLICOT, 1/m)", "-", true, "/verification/worst_hinf_in_scope"},
+    {"solver_iterations", "solver iterations (the final solve)", "-", false, "/solver/iterations"},
 };
+
+// Table 3's columns after the paper's: each design's summaries (design, analysis).
+struct Table3Column {
+  const char* design_file;
+  const char* analysis_file;
+  const char* file(const Table3Row& row) const { return row.from_analysis ? analysis_file : design_file; }
+};
+constexpr Table3Column kTable3Columns[] = {{"design.json", "analysis.json"}, {"design-paper-vertex.json", "analysis-paper-vertex.json"}};
 
 // Table 3: the LMI solutions beside the paper's, and what each bound certifies against the measured norms.
 std::string table3Section(const PaperRun& paper) {
   std::ostringstream body;
-  const std::pair<std::string, std::string> banded{"design.json", "analysis.json"};
-  const std::pair<std::string, std::string> vertex{"design-paper-vertex.json", "analysis-paper-vertex.json"};
   body << "<h2 id=\"table3\">Table 3: LMI solutions</h2>\n" << paperCaption("LMI Solutions")
        << "<table><tr><th>quantity</th><th>paper (MATLAB, YALMIP, SDPT3)</th><th>banded design</th><th>paper-vertex design</th></tr>\n";
   for (const Table3Row& row : kTable3Rows) {
     body << "<tr><td>" << escapeHtml(row.label) << "</td><td class=\"paper\">" << row.paper << "</td>";
-    for (const auto& [design_file, analysis_file] : {banded, vertex}) {
-      const std::string& file = std::string(row.design_file) == "design" ? design_file : analysis_file;
+    for (const Table3Column& column : kTable3Columns) {
+      const std::string file = column.file(row);
       if (!paper.summaries.count(file)) {
         body << "<td class=\"missing\">n/a</td>";
         continue;
@@ -599,7 +605,6 @@ std::vector<PaperFigure> drawPaperFigures(const PaperRun& run, const std::string
     entry.png = files.png;
     figures.push_back(entry);
   }
-  // Table 3.
   // Table 3 as data: the same rows; nan where a summary has no number (a null bound, a missing file).
   const auto number = [&](const std::string& file, const char* pointer) {
     if (!run.summaries.count(file)) return std::nan("");
@@ -610,10 +615,9 @@ std::vector<PaperFigure> drawPaperFigures(const PaperRun& run, const std::string
   std::ostringstream t;
   t << std::setprecision(17) << "quantity,paper,banded,paper_vertex\n";
   for (const Table3Row& row : kTable3Rows) {
-    const bool from_design = std::string(row.design_file) == "design";
-    t << row.quantity << "," << (std::string(row.paper) == "-" ? "nan" : row.paper) << ","
-      << number(from_design ? "design.json" : "analysis.json", row.pointer) << ","
-      << number(from_design ? "design-paper-vertex.json" : "analysis-paper-vertex.json", row.pointer) << "\n";
+    t << row.quantity << "," << (std::string(row.paper) == "-" ? "nan" : row.paper);
+    for (const Table3Column& column : kTable3Columns) t << "," << number(column.file(row), row.pointer);
+    t << "\n";
   }
   const std::string table3 = t.str();
   io::writeFileAtomically(run.path("table3.csv"), [&](std::ostream& o) { o << table3; });

@@ -121,16 +121,17 @@ void writePareto(const std::vector<ParetoFrontPoint>& front, const std::string& 
   io::TimeSeries table;
   table.source = path;
   std::vector<double> theta, ok, trace_n, gamma_inf, certified_h2, certified_hinf, frozen_h2, frozen_hinf, failures;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const ParetoFrontPoint& p : front) {
+    // nan: no design, or a bound the certification could not give (+inf)
+    const auto value = [&p](double v) { return p.ok && std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); };
     theta.push_back(p.theta);
     ok.push_back(p.ok);
-    trace_n.push_back(p.ok ? p.trace_n : nan);
-    gamma_inf.push_back(p.ok ? p.gamma_inf : nan);
-    certified_h2.push_back(p.ok && std::isfinite(p.certified_h2) ? p.certified_h2 : nan);  // nan: not certified
-    certified_hinf.push_back(p.ok && std::isfinite(p.certified_hinf) ? p.certified_hinf : nan);
-    frozen_h2.push_back(p.ok ? p.worst_frozen_h2 : nan);
-    frozen_hinf.push_back(p.ok ? p.worst_frozen_hinf : nan);
+    trace_n.push_back(value(p.trace_n));
+    gamma_inf.push_back(value(p.gamma_inf));
+    certified_h2.push_back(value(p.certified_h2));
+    certified_hinf.push_back(value(p.certified_hinf));
+    frozen_h2.push_back(value(p.worst_frozen_h2));
+    frozen_hinf.push_back(value(p.worst_frozen_hinf));
     failures.push_back(p.failures_in_scope);
   }
   table.add("theta", theta);
@@ -144,8 +145,6 @@ void writePareto(const std::vector<ParetoFrontPoint>& front, const std::string& 
   table.add("failures_in_scope", failures);
   io::writeTimeSeriesCsv(table, table.source);
 }
-
-io::Json finiteOrNull(double value) { return std::isfinite(value) ? io::Json(value) : io::Json(nullptr); }
 
 }  // namespace
 
@@ -281,12 +280,12 @@ io::Json summaryJson(const AnalyzeResult& result, const io::GainsFile& gains, co
   } else {
     io::Json front = io::Json::array();
     for (const ParetoFrontPoint& p : result.pareto) {
-      front.push_back({{"theta", p.theta}, {"ok", p.ok}, {"status", p.status}, {"trace_n", finiteOrNull(p.ok ? p.trace_n : std::nan(""))},
-                       {"gamma_inf", finiteOrNull(p.ok ? p.gamma_inf : std::nan(""))}, {"certified_h2", finiteOrNull(p.ok ? p.certified_h2 : std::nan(""))},
-                       {"certified_hinf", finiteOrNull(p.ok ? p.certified_hinf : std::nan(""))},
-                       {"worst_frozen_h2", finiteOrNull(p.ok ? p.worst_frozen_h2 : std::nan(""))},
-                       {"worst_frozen_hinf", finiteOrNull(p.ok ? p.worst_frozen_hinf : std::nan(""))},
-                       {"failures_in_scope", p.failures_in_scope}});
+      // null: no design, or a bound the certification could not give (+inf)
+      const auto value = [&p](double v) { return p.ok && std::isfinite(v) ? io::Json(v) : io::Json(nullptr); };
+      front.push_back({{"theta", p.theta}, {"ok", p.ok}, {"status", p.status}, {"trace_n", value(p.trace_n)},
+                       {"gamma_inf", value(p.gamma_inf)}, {"certified_h2", value(p.certified_h2)},
+                       {"certified_hinf", value(p.certified_hinf)}, {"worst_frozen_h2", value(p.worst_frozen_h2)},
+                       {"worst_frozen_hinf", value(p.worst_frozen_hinf)}, {"failures_in_scope", p.failures_in_scope}});
     }
     j["pareto"] = front;
   }
