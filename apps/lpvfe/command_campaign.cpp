@@ -4,6 +4,7 @@
 // DIR/summary.json (campaign/campaign_runner.h; docs/campaigns.md), then the HTML page DIR/index.html
 // (report/campaign_page.h; --no-page skips it, and a machine without gnuplot gets a warning instead).
 #include <iostream>
+#include <string>
 
 #include "commands.h"
 #include "lpvfe/campaign/campaign_file.h"
@@ -86,7 +87,16 @@ void registerCampaign(CLI::App& app) {
   sub->add_flag("--quiet", options.quiet, "no progress line on stderr");
   sub->add_flag("--no-page", options.no_page, "do not draw the HTML page DIR/index.html");
   sub->add_flag("--json", options.json, "print the summary as one JSON object on stdout");
-  addCommand(sub, [] { return guarded("campaign", &options.json, [] { return runCampaignCommand(options); }); });
+  addCommand(sub, [] {
+    // Under mpirun every rank reads the campaign file, and a refused one fails on every rank: only rank 0
+    // prints the JSON error (--json promises one object on stdout); the others name their rank on stderr
+    // (a node that lacks a file the others have is then found).
+    if (campaign::secondaryMpiRank()) {
+      return guarded("campaign (MPI rank " + std::to_string(campaign::mpiRankFromLauncher()) + ")", nullptr,
+                     [] { return runCampaignCommand(options); });
+    }
+    return guarded("campaign", &options.json, [] { return runCampaignCommand(options); });
+  });
 }
 
 }  // namespace lpvfe::cli

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "campaign/design_exchange.h"
 #include "campaign/mpi_execution.h"
 #include "campaign/plant_prefetch.h"
 #include "lpvfe/error.h"
@@ -162,10 +163,22 @@ io::GainsFile DesignCache::get(const vehicle::VehicleParameters& vehicle, const 
   if (mine) {
     std::optional<io::GainsFile> gains;
     std::string error;
-    try {
-      gains = lpv::defaultGains(vehicle, vehicle_file, road, sample_time, s, verification_threads_);
-    } catch (const std::exception& e) {
-      error = e.what();
+    std::optional<detail::SharedDesign> shared;
+    if (exchange_) shared = exchange_->fetch(key.str());
+    if (shared) {
+      try {
+        if (shared->error.empty()) gains = io::parseGainsText(shared->gains_text, "the design of " + vehicle_file + " from another MPI rank");
+        else error = shared->error;
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    } else {
+      try {
+        gains = lpv::defaultGains(vehicle, vehicle_file, road, sample_time, s, verification_threads_);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      if (exchange_) exchange_->publish(key.str(), gains ? detail::SharedDesign{io::gainsFileText(*gains), ""} : detail::SharedDesign{"", error});
     }
     std::lock_guard<std::mutex> lock(entry->mutex);
     entry->gains = std::move(gains);
@@ -500,6 +513,10 @@ std::optional<io::Json> loadRecord(const Campaign& c, std::size_t index, const s
 
 bool launchedUnderMpi() { return detail::mpiAvailable() && detail::mpiLauncherPresent(); }
 
+int mpiRankFromLauncher() { return launchedUnderMpi() ? detail::mpiLaunchRank() : 0; }
+
+bool secondaryMpiRank() { return mpiRankFromLauncher() != 0; }
+
 io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   for (const std::size_t index : options.only) {
     if (index >= c.cases.size()) {
@@ -514,7 +531,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   detail::PlantPrefetch* plants = nullptr;  // set for the local threads below
   const detail::RunCase run = [&](std::size_t index) { return runCaseWith(c, c.cases[index], designs, {}, plants).dump(); };
   if (mpi.active() && world.rank != 0) {
-    detail::mpiWorker(run);
+    detail::mpiWorker(run, designs);
     return io::Json::object();
   }
 
@@ -544,16 +561,20 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
 
   int jobs = 1;
   std::size_t plants_ahead = 0;
+  std::optional<detail::MpiDesignCount> mpi_designs;
   if (mpi.active() && world.size > 1) {
     try {
-      detail::mpiMaster(world, todo, run, store);
+      mpi_designs = detail::mpiMaster(world, todo, run, store, designs);
     } catch (const std::exception& error) {
       std::cerr << "lpvfe campaign: " << error.what() << " (stopping every MPI rank)\n";
       detail::mpiAbort(1);
     }
     jobs = world.size;
   } else {
-    jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    // The default is the core count, but one worker per rank under an MPI launcher (`mpirun -n 1` too):
+    // the launcher binds each rank to its core(s), and the ranks are the workers.
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    jobs = options.jobs > 0 ? options.jobs : (mpi.active() ? 1 : cores);
     designs.setVerificationThreads(jobs);
     std::atomic<std::size_t> next{0};
     detail::PlantPrefetch prefetch(c, todo, next, 32);
@@ -590,7 +611,15 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary["ran"] = todo.size();
   summary["resumed"] = already;
-  summary["designs"] = designs.designs();
+  if (mpi_designs) {
+    // Every design of the run, made once on the rank that first needed it (rank 0's registry).
+    std::size_t made = 0;
+    for (const std::size_t n : mpi_designs->made_by_rank) made += n;
+    summary["designs"] = made;
+    summary["designs_by_rank"] = mpi_designs->made_by_rank;
+  } else {
+    summary["designs"] = designs.designs();
+  }
   summary["plants_ahead"] = plants_ahead;  // cases whose plant an idle worker simulated while a design was made
   summary["workers"] = jobs;
   summary["mpi_ranks"] = mpi.active() ? world.size : 0;

@@ -21,6 +21,10 @@ using detail::TomlTable;
 
 // Shortest text that reads back as the same double: a gains file round-trips exactly.
 std::string number(double value) {
+  // Shortest form, exact; but "-0" would read back as the integer 0 and lose its sign, so a negative zero
+  // is written as a float. (The digest does not tell the two zeros apart; a design read back equals the
+  // written one bit for bit, as a campaign's MPI ranks rely on.)
+  if (value == 0.0 && std::signbit(value)) return "-0.0";
   std::array<char, 32> buffer{};
   const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
   std::string text(buffer.data(), result.ptr);
@@ -120,10 +124,9 @@ std::vector<double> readVector(const TomlTable& table, const std::string& key) {
   return *v;
 }
 
-}  // namespace
-
-void writeGainsFile(const GainsFile& g, const std::string& path) {
-  writeFileAtomically(path, [&](std::ostream& out) {
+// The whole file, as writeGainsFile writes it and readGains reads it.
+void writeGains(std::ostream& out, const GainsFile& g) {
+  {
     out << "# lpvfe observer gains file: written by `lpvfe design`, read by analyze, estimate, simulate, codegen.\n"
         << "# SI units. x_a = [z_s, z_s', z_us, z_us', alpha, w_m...], y = [z_def, z_s''], rho = F_ER (N).\n"
         << "format = \"lpvfe-gains\"\nformat_version = " << kGainsFormatVersion << "\n"
@@ -178,11 +181,11 @@ void writeGainsFile(const GainsFile& g, const std::string& path) {
     writeMatrixList(out, "phi", g.phi);
     writeMatrixList(out, "gamma", g.gamma);
     writeMatrixList(out, "gamma_ramp", g.gamma_ramp);
-  });
+  }
 }
 
-GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options) {
-  const TomlTable root = TomlTable::parseFile(path);
+// Reads a parsed gains file; `path` names it in the result's source and its warnings.
+GainsFile readGains(const TomlTable& root, const std::string& path, const GainsReadOptions& options) {
   if (root.optionalString("format").value_or("") != "lpvfe-gains") {
     root.failFile("not an lpvfe gains file (key 'format' must be \"lpvfe-gains\"; `lpvfe design` writes them)");
   }
@@ -299,5 +302,24 @@ GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options
   return g;
 }
 
+}  // namespace
+
+void writeGainsFile(const GainsFile& g, const std::string& path) {
+  writeFileAtomically(path, [&](std::ostream& out) { writeGains(out, g); });
+}
+
+std::string gainsFileText(const GainsFile& g) {
+  std::ostringstream out;
+  writeGains(out, g);
+  return out.str();
+}
+
+GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options) {
+  return readGains(TomlTable::parseFile(path), path, options);
+}
+
+GainsFile parseGainsText(const std::string& text, const std::string& label, const GainsReadOptions& options) {
+  return readGains(TomlTable::parseText(text, label), label, options);
+}
 
 }  // namespace lpvfe::io

@@ -12,6 +12,7 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include <sys/wait.h>
 
 #include "lpvfe/campaign/campaign_file.h"
 #include "lpvfe/campaign/campaign_runner.h"
@@ -219,27 +220,102 @@ TEST(CampaignRun, AFailingCaseIsRecordedAndTheOthersComplete) {
   }
 }
 
+// `lpvfe campaign FILE ARGS` under `mpirun -n RANKS`, its stdout to OUT.json (and stderr to OUT.err).
+// --allow-run-as-root: Open MPI refuses root without it (CI containers run as root); --oversubscribe: the
+// ranks even where fewer slots are free. LeakSanitizer is off for the ranks: Open MPI keeps memory to exit.
+// LPVFE_DATA_DIR: the ranks find the shipped scenarios where the in-process runs do, so both record them by
+// the same built-in names.
+int runUnderMpi(int ranks, const std::string& file, const std::string& args, const fs::path& out) {
+  const std::string command = "ASAN_OPTIONS=detect_leaks=0 LPVFE_DATA_DIR=" + std::string(LPVFE_SOURCE_DIR) + " " +
+                              std::string(LPVFE_MPIRUN) + " --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -x LPVFE_DATA_DIR -n " +
+                              std::to_string(ranks) + " " + LPVFE_CLI + " campaign " + file + " " + args + " --out " + out.string() +
+                              " > " + out.string() + ".json 2> " + out.string() + ".err";
+  return std::system(command.c_str());
+}
+
 TEST(CampaignRun, MpiTwoRanksEqualTheLocalRun) {
   if (!LPVFE_WITH_MPI) GTEST_SKIP() << "built with LPVFE_MPI=OFF";
   if (std::string(LPVFE_MPIRUN).empty()) GTEST_SKIP() << "no mpirun on this machine";
   const fs::path mpi = scratch("cli-mpi");
-  const std::string cli = LPVFE_CLI;
-  // Compared with the in-process run on 1 thread (the CLI calls the same runCampaign). --allow-run-as-root:
-  // Open MPI refuses root without it (CI containers run as root); --oversubscribe: 2 ranks even where fewer
-  // slots are free. LeakSanitizer is off for the ranks: Open MPI keeps memory to exit.
-  // LPVFE_DATA_DIR: the ranks find the shipped scenarios where the in-process run does, so both record them
-  // by the same built-in names.
-  const std::string run_mpi = "ASAN_OPTIONS=detect_leaks=0 LPVFE_DATA_DIR=" + std::string(LPVFE_SOURCE_DIR) + " " +
-                              std::string(LPVFE_MPIRUN) + " --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -x LPVFE_DATA_DIR -n 2 " +
-                              cli + " campaign " + kTiny +
-                              " --quiet --json --out " + mpi.string() + " > " + (mpi.string() + ".json");
-  ASSERT_EQ(std::system(run_mpi.c_str()), 0) << run_mpi;
+  // Compared with the in-process run on 1 thread (the CLI calls the same runCampaign).
+  ASSERT_EQ(runUnderMpi(2, kTiny, "--quiet --json", mpi), 0) << text(mpi.string() + ".err");
   const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));  // exactly one object: rank 0's
   EXPECT_EQ(summary["mpi_ranks"], 2);
   EXPECT_TRUE(fs::is_regular_file(mpi / "index.html")) << "the campaign command draws its page";
   EXPECT_EQ(text(mpi / "cases.csv"), text(reference() / "cases.csv"));
   EXPECT_EQ(text(mpi / "roc.csv"), text(reference() / "roc.csv"));
   EXPECT_EQ(records(mpi), records(reference()));
+}
+
+// Under MPI each design is made once in the whole run, on the rank that first needed it, and the other
+// ranks use that one (docs/campaigns.md, "MPI"): a campaign of two designs (two road models) run on 2 ranks
+// reports two designs made in all, and gives the tables of the in-process run on 1 thread.
+TEST(CampaignRun, MpiMakesEachDesignOnceAndEveryRankUsesIt) {
+  if (!LPVFE_WITH_MPI) GTEST_SKIP() << "built with LPVFE_MPI=OFF";
+  if (std::string(LPVFE_MPIRUN).empty()) GTEST_SKIP() << "no mpirun on this machine";
+  const std::string file = std::string(LPVFE_SOURCE_DIR) + "/tests/campaign/data/two-designs.toml";
+  const fs::path local = scratch("two-designs-local"), mpi = scratch("two-designs-mpi");
+  io::setDataDirectory(LPVFE_SOURCE_DIR);
+  RunOptions options;
+  options.out = local.string();
+  options.jobs = 1;
+  options.progress = false;
+  options.designs = &sharedDesigns();  // the 6 Hz design is the tiny campaign's (a design is slow under the sanitizers)
+  runCampaign(loadCampaign(file), options);
+  ASSERT_EQ(runUnderMpi(2, file, "--quiet --json --no-page", mpi), 0) << text(mpi.string() + ".err");
+  const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));
+  EXPECT_EQ(summary["mpi_ranks"], 2);
+  EXPECT_EQ(summary["designs"], 2) << summary.dump();
+  ASSERT_EQ(summary["designs_by_rank"].size(), 2u) << summary.dump();
+  EXPECT_EQ(summary["designs_by_rank"][0].get<int>() + summary["designs_by_rank"][1].get<int>(), 2) << summary.dump();
+  EXPECT_EQ(text(mpi / "cases.csv"), text(local / "cases.csv"));
+  EXPECT_EQ(text(mpi / "roc.csv"), text(local / "roc.csv"));
+  EXPECT_EQ(records(mpi), records(local));
+}
+
+// A design that fails fails every case of it, on every rank, with its error (it travels through the
+// exchange like a design): 3 ranks, two failing designs, every case recorded with the synthesis's message.
+TEST(CampaignRun, MpiPassesAFailedDesignsErrorToEveryRank) {
+  if (!LPVFE_WITH_MPI) GTEST_SKIP() << "built with LPVFE_MPI=OFF";
+  if (std::string(LPVFE_MPIRUN).empty()) GTEST_SKIP() << "no mpirun on this machine";
+  const std::string file = std::string(LPVFE_SOURCE_DIR) + "/tests/campaign/data/failing-design.toml";
+  const fs::path mpi = scratch("failing-design-mpi");
+  ASSERT_EQ(runUnderMpi(3, file, "--quiet --json --no-page", mpi), 0) << text(mpi.string() + ".err");
+  const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));
+  EXPECT_EQ(summary["completed"], 4);
+  EXPECT_EQ(summary["failed"], 4);
+  EXPECT_EQ(summary["designs"], 2) << summary.dump();
+  for (int i = 0; i < 4; ++i) {
+    const io::Json record = io::Json::parse(text(mpi / "cases" / ("00000" + std::to_string(i) + ".json")));
+    EXPECT_NE(record["error"].get<std::string>().find("must exceed decay_rate"), std::string::npos) << i << ": " << record["error"];
+  }
+}
+
+// A campaign file refused under mpirun is refused by every rank; --json still prints one object (rank 0's
+// error), and the run exits 2.
+TEST(CampaignRun, MpiRefusedFileGivesOneJsonError) {
+  if (!LPVFE_WITH_MPI) GTEST_SKIP() << "built with LPVFE_MPI=OFF";
+  if (std::string(LPVFE_MPIRUN).empty()) GTEST_SKIP() << "no mpirun on this machine";
+  const fs::path dir = scratch("refused-mpi");
+  fs::create_directories(dir);
+  {
+    std::ofstream bad(dir / "bad.toml");
+    bad << "seed = 1\nscenarios = [\"" << LPVFE_SOURCE_DIR << "/scenarios/stress/step.toml\"]\nestimators = [\"lpv\"]\n"
+        << "[random]\ndamper.c_nom_scale = { distribution = \"normal\", mean = 1.0, sd = -0.1 }\n";
+  }
+  const fs::path out = dir / "out";
+  const int status = runUnderMpi(2, (dir / "bad.toml").string(), "--quiet --json", out);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2) << text(out.string() + ".err");
+  std::istringstream lines(text(out.string() + ".json"));
+  std::vector<std::string> objects;
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty()) objects.push_back(line);
+  }
+  ASSERT_EQ(objects.size(), 1u) << text(out.string() + ".json");
+  const io::Json error = io::Json::parse(objects[0]);
+  EXPECT_NE(error["error"]["message"].get<std::string>().find("sd"), std::string::npos) << objects[0];
+  EXPECT_FALSE(fs::exists(out / "cases.csv"));
 }
 
 // The page (report/campaign_page.h) of the reference run: every figure embedded, the ROC table's numbers

@@ -105,6 +105,40 @@ TEST(GainsFile, RoundTripsExactlyAndAnalyzeSeesTheSameDesign) {
   EXPECT_DOUBLE_EQ(again.worst_hinf_in_scope, f.report.worst_hinf_in_scope);
 }
 
+// The in-memory form a campaign's MPI ranks pass a design in: the file's text, byte for byte, and read back
+// to the same numbers (every entry compared bit for bit, not within a tolerance).
+TEST(GainsFile, TextInMemoryIsTheFileAndReadsBackBitForBit) {
+  const Fixture& f = fixture();
+  const auto path = std::filesystem::temp_directory_path() / "lpvfe-gains-text.toml";
+  io::writeGainsFile(f.gains, path.string());
+  std::ifstream in(path, std::ios::binary);
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::filesystem::remove(path);
+  const std::string text = io::gainsFileText(f.gains);
+  EXPECT_EQ(text, file);
+  const io::GainsFile back = io::parseGainsText(text, "a design from rank 1");
+  EXPECT_EQ(back.source, "a design from rank 1");
+  EXPECT_TRUE(back.load_warnings.empty());
+  EXPECT_EQ(io::gainsFileText(back), text);
+  ASSERT_EQ(back.phi.size(), f.gains.phi.size());
+  for (std::size_t k = 0; k < back.phi.size(); ++k) {
+    EXPECT_EQ(back.phi[k], f.gains.phi[k]) << k;
+    EXPECT_EQ(back.gamma[k], f.gains.gamma[k]) << k;
+    EXPECT_EQ(back.gamma_ramp[k], f.gains.gamma_ramp[k]) << k;
+  }
+  for (std::size_t v = 0; v < back.vertex_gain.size(); ++v) EXPECT_EQ(back.vertex_gain[v], f.gains.vertex_gain[v]);
+  EXPECT_EQ(back.certified_hinf, f.gains.certified_hinf);
+  // A damaged text is refused as a file is, naming the label.
+  std::string damaged = text;
+  damaged.replace(damaged.find("format = \"lpvfe-gains\""), 22, "format = \"other-thing\"");
+  try {
+    io::parseGainsText(damaged, "a design from rank 1");
+    ADD_FAILURE() << "a damaged text was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a design from rank 1"), std::string::npos) << e.what();
+  }
+}
+
 // design.performance_output is written only for an all-states design (a default design's file is as before)
 // and comes back through the file, the digest check included.
 TEST(GainsFile, KeepsThePerformanceOutputOfAnAllStatesDesign) {

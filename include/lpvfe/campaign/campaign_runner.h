@@ -31,6 +31,10 @@
 
 namespace lpvfe::campaign {
 
+namespace detail {
+class DesignExchange;  // src/campaign/design_exchange.h: the designs of the other MPI ranks
+}
+
 // One design per (vehicle, damper, road model, sample time, synthesis settings), shared by every case and
 // thread that asks for it. The first caller designs (the SDP solver serialises itself: lmi's CSDP mutex),
 // the others wait for that design instead of repeating it.
@@ -47,6 +51,9 @@ class DesignCache {
   // while the design is not ready, as long as it returns true (it did something); then the caller waits.
   // Empty: wait at once. Set before the workers start, cleared after they end.
   void setIdleWork(std::function<bool()> work) { idle_work_ = std::move(work); }
+  // Under MPI (runCampaign sets it on every rank for the run): a design another rank makes is taken from it
+  // instead of being made again. Null: every design is made here.
+  void setExchange(detail::DesignExchange* exchange) { exchange_ = exchange; }
 
  private:
   struct Entry;
@@ -54,6 +61,7 @@ class DesignCache {
   std::map<std::string, std::shared_ptr<Entry>> entries_;
   int verification_threads_ = 1;
   std::function<bool()> idle_work_;
+  detail::DesignExchange* exchange_ = nullptr;
 };
 
 // A case's alarm statistics at one threshold (the fault alarm's other settings as in `verdict`).
@@ -88,6 +96,11 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options);
 
 // Whether this process was started by an MPI launcher (and the build has MPI).
 bool launchedUnderMpi();
+// This process's MPI rank as the launcher's environment gives it (0 without a launcher), and whether it is
+// a rank other than 0: known before MPI starts, so also when the campaign file is refused before any rank
+// talks to another. Rank 0 reports for the run (the one JSON object on stdout).
+int mpiRankFromLauncher();
+bool secondaryMpiRank();
 
 // The tables and the summary from stored records (the per-case JSON, by case index; missing cases are
 // left out). Exposed for the tests.

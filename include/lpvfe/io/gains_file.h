@@ -113,4 +113,11 @@ void writeGainsFile(const GainsFile& gains, const std::string& path);
 // The warnings are in the result's load_warnings; the commands print them and list them in their JSON.
 GainsFile readGainsFile(const std::string& path, const GainsReadOptions& options = {});
 
+// The same in memory, for handing a design to another process (a campaign's MPI ranks): the text
+// writeGainsFile writes, and readGainsFile's reading of such a text (`label` names it in messages and
+// warnings). Every number is written in its shortest exact form, so a design read back equals the one
+// written, bit for bit.
+std::string gainsFileText(const GainsFile& gains);
+GainsFile parseGainsText(const std::string& text, const std::string& label, const GainsReadOptions& options = {});
+
 }  // namespace lpvfe::io
