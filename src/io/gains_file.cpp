@@ -126,62 +126,60 @@ std::vector<double> readVector(const TomlTable& table, const std::string& key) {
 
 // The whole file, as writeGainsFile writes it and readGains reads it.
 void writeGains(std::ostream& out, const GainsFile& g) {
-  {
-    out << "# lpvfe observer gains file: written by `lpvfe design`, read by analyze, estimate, simulate, codegen.\n"
-        << "# SI units. x_a = [z_s, z_s', z_us, z_us', alpha, w_m...], y = [z_def, z_s''], rho = F_ER (N).\n"
-        << "format = \"lpvfe-gains\"\nformat_version = " << kGainsFormatVersion << "\n"
-        << "software_version = " << quoted(g.software_version) << "\ncreated = " << quoted(g.created) << "\n"
-        << "# CRC-64 of the canonical content (io/gains_digest.h): readers refuse an edited file unless\n"
-        << "# --allow-edited-gains. Do not edit; redesign with `lpvfe design`.\n"
-        << "digest = " << quoted(gainsDigest(g)) << "\n\n";
-    const vehicle::VehicleParameters& v = g.vehicle;
-    out << "[vehicle]\nfile = " << quoted(g.vehicle_file) << "\nname = " << quoted(v.name) << "\nm_s = " << number(v.corner.m_s)
-        << "\nm_us = " << number(v.corner.m_us) << "\nk_s = " << number(v.corner.k_s) << "\nk_t = " << number(v.corner.k_t)
-        << "\nk_s3 = " << number(v.spring.k_s3) << "\nbump_stop_gap = " << number(v.spring.bump_stop_gap)
-        << "\nbump_stop_k = " << number(v.spring.bump_stop_k) << "\n\n";
-    const vehicle::DamperParameters& d = v.damper;
-    out << "[damper]\nk_nom = " << number(d.k_nom) << "\nc_nom = " << number(d.c_nom) << "\ntau = " << number(d.tau)
-        << "\nbeta1 = " << number(d.beta1) << "\nbeta2 = " << number(d.beta2) << "\nforce_max = " << limitText(d.force_max)
-        << "\nsmooth_sign_velocity = " << number(d.smooth_sign_velocity) << "\n\n";
-    out << "[road_model]\nkind = " << quoted(toName(g.road_model)) << "\nparameter = " << number(g.road_parameter)
-        << "  # sine: angular frequency, rad/s; first-order: corner, rad/s\n\n";
-    out << "[noise]\nz_def = " << number(g.noise_z_def) << "\nzs_ddot = " << number(g.noise_zs_ddot)
-        << "\nroad = " << number(g.noise_road) << "\ndamper_force = " << number(g.noise_force) << "\n\n";
-    out << "[design]\nscheduling = " << quoted(toName(g.scheduling)) << "\nobjective = " << quoted(toName(g.objective))
-        << "\nrho_max = " << number(g.rho_max) << "\nrho_eps = " << number(g.rho_eps) << "\ndecay_rate = " << number(g.decay_rate)
-        << "\nmax_pole_magnitude = " << number(g.max_pole_magnitude) << "\ntheta = " << number(g.theta);
-    if (g.pole_disk_center != 0.0) out << "\npole_disk_center = " << number(g.pole_disk_center);
-    if (g.min_damping_ratio != 0.0) out << "\nmin_damping_ratio = " << number(g.min_damping_ratio);
-    if (g.performance_output != PerformanceOutput::kAlpha)
-      out << "\nperformance_output = " << quoted(toName(g.performance_output))
-          << "  # the synthesis weighed every error state: trace_n and gamma_inf bound their channel, e_alpha's among them";
-    out << "\ntrace_n = " << number(g.trace_n) << "  # bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)"
-        << "\ngamma_inf = " << number(g.gamma_inf) << "  # bound on ||T_{e_alpha dw}||_inf, 1/m"
-        << "\ncertified_h2 = " << limitText(g.certified_h2) << "  # the delivered gains' own bound on ||T_{e_alpha nu}||_2 (a norm)"
-        << "\ncertified_hinf = " << limitText(g.certified_hinf) << "  # the delivered gains' own bound on ||T_{e_alpha dw}||_inf, 1/m"
-        << "\nsolver_status = " << quoted(g.solver_status) << "\nsolver_report = " << quoted(g.solver_report)
-        << "\nguarantee = " << quoted(g.guarantee) << "\n\n";
-    out << "[verification]\npoints = " << g.verification_points << "\nfailures_in_scope = " << g.verification_failures_in_scope
-        << "\nfailures_out_of_scope = " << g.verification_failures_out_of_scope
-        << "\nworst_abscissa_in_scope = " << number(g.verification_worst_abscissa) << "\n\n";
-    out << "[model]\nstates = " << g.states() << "\nalpha_index = " << g.alpha_index << "\n";
-    writeMatrix(out, "A0", g.A0);
-    writeMatrix(out, "A1", g.A1);
-    writeMatrix(out, "C0", g.C0);
-    writeMatrix(out, "C1", g.C1);
-    writeMatrix(out, "B_w", g.B_w);
-    writeMatrix(out, "B_nu", g.B_nu);
-    writeMatrix(out, "D_nu", g.D_nu);
-    out << "\n[gains]\n";
-    writeVector(out, "vertex_rho", g.vertex_rho);
-    writeMatrixList(out, "vertex_gain", g.vertex_gain);
-    out << "\n[discrete]\nmethod = \"foh\"\nsample_time = " << number(g.sample_time)
-        << "\ninterpolation_error = " << number(g.interpolation_error) << "\n";
-    writeVector(out, "rho_grid", g.rho_grid);
-    writeMatrixList(out, "phi", g.phi);
-    writeMatrixList(out, "gamma", g.gamma);
-    writeMatrixList(out, "gamma_ramp", g.gamma_ramp);
-  }
+  out << "# lpvfe observer gains file: written by `lpvfe design`, read by analyze, estimate, simulate, codegen.\n"
+      << "# SI units. x_a = [z_s, z_s', z_us, z_us', alpha, w_m...], y = [z_def, z_s''], rho = F_ER (N).\n"
+      << "format = \"lpvfe-gains\"\nformat_version = " << kGainsFormatVersion << "\n"
+      << "software_version = " << quoted(g.software_version) << "\ncreated = " << quoted(g.created) << "\n"
+      << "# CRC-64 of the canonical content (io/gains_digest.h): readers refuse an edited file unless\n"
+      << "# --allow-edited-gains. Do not edit; redesign with `lpvfe design`.\n"
+      << "digest = " << quoted(gainsDigest(g)) << "\n\n";
+  const vehicle::VehicleParameters& v = g.vehicle;
+  out << "[vehicle]\nfile = " << quoted(g.vehicle_file) << "\nname = " << quoted(v.name) << "\nm_s = " << number(v.corner.m_s)
+      << "\nm_us = " << number(v.corner.m_us) << "\nk_s = " << number(v.corner.k_s) << "\nk_t = " << number(v.corner.k_t)
+      << "\nk_s3 = " << number(v.spring.k_s3) << "\nbump_stop_gap = " << number(v.spring.bump_stop_gap)
+      << "\nbump_stop_k = " << number(v.spring.bump_stop_k) << "\n\n";
+  const vehicle::DamperParameters& d = v.damper;
+  out << "[damper]\nk_nom = " << number(d.k_nom) << "\nc_nom = " << number(d.c_nom) << "\ntau = " << number(d.tau)
+      << "\nbeta1 = " << number(d.beta1) << "\nbeta2 = " << number(d.beta2) << "\nforce_max = " << limitText(d.force_max)
+      << "\nsmooth_sign_velocity = " << number(d.smooth_sign_velocity) << "\n\n";
+  out << "[road_model]\nkind = " << quoted(toName(g.road_model)) << "\nparameter = " << number(g.road_parameter)
+      << "  # sine: angular frequency, rad/s; first-order: corner, rad/s\n\n";
+  out << "[noise]\nz_def = " << number(g.noise_z_def) << "\nzs_ddot = " << number(g.noise_zs_ddot)
+      << "\nroad = " << number(g.noise_road) << "\ndamper_force = " << number(g.noise_force) << "\n\n";
+  out << "[design]\nscheduling = " << quoted(toName(g.scheduling)) << "\nobjective = " << quoted(toName(g.objective))
+      << "\nrho_max = " << number(g.rho_max) << "\nrho_eps = " << number(g.rho_eps) << "\ndecay_rate = " << number(g.decay_rate)
+      << "\nmax_pole_magnitude = " << number(g.max_pole_magnitude) << "\ntheta = " << number(g.theta);
+  if (g.pole_disk_center != 0.0) out << "\npole_disk_center = " << number(g.pole_disk_center);
+  if (g.min_damping_ratio != 0.0) out << "\nmin_damping_ratio = " << number(g.min_damping_ratio);
+  if (g.performance_output != PerformanceOutput::kAlpha)
+    out << "\nperformance_output = " << quoted(toName(g.performance_output))
+        << "  # the synthesis weighed every error state: trace_n and gamma_inf bound their channel, e_alpha's among them";
+  out << "\ntrace_n = " << number(g.trace_n) << "  # bound on ||T_{e_alpha nu}||_2^2 (the paper's gamma_H2)"
+      << "\ngamma_inf = " << number(g.gamma_inf) << "  # bound on ||T_{e_alpha dw}||_inf, 1/m"
+      << "\ncertified_h2 = " << limitText(g.certified_h2) << "  # the delivered gains' own bound on ||T_{e_alpha nu}||_2 (a norm)"
+      << "\ncertified_hinf = " << limitText(g.certified_hinf) << "  # the delivered gains' own bound on ||T_{e_alpha dw}||_inf, 1/m"
+      << "\nsolver_status = " << quoted(g.solver_status) << "\nsolver_report = " << quoted(g.solver_report)
+      << "\nguarantee = " << quoted(g.guarantee) << "\n\n";
+  out << "[verification]\npoints = " << g.verification_points << "\nfailures_in_scope = " << g.verification_failures_in_scope
+      << "\nfailures_out_of_scope = " << g.verification_failures_out_of_scope
+      << "\nworst_abscissa_in_scope = " << number(g.verification_worst_abscissa) << "\n\n";
+  out << "[model]\nstates = " << g.states() << "\nalpha_index = " << g.alpha_index << "\n";
+  writeMatrix(out, "A0", g.A0);
+  writeMatrix(out, "A1", g.A1);
+  writeMatrix(out, "C0", g.C0);
+  writeMatrix(out, "C1", g.C1);
+  writeMatrix(out, "B_w", g.B_w);
+  writeMatrix(out, "B_nu", g.B_nu);
+  writeMatrix(out, "D_nu", g.D_nu);
+  out << "\n[gains]\n";
+  writeVector(out, "vertex_rho", g.vertex_rho);
+  writeMatrixList(out, "vertex_gain", g.vertex_gain);
+  out << "\n[discrete]\nmethod = \"foh\"\nsample_time = " << number(g.sample_time)
+      << "\ninterpolation_error = " << number(g.interpolation_error) << "\n";
+  writeVector(out, "rho_grid", g.rho_grid);
+  writeMatrixList(out, "phi", g.phi);
+  writeMatrixList(out, "gamma", g.gamma);
+  writeMatrixList(out, "gamma_ramp", g.gamma_ramp);
 }
 
 // Reads a parsed gains file; `path` names it in the result's source and its warnings.
