@@ -163,22 +163,24 @@ io::GainsFile DesignCache::get(const vehicle::VehicleParameters& vehicle, const 
   if (mine) {
     std::optional<io::GainsFile> gains;
     std::string error;
-    std::optional<detail::SharedDesign> shared;
-    if (exchange_) shared = exchange_->fetch(key.str());
-    if (shared) {
-      try {
+    // Whatever fails here (the design, the text from another rank, MPI itself) becomes the entry's error:
+    // the entry is always made ready, so no other case waits for it forever.
+    try {
+      std::optional<detail::SharedDesign> shared;
+      if (exchange_) shared = exchange_->fetch(key.str());
+      if (shared) {
         if (shared->error.empty()) gains = io::parseGainsText(shared->gains_text, "the design of " + vehicle_file + " from another MPI rank");
         else error = shared->error;
-      } catch (const std::exception& e) {
-        error = e.what();
+      } else {
+        try {
+          gains = lpv::defaultGains(vehicle, vehicle_file, road, sample_time, s, verification_threads_);
+        } catch (const std::exception& e) {
+          error = e.what();
+        }
+        if (exchange_) exchange_->publish(key.str(), gains ? detail::SharedDesign{io::gainsFileText(*gains), ""} : detail::SharedDesign{"", error});
       }
-    } else {
-      try {
-        gains = lpv::defaultGains(vehicle, vehicle_file, road, sample_time, s, verification_threads_);
-      } catch (const std::exception& e) {
-        error = e.what();
-      }
-      if (exchange_) exchange_->publish(key.str(), gains ? detail::SharedDesign{io::gainsFileText(*gains), ""} : detail::SharedDesign{"", error});
+    } catch (const std::exception& e) {
+      if (!gains) error = e.what();
     }
     std::lock_guard<std::mutex> lock(entry->mutex);
     entry->gains = std::move(gains);

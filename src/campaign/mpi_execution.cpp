@@ -163,6 +163,8 @@ class Master final : public DesignExchange {
       main_failure = std::current_exception();
       const std::lock_guard<std::mutex> lock(mutex_);
       pending_.clear();  // rank 0's case thread ends after its case
+      stopping_ = true;  // and does not wait for a design no rank will send now
+      changed_.notify_all();
     }
     own.join();
     if (own_failure) std::rethrow_exception(own_failure);
@@ -181,7 +183,8 @@ class Master final : public DesignExchange {
       ++made_by_rank_[0];
       return std::nullopt;
     }
-    changed_.wait(lock, [&] { return slot.ready; });  // another rank makes it
+    changed_.wait(lock, [&] { return slot.ready || stopping_; });  // another rank makes it
+    if (!slot.ready) return SharedDesign{"", "the campaign stopped before this design came from the rank making it"};
     return slot.design;
   }
 
@@ -290,6 +293,7 @@ class Master final : public DesignExchange {
   std::map<std::string, Slot> slots_;
   std::vector<std::size_t> made_by_rank_;
   std::vector<std::pair<int, std::string>> outbox_;  // (rank, design reply) for the main thread to send
+  bool stopping_ = false;  // the main thread failed: the run ends
 };
 
 // A rank other than 0: asks rank 0 for each design it needs.
