@@ -149,11 +149,12 @@ io::GainsFile DesignCache::get(const vehicle::VehicleParameters& vehicle, const 
   for (const double v : {s.rho_max, s.rho_eps, s.decay_rate, s.max_pole_magnitude, s.gamma_inf, s.gamma_inf_factor, s.theta, s.force_reference}) {
     key << '|' << keyText(v);
   }
+  const std::string name = key.str();
   std::shared_ptr<Entry> entry;
   bool mine = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto& slot = entries_[key.str()];
+    auto& slot = entries_[name];
     if (!slot) {
       slot = std::make_shared<Entry>();
       mine = true;
@@ -167,7 +168,7 @@ io::GainsFile DesignCache::get(const vehicle::VehicleParameters& vehicle, const 
     // the entry is always made ready, so no other case waits for it forever.
     try {
       std::optional<detail::SharedDesign> shared;
-      if (exchange_) shared = exchange_->fetch(key.str());
+      if (exchange_) shared = exchange_->fetch(name);
       if (shared) {
         if (shared->error.empty()) gains = io::parseGainsText(shared->gains_text, "the design of " + vehicle_file + " from another MPI rank");
         else error = shared->error;
@@ -177,7 +178,7 @@ io::GainsFile DesignCache::get(const vehicle::VehicleParameters& vehicle, const 
         } catch (const std::exception& e) {
           error = e.what();
         }
-        if (exchange_) exchange_->publish(key.str(), gains ? detail::SharedDesign{io::gainsFileText(*gains), ""} : detail::SharedDesign{"", error});
+        if (exchange_) exchange_->publish(name, gains ? detail::SharedDesign{io::gainsFileText(*gains), ""} : detail::SharedDesign{"", error});
       }
     } catch (const std::exception& e) {
       if (!gains) error = e.what();

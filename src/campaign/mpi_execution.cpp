@@ -113,18 +113,18 @@ void sendRecord(std::size_t index, const std::string& record) {
 // Rank 0: hands out cases, collects records and keeps the design registry on its main thread, which does
 // all of rank 0's MPI (FUNNELED), while its own cases run on a second thread. So rank 0 answers within a
 // couple of milliseconds, not after its own current case: a rank asking for a design no longer waits for
-// that case on top of the design, a large record (a rendezvous send, above MPI's eager limit) does not
-// hold its sender, and the ranks' queues are refilled as soon as a record comes.
+// that case on top of the design, and the ranks' queues are refilled as soon as a record comes (a record
+// is about 2.5 KB, sent eagerly; one above MPI's eager limit would otherwise hold its sender too).
 class Master final : public DesignExchange {
  public:
   Master(const MpiWorld& world, const std::vector<std::size_t>& todo, const StoreCase& store)
-      : store_(store), pending_(todo.begin(), todo.end()), made_by_rank_(static_cast<std::size_t>(world.size), 0) {
+      : ranks_(world.size), store_(store), pending_(todo.begin(), todo.end()), made_by_rank_(static_cast<std::size_t>(world.size), 0) {
     for (int depth = 0; depth < 2; ++depth) {
       for (int rank = 1; rank < world.size; ++rank) give(rank);
     }
   }
 
-  void run(const RunCase& run_case, int ranks) {
+  void run(const RunCase& run_case) {
     std::exception_ptr own_failure, main_failure;
     bool own_done = false;
     // Rank 0's own cases: taken from the same queue as the other ranks' (dynamic load balancing).
@@ -169,7 +169,7 @@ class Master final : public DesignExchange {
     own.join();
     if (own_failure) std::rethrow_exception(own_failure);
     if (main_failure) std::rethrow_exception(main_failure);
-    for (int rank = 1; rank < ranks; ++rank) {
+    for (int rank = 1; rank < ranks_; ++rank) {
       check(MPI_Send(nullptr, 0, MPI_UNSIGNED_LONG_LONG, rank, kTagStop, MPI_COMM_WORLD), "send");
     }
   }
@@ -285,8 +285,9 @@ class Master final : public DesignExchange {
     return true;
   }
 
+  const int ranks_;
   const StoreCase& store_;
-  mutable std::mutex mutex_;  // guards everything below but made_by_rank_'s reads at the end
+  mutable std::mutex mutex_;  // guards everything below (the main thread and rank 0's case thread share it)
   std::condition_variable changed_;
   std::deque<std::size_t> pending_;
   std::size_t outstanding_ = 0;  // cases handed to other ranks whose record has not come back
@@ -338,8 +339,8 @@ MpiSession::MpiSession() {
   MPI_Initialized(&initialised);
   if (!initialised) {
     int provided = 0;
-    // Only the main thread calls MPI (FUNNELED): a rank's cases, and the design requests in them, run on
-    // that thread.
+    // Only the main thread calls MPI (FUNNELED): the other ranks run their cases, and the design requests
+    // in them, on that thread; rank 0 runs its own cases on a second thread that never calls MPI (Master).
     check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "init");
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &world_.rank);
@@ -358,7 +359,7 @@ MpiDesignCount mpiMaster(const MpiWorld& world, const std::vector<std::size_t>& 
                          DesignCache& designs) {
   Master master(world, todo, store);
   const ExchangeScope scope(designs, master);
-  master.run(run, world.size);
+  master.run(run);
   return MpiDesignCount{master.madeByRank()};
 }
 
