@@ -31,6 +31,22 @@ void BM_LpvObserverStep(benchmark::State& state) {
   state.counters["corner_steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// What a run pays once before its first step: the observer built from the gains. The first build of a gains
+// file and options fits the compact schedule and checks it against the table (FirstBuild: a new tolerance
+// each time, so every build misses the memo); every later observer of the same gains and options, as each
+// campaign case, coupled corner and `estimate` corner makes, shares that build (Construction).
+void BM_LpvObserverFirstBuild(benchmark::State& state) {
+  lpvfe::estimation::LpvObserverOptions options;
+  for (auto _ : state) {
+    options.smooth_tolerance = std::nextafter(options.smooth_tolerance, 1.0);
+    benchmark::DoNotOptimize(lpvfe::estimation::LpvObserver(gains(), options));
+  }
+}
+
+void BM_LpvObserverConstruction(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(lpvfe::estimation::LpvObserver(gains()));
+}
+
 void BM_CoupledFullVehicleStep(benchmark::State& state) {
   lpvfe::estimation::CoupledCornerObservers observers(gains(), lpvfe::vehicle::FullVehicleParameters{});
   std::array<lpvfe::estimation::SensorSample, 4> samples{};
@@ -111,6 +127,8 @@ void BM_BareWholeStep(benchmark::State& state) {
 }
 
 BENCHMARK(BM_LpvObserverStep);
+BENCHMARK(BM_LpvObserverFirstBuild)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LpvObserverConstruction)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LibraryWholeStep);
 BENCHMARK(BM_BareWholeStep);
 BENCHMARK(BM_CoupledFullVehicleStep);

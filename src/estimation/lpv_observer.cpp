@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <list>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -83,6 +86,90 @@ Eigen::MatrixXd scheduleMatrix(const lpvfe_lpv_design& d, unsigned k, double rho
     }
   }
   return m;
+}
+
+// The built tables of the last few distinct gains: a campaign builds an observer per case from the design it
+// shares with many cases, a coupled full vehicle four from one gains file, `estimate` one per corner; the
+// compact schedule's fit and checks (two spectral radii at every grid point and interval midpoint) cost
+// about 0.5 ms a build (bench/estimator_bench BM_LpvObserverConstruction), five times the steps of a
+// 1 s drive. A hit needs every input of the build bit for bit equal: the tables and segments, the kernel
+// design before the fit (its pointers aside), the bound's decay rate and sample time, the fit's tolerance
+// and whether it was asked for. So it returns exactly the tables a new build would make, and sharing them
+// is what copies of an observer already do (the tables are immutable once built). Thread-safe.
+class TablesMemo {
+ public:
+  struct Inputs {
+    const LpvObserver::Tables* unfitted;  // the tables before the fit
+    double decay_rate, sample_time, tolerance;
+    bool smooth;
+  };
+
+  std::shared_ptr<const LpvObserver::Tables> find(const Inputs& in) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (auto entry = entries_.begin(); entry != entries_.end(); ++entry) {
+      if (!matches(*entry, in)) continue;
+      entries_.splice(entries_.begin(), entries_, entry);  // most recently used first
+      return entries_.front().tables;
+    }
+    return nullptr;
+  }
+
+  void insert(const Inputs& in, std::shared_ptr<const LpvObserver::Tables> tables, const lpvfe_lpv_design& unfitted) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    entries_.push_front(Entry{std::move(tables), withoutPointers(unfitted), in.decay_rate, in.sample_time, in.tolerance, in.smooth});
+    if (entries_.size() > kCapacity) entries_.pop_back();
+  }
+
+  // The design's values, its pointers into the tables cleared (the tables are compared on their own).
+  static lpvfe_lpv_design withoutPointers(lpvfe_lpv_design d) {
+    d.grid = d.phi = d.gamma = d.gamma_ramp = nullptr;
+    d.segments = nullptr;
+    d.column_position = d.row_varying = nullptr;
+    d.smooth_segments = nullptr;
+    d.smooth_blocks = nullptr;
+    return d;
+  }
+
+ private:
+  // A few designs at once (robustness.toml has 3); an entry holds at most the tables of a 65,535-point grid.
+  static constexpr std::size_t kCapacity = 8;
+  struct Entry {
+    std::shared_ptr<const LpvObserver::Tables> tables;
+    lpvfe_lpv_design unfitted;  // withoutPointers
+    double decay_rate, sample_time, tolerance;
+    bool smooth;
+  };
+
+  template <class T>
+  static bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+  }
+  static bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+  static bool matches(const Entry& e, const Inputs& in) {
+    const LpvObserver::Tables& t = *e.tables;
+    const LpvObserver::Tables& u = *in.unfitted;
+    if (e.smooth != in.smooth || !sameBits(e.decay_rate, in.decay_rate) || !sameBits(e.sample_time, in.sample_time) ||
+        !sameBits(e.tolerance, in.tolerance) || !sameBits(t.grid, u.grid) || !sameBits(t.phi, u.phi) ||
+        !sameBits(t.gamma, u.gamma) || !sameBits(t.gamma_ramp, u.gamma_ramp) || t.segments.size() != u.segments.size()) {
+      return false;
+    }
+    for (std::size_t k = 0; k < t.segments.size(); ++k) {
+      const lpvfe_segment &a = t.segments[k], &b = u.segments[k];
+      if (a.first != b.first || a.last != b.last || a.frozen != b.frozen) return false;
+    }
+    // Byte for byte: the design is a C struct of numbers (padding can only make a miss, never a false hit).
+    const lpvfe_lpv_design unfitted = withoutPointers(u.design);
+    return std::memcmp(&e.unfitted, &unfitted, sizeof unfitted) == 0;
+  }
+
+  std::mutex mutex_;
+  std::list<Entry> entries_;
+};
+
+TablesMemo& tablesMemo() {
+  static TablesMemo memo;
+  return memo;
 }
 
 }  // namespace
@@ -375,12 +462,19 @@ LpvObserver::LpvObserver(const io::GainsFile& gains, const LpvObserverOptions& o
   d.alpha_min = options.alpha_min;
   d.alpha_max = options.alpha_max;
   d.smooth = 0;
-  if (options.smooth_schedule) {
-    buildSmoothSchedule(*tables, gains, options.smooth_tolerance);
+  const TablesMemo::Inputs inputs{tables.get(), gains.decay_rate, gains.sample_time, options.smooth_tolerance, options.smooth_schedule};
+  if (std::shared_ptr<const Tables> built = tablesMemo().find(inputs)) {
+    tables_ = std::move(built);
   } else {
-    tables->report.reason = "off (LpvObserverOptions::smooth_schedule)";
+    const lpvfe_lpv_design unfitted = d;
+    if (options.smooth_schedule) {
+      buildSmoothSchedule(*tables, gains, options.smooth_tolerance);
+    } else {
+      tables->report.reason = "off (LpvObserverOptions::smooth_schedule)";
+    }
+    tables_ = std::move(tables);
+    tablesMemo().insert(inputs, tables_, unfitted);
   }
-  tables_ = std::move(tables);
   reset();
 }
 

@@ -135,5 +135,44 @@ TEST(LpvObserver, HoldsAlphaInTheFrozenBandAndResetReproducesTheRun) {
   }
 }
 
+// The built tables are memoised (lpv_observer.cpp): equal gains and options share one build, and any
+// difference in an input makes a new one. A fresh build after eviction runs bit for bit as the shared one.
+TEST(LpvObserver, ObserversOfEqualGainsShareOneBuildAndAnyChangeMakesANewOne) {
+  sim::Scenario s = scenario(sim::PlantModel::kQuarterCarNonlinear, 2.0);
+  const io::GainsFile gains = gainsFor(io::loadVehicle(s.vehicle), 6.9);
+  const io::GainsFile copy = gains;  // another object, the same content
+  const LpvObserver first(gains), second(copy);
+  ASSERT_TRUE(first.schedule().smooth) << first.schedule().reason;
+  EXPECT_EQ(first.kernelDesign().phi, second.kernelDesign().phi);
+  EXPECT_EQ(first.kernelDesign().smooth_blocks, second.kernelDesign().smooth_blocks);
+
+  io::GainsFile changed = gains;
+  changed.phi[3](0, 0) = std::nextafter(changed.phi[3](0, 0), 1e9);  // one table entry by one ulp
+  const LpvObserver other(changed);
+  EXPECT_NE(other.kernelDesign().phi, first.kernelDesign().phi);
+  const int n = gains.states();
+  EXPECT_EQ(other.kernelDesign().phi[3 * n * n], changed.phi[3](0, 0));
+
+  LpvObserverOptions bounds;
+  bounds.alpha_max = 1.1;  // an option that only the kernel design holds
+  const LpvObserver bounded(gains, bounds);
+  EXPECT_NE(bounded.kernelDesign().phi, first.kernelDesign().phi);
+  EXPECT_EQ(bounded.kernelDesign().alpha_max, 1.1);
+
+  // Evict the shared build (the memo holds 8) and build again: new tables, the same run.
+  for (int i = 1; i <= 9; ++i) {
+    LpvObserverOptions evict;
+    evict.smooth_tolerance = 1e-6 * (1.0 + 0.01 * i);
+    const LpvObserver filler(gains, evict);
+  }
+  LpvObserver rebuilt(gains), shared(first);
+  EXPECT_NE(rebuilt.kernelDesign().phi, first.kernelDesign().phi);
+  const io::TimeSeries run = sim::simulatePlant(s);
+  for (std::size_t k = 0; k < run.rows(); ++k) {
+    const SensorSample sample{run.column("z_def")[k], run.column("zs_ddot")[k], run.column("d_c")[k]};
+    ASSERT_EQ(rebuilt.step(sample).alpha_hat, shared.step(sample).alpha_hat) << k;
+  }
+}
+
 }  // namespace
 }  // namespace lpvfe::estimation

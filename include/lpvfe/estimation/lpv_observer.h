@@ -133,8 +133,11 @@ class LpvObserver final : public FaultEstimator {
   // Phi (n x n), Gamma and GammaRamp (n x 3; an unused column is 0).
   void scheduleAt(double rho, Matrix& phi, InputMatrix& gamma, InputMatrix& gamma_ramp) const;
 
+  // The tables and segments the design points into: built once, immutable, shared by copies of the observer
+  // and by observers built from the same gains and options (a memo in lpv_observer.cpp).
+  struct Tables;
+
  private:
-  struct Tables;  // the tables and segments the design points into
   static void buildSmoothSchedule(Tables& t, const io::GainsFile& gains, double tolerance);
 
   vehicle::VehicleParameters vehicle_;
