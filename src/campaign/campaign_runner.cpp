@@ -534,7 +534,16 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   detail::PlantPrefetch* plants = nullptr;  // set for the local threads below
   const detail::RunCase run = [&](std::size_t index) { return runCaseWith(c, c.cases[index], designs, {}, plants).dump(); };
   if (mpi.active() && world.rank != 0) {
-    detail::mpiWorker(run, designs);
+    // The plants of the cases this rank holds, simulated while it waits for a design (mpi_execution.h).
+    // One thread: the rank runs its cases, and its waits, on its main thread.
+    std::vector<std::size_t> held;
+    std::atomic<std::size_t> running{0};  // the slot of `held` whose case runs (its plant may come ahead too)
+    detail::PlantPrefetch prefetch(c, held, running, 32);
+    plants = &prefetch;
+    detail::mpiWorker(run, designs,
+                      detail::WorkerPrefetch{[&held](std::size_t index) { held.push_back(index); },
+                                             [&running](std::size_t slot) { running = slot; },
+                                             [&prefetch] { return prefetch.prefetchOne(); }, [&prefetch] { return prefetch.used(); }});
     return io::Json::object();
   }
 
@@ -564,7 +573,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
 
   int jobs = 1;
   std::size_t plants_ahead = 0;
-  std::optional<detail::MpiDesignCount> mpi_designs;
+  std::optional<detail::MpiRunCounts> mpi_designs;
   if (mpi.active() && world.size > 1) {
     try {
       mpi_designs = detail::mpiMaster(world, todo, run, store, designs);
@@ -620,12 +629,16 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
     for (const std::size_t n : mpi_designs->made_by_rank) made += n;
     summary["designs"] = made;
     summary["designs_by_rank"] = mpi_designs->made_by_rank;
+    plants_ahead = mpi_designs->plants_ahead;  // the other ranks' (rank 0's own cases simulate when they run)
   } else {
     summary["designs"] = designs.designs();
   }
   summary["plants_ahead"] = plants_ahead;  // cases whose plant an idle worker simulated while a design was made
   summary["workers"] = jobs;
   summary["mpi_ranks"] = mpi.active() ? world.size : 0;
+  // Part of wall_seconds: MPI's start-up on rank 0 (Open MPI's default transport probing takes about
+  // 0.2 s of it on one node; docs/campaigns.md, "MPI: measured").
+  summary["mpi_init_seconds"] = mpi.initSeconds();
   summary["wall_seconds"] = wall;
   summary["cases_per_second"] = wall > 0.0 ? static_cast<double>(todo.size()) / wall : 0.0;
   summary["tables"] = {{"cases", (fs::path(options.out) / "cases.csv").string()}, {"roc", (fs::path(options.out) / "roc.csv").string()},

@@ -49,6 +49,8 @@ constexpr int kTagWork = 1, kTagStop = 2, kTagResult = 3;
 constexpr int kTagDesignAsk = 4;    // rank -> 0: the design's key
 constexpr int kTagDesignMade = 5;   // rank -> 0: the key, then the design (as designMessage)
 constexpr int kTagDesignReply = 6;  // 0 -> rank: kMakeItReply, or the design (as designMessage)
+constexpr int kTagMoreWork = 7;     // rank -> 0 (empty): it waits for a design, a case more to simulate ahead
+constexpr int kTagWorkerDone = 8;   // rank -> 0, after the stop: its plants simulated ahead (unsigned long long)
 const std::string kMakeItReply = "M";  // "make it yourself, then send it"; a design message starts with G or E
 
 void check(int code, const char* what) {
@@ -118,8 +120,12 @@ void sendRecord(std::size_t index, const std::string& record) {
 class Master final : public DesignExchange {
  public:
   Master(const MpiWorld& world, const std::vector<std::size_t>& todo, const StoreCase& store)
-      : ranks_(world.size), store_(store), pending_(todo.begin(), todo.end()), made_by_rank_(static_cast<std::size_t>(world.size), 0) {
-    for (int depth = 0; depth < 2; ++depth) {
+      : ranks_(world.size),
+        store_(store),
+        pending_(todo.begin(), todo.end()),
+        holding_(static_cast<std::size_t>(world.size), 0),
+        made_by_rank_(static_cast<std::size_t>(world.size), 0) {
+    for (std::size_t depth = 0; depth < kAhead; ++depth) {
       for (int rank = 1; rank < world.size; ++rank) give(rank);
     }
   }
@@ -172,7 +178,14 @@ class Master final : public DesignExchange {
     for (int rank = 1; rank < ranks_; ++rank) {
       check(MPI_Send(nullptr, 0, MPI_UNSIGNED_LONG_LONG, rank, kTagStop, MPI_COMM_WORLD), "send");
     }
+    for (int rank = 1; rank < ranks_; ++rank) {
+      unsigned long long ahead = 0;
+      check(MPI_Recv(&ahead, 1, MPI_UNSIGNED_LONG_LONG, rank, kTagWorkerDone, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "receive");
+      plants_ahead_ += static_cast<std::size_t>(ahead);
+    }
   }
+
+  std::size_t plantsAhead() const { return plants_ahead_; }
 
   // Rank 0's own designs (called on its case thread).
   std::optional<SharedDesign> fetch(const std::string& key) override {
@@ -216,6 +229,7 @@ class Master final : public DesignExchange {
       index = pending_.front();
       pending_.pop_front();
       ++outstanding_;
+      ++holding_[static_cast<std::size_t>(rank)];
     }
     check(MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, rank, kTagWork, MPI_COMM_WORLD), "send");
   }
@@ -250,12 +264,17 @@ class Master final : public DesignExchange {
     if (status.MPI_TAG == kTagResult) {
       unsigned long long index = 0;
       std::memcpy(&index, message.data(), sizeof index);
+      bool refill = false;
       {
         const std::lock_guard<std::mutex> lock(mutex_);
         --outstanding_;
+        // Back to two ahead, but not beyond: a rank holding cases lent while it waited for a design runs
+        // them down first (refilling it for every record kept it that far ahead to the run's end, while
+        // rank 0 ran out of cases: measured on quick.toml, rank 0 idle for the last 0.2 s).
+        refill = --holding_[static_cast<std::size_t>(from)] < kAhead;
       }
       store_(static_cast<std::size_t>(index), message.substr(sizeof index));
-      give(from);
+      if (refill) give(from);
     } else if (status.MPI_TAG == kTagDesignAsk) {
       std::string reply;
       {
@@ -272,6 +291,8 @@ class Master final : public DesignExchange {
         }
       }
       if (!reply.empty()) send(reply, from, kTagDesignReply);
+    } else if (status.MPI_TAG == kTagMoreWork) {
+      give(from);  // nothing when the queue is empty: the rank asks once, and does not wait for an answer
     } else if (status.MPI_TAG == kTagDesignMade) {
       std::size_t at = 0;
       const std::string key = takeField(message, at);
@@ -290,25 +311,85 @@ class Master final : public DesignExchange {
   mutable std::mutex mutex_;  // guards everything below (the main thread and rank 0's case thread share it)
   std::condition_variable changed_;
   std::deque<std::size_t> pending_;
+  static constexpr std::size_t kAhead = 2;  // cases a rank holds: the one it runs and one queued
   std::size_t outstanding_ = 0;  // cases handed to other ranks whose record has not come back
+  std::vector<std::size_t> holding_;  // per rank: its share of outstanding_
   std::map<std::string, Slot> slots_;
   std::vector<std::size_t> made_by_rank_;
   std::vector<std::pair<int, std::string>> outbox_;  // (rank, design reply) for the main thread to send
   bool stopping_ = false;  // the main thread failed: the run ends
+  std::size_t plants_ahead_ = 0;  // main thread only: the other ranks' counts, after the stop
+};
+
+// The cases a rank other than 0 holds: those rank 0 sent, received as they come (main thread only).
+class WorkerQueue {
+ public:
+  explicit WorkerQueue(const WorkerPrefetch& prefetch) : prefetch_(prefetch) {}
+
+  // The next case to run, received slot and index; nullopt at rank 0's stop.
+  std::optional<std::pair<std::size_t, std::size_t>> next() {
+    if (held_.empty()) {
+      MPI_Status status;
+      unsigned long long index = 0;
+      check(MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status), "receive");
+      if (status.MPI_TAG == kTagStop) return std::nullopt;
+      hold(static_cast<std::size_t>(index));
+    }
+    const std::size_t index = held_.front();
+    held_.pop_front();
+    return std::make_pair(started_++, index);
+  }
+
+  // While this rank waits for a design: takes the cases that came, simulates one held case's plant ahead,
+  // or asks rank 0 for one more case; false when there is nothing to do but wait.
+  bool workWhileWaiting() {
+    for (int flag = 1; flag;) {
+      MPI_Status status;
+      check(MPI_Iprobe(0, kTagWork, MPI_COMM_WORLD, &flag, &status), "probe");
+      if (!flag) break;
+      unsigned long long index = 0;
+      check(MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "receive");
+      hold(static_cast<std::size_t>(index));
+    }
+    if (prefetch_.prefetch && prefetch_.prefetch()) return true;
+    if (prefetch_.prefetch && !asked_ && held_.size() < WorkerPrefetch::kLentCases) {
+      check(MPI_Send(nullptr, 0, MPI_CHAR, 0, kTagMoreWork, MPI_COMM_WORLD), "send");
+      asked_ = true;  // until a case comes (rank 0 may have none left: then it does not answer)
+    }
+    return false;
+  }
+
+  void starting(std::size_t slot) const {
+    if (prefetch_.starting) prefetch_.starting(slot);
+  }
+
+ private:
+  void hold(std::size_t index) {
+    held_.push_back(index);
+    asked_ = false;
+    if (prefetch_.received) prefetch_.received(index);
+  }
+
+  const WorkerPrefetch& prefetch_;
+  std::deque<std::size_t> held_;
+  std::size_t started_ = 0;
+  bool asked_ = false;  // a kTagMoreWork is unanswered
 };
 
 // A rank other than 0: asks rank 0 for each design it needs.
 class WorkerExchange final : public DesignExchange {
  public:
+  explicit WorkerExchange(WorkerQueue& queue) : queue_(queue) {}
+
   std::optional<SharedDesign> fetch(const std::string& key) override {
     send(key, 0, kTagDesignAsk);
-    // The reply can take as long as the design rank 0 or another rank is making: poll without spinning a
-    // core (Open MPI's blocking probe busy-waits), at a millisecond's latency.
+    // The reply can take as long as the design rank 0 or another rank is making: work meanwhile, or poll
+    // without spinning a core (Open MPI's blocking probe busy-waits), at a millisecond's latency.
     MPI_Status status;
     for (int flag = 0;;) {
       check(MPI_Iprobe(0, kTagDesignReply, MPI_COMM_WORLD, &flag, &status), "probe");
       if (flag) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      if (!queue_.workWhileWaiting()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     const std::string reply = receive(status);
     if (reply == kMakeItReply) return std::nullopt;
@@ -320,6 +401,9 @@ class WorkerExchange final : public DesignExchange {
     putField(message, key);
     send(message + designMessage(design), 0, kTagDesignMade);
   }
+
+ private:
+  WorkerQueue& queue_;
 };
 
 // Sets a cache's exchange for a scope.
@@ -341,7 +425,9 @@ MpiSession::MpiSession() {
     int provided = 0;
     // Only the main thread calls MPI (FUNNELED): the other ranks run their cases, and the design requests
     // in them, on that thread; rank 0 runs its own cases on a second thread that never calls MPI (Master).
+    const auto start = std::chrono::steady_clock::now();
     check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "init");
+    init_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &world_.rank);
   MPI_Comm_size(MPI_COMM_WORLD, &world_.size);
@@ -355,24 +441,25 @@ MpiSession::~MpiSession() {
   if (!finalised) MPI_Finalize();
 }
 
-MpiDesignCount mpiMaster(const MpiWorld& world, const std::vector<std::size_t>& todo, const RunCase& run, const StoreCase& store,
-                         DesignCache& designs) {
+MpiRunCounts mpiMaster(const MpiWorld& world, const std::vector<std::size_t>& todo, const RunCase& run, const StoreCase& store,
+                       DesignCache& designs) {
   Master master(world, todo, store);
   const ExchangeScope scope(designs, master);
   master.run(run);
-  return MpiDesignCount{master.madeByRank()};
+  return MpiRunCounts{master.madeByRank(), master.plantsAhead()};
 }
 
-void mpiWorker(const RunCase& run, DesignCache& designs) {
-  WorkerExchange exchange;
+void mpiWorker(const RunCase& run, DesignCache& designs, const WorkerPrefetch& prefetch) {
+  WorkerQueue queue(prefetch);
+  WorkerExchange exchange(queue);
   const ExchangeScope scope(designs, exchange);
-  for (;;) {
-    MPI_Status status;
-    unsigned long long index = 0;
-    check(MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &status), "receive");
-    if (status.MPI_TAG == kTagStop) return;
-    sendRecord(static_cast<std::size_t>(index), run(static_cast<std::size_t>(index)));
+  while (const auto next = queue.next()) {
+    const auto [slot, index] = *next;
+    queue.starting(slot);
+    sendRecord(index, run(index));
   }
+  const unsigned long long ahead = prefetch.used ? prefetch.used() : 0;
+  check(MPI_Send(&ahead, 1, MPI_UNSIGNED_LONG_LONG, 0, kTagWorkerDone, MPI_COMM_WORLD), "send");
 }
 
 void mpiAbort(int code) {
@@ -384,10 +471,10 @@ void mpiAbort(int code) {
 
 MpiSession::MpiSession() {}
 MpiSession::~MpiSession() {}
-MpiDesignCount mpiMaster(const MpiWorld&, const std::vector<std::size_t>&, const RunCase&, const StoreCase&, DesignCache&) {
+MpiRunCounts mpiMaster(const MpiWorld&, const std::vector<std::size_t>&, const RunCase&, const StoreCase&, DesignCache&) {
   throw std::logic_error("mpiMaster: built without MPI");
 }
-void mpiWorker(const RunCase&, DesignCache&) { throw std::logic_error("mpiWorker: built without MPI"); }
+void mpiWorker(const RunCase&, DesignCache&, const WorkerPrefetch&) { throw std::logic_error("mpiWorker: built without MPI"); }
 void mpiAbort(int code) { std::exit(code); }
 
 #endif

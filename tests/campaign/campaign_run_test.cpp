@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -241,6 +242,13 @@ TEST(CampaignRun, MpiTwoRanksEqualTheLocalRun) {
   ASSERT_EQ(runUnderMpi(2, kTiny, "--quiet --json", mpi), 0) << text(mpi.string() + ".err");
   const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));  // exactly one object: rank 0's
   EXPECT_EQ(summary["mpi_ranks"], 2);
+  // A rank that waits for a design simulates its cases' plants meanwhile (which rank waits is a race), and
+  // the cases that ran on one are counted; the files below are the local run's either way.
+  EXPECT_LE(summary["plants_ahead"].get<int>(), summary["cases"].get<int>()) << summary.dump();
+  EXPECT_GT(summary["mpi_init_seconds"].get<double>(), 0.0) << summary.dump();
+  EXPECT_LT(summary["mpi_init_seconds"].get<double>(), summary["wall_seconds"].get<double>()) << summary.dump();
+  std::printf("[mpi] plants_ahead %d of %d cases, MPI_Init %.3f s of %.3f s\n", summary["plants_ahead"].get<int>(),
+              summary["cases"].get<int>(), summary["mpi_init_seconds"].get<double>(), summary["wall_seconds"].get<double>());
   EXPECT_TRUE(fs::is_regular_file(mpi / "index.html")) << "the campaign command draws its page";
   EXPECT_EQ(text(mpi / "cases.csv"), text(reference() / "cases.csv"));
   EXPECT_EQ(text(mpi / "roc.csv"), text(reference() / "roc.csv"));
