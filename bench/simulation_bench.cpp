@@ -15,6 +15,7 @@
 
 #include "bench_design.h"
 #include "lpvfe/estimation/estimator_factory.h"
+#include "lpvfe/io/batch_allocator.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/sim/estimation_run.h"
 #include "lpvfe/sim/plant_simulation.h"
@@ -127,4 +128,13 @@ BENCHMARK(BM_FullVehiclePlantCoupledLpv)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// The allocator as the lpvfe command sets it (io/batch_allocator.h): a case's columns reuse the memory
+// the previous case freed instead of faulting it in again, as in a campaign or a run of `lpvfe simulate`.
+int main(int argc, char** argv) {
+  lpvfe::io::useBatchAllocator();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "error_json.h"
+#include "lpvfe/io/batch_allocator.h"
 #include "lpvfe/io/data_directory.h"
 #include "lpvfe/io/temporary_registry.h"
 #include "lpvfe/version.h"
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   lpvfe::io::setDataDirectory(lpvfe::io::executableDataDirectory());
   // SIGINT/SIGTERM remove the temporaries of the outputs being written (io/temporary_registry.h).
   lpvfe::io::installSignalCleanup();
+  // Freed memory stays for the next case or run instead of being faulted in again (io/batch_allocator.h).
+  lpvfe::io::useBatchAllocator();
   lpvfe::cli::registerCommands(app);
   try {
     app.parse(argc, argv);
