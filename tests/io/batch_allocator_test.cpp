@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,20 +39,27 @@ long faultsOfOneRun(std::size_t blocks, std::size_t bytes) {
   return minorFaults() - before;
 }
 
+// Sets (or, with nullptr, removes) an environment variable for a scope.
 struct ScopedEnvironment {
   ScopedEnvironment(const char* name, const char* value) : name_(name) {
     if (const char* old = std::getenv(name)) saved_ = old;
-    setenv(name, value, 1);
+    if (value) setenv(name, value, 1);
+    else unsetenv(name);
   }
   ~ScopedEnvironment() {
-    if (saved_.empty()) unsetenv(name_);
-    else setenv(name_, saved_.c_str(), 1);
+    if (saved_) setenv(name_, saved_->c_str(), 1);
+    else unsetenv(name_);
   }
+  ScopedEnvironment(const ScopedEnvironment&) = delete;
+  ScopedEnvironment& operator=(const ScopedEnvironment&) = delete;
   const char* name_;
-  std::string saved_;
+  std::optional<std::string> saved_;
 };
 
 TEST(BatchAllocator, LeavesTheUsersOwnAllocatorSettingsAlone) {
+  // Whatever the machine's environment sets, the test sets its own.
+  const ScopedEnvironment no_trim("MALLOC_TRIM_THRESHOLD_", nullptr), no_mmap("MALLOC_MMAP_THRESHOLD_", nullptr),
+      no_pad("MALLOC_TOP_PAD_", nullptr), no_max("MALLOC_MMAP_MAX_", nullptr);
   {
     const ScopedEnvironment user("MALLOC_TRIM_THRESHOLD_", "1000000");
     EXPECT_EQ(useBatchAllocator(), BatchAllocator::kUserSettings);
@@ -68,7 +76,9 @@ TEST(BatchAllocator, AFreedRunsMemoryIsReusedWithoutPageFaults) {
   // 8 blocks of 2 MiB (above glibc's default 128 KiB mmap threshold: by default each is unmapped when
   // freed and faulted in again, 512 pages a block: measured here, 4,096 of 4,096 pages on the second run),
   // as a full vehicle's columns of a long drive.
-  if (useBatchAllocator() != BatchAllocator::kApplied) GTEST_SKIP() << "not glibc's allocator (a sanitizer's?)";
+  if (useBatchAllocator() != BatchAllocator::kApplied) {
+    GTEST_SKIP() << "the policy is not applied here: not glibc's allocator (a sanitizer's), or the environment sets it";
+  }
   constexpr std::size_t kBlocks = 8, kBytes = 2u << 20;
   const long pages = static_cast<long>(kBlocks * kBytes / 4096);
   faultsOfOneRun(kBlocks, kBytes);  // the first run faults its pages in
