@@ -8,9 +8,10 @@
 // Counter "sim_s_per_cpu_s": simulated seconds per CPU second (per core).
 #include <benchmark/benchmark.h>
 
+#include "command_allocator_main.h"
+
 #include "lpvfe/campaign/campaign_file.h"
 #include "lpvfe/campaign/campaign_runner.h"
-#include "lpvfe/io/batch_allocator.h"
 #include "lpvfe/io/vehicle_file.h"
 
 namespace {
@@ -55,13 +56,4 @@ BENCHMARK(BM_CampaignCase_IsoLpv)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-// The allocator as the lpvfe command sets it (io/batch_allocator.h): a case's columns reuse the memory
-// the previous case freed instead of faulting it in again, as in a campaign or a run of `lpvfe simulate`.
-int main(int argc, char** argv) {
-  lpvfe::io::useBatchAllocator();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return lpvfe::bench::runWithTheCommandsAllocator(argc, argv); }

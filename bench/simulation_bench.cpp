@@ -14,8 +14,8 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_design.h"
+#include "command_allocator_main.h"
 #include "lpvfe/estimation/estimator_factory.h"
-#include "lpvfe/io/batch_allocator.h"
 #include "lpvfe/io/vehicle_file.h"
 #include "lpvfe/sim/estimation_run.h"
 #include "lpvfe/sim/plant_simulation.h"
@@ -128,13 +128,4 @@ BENCHMARK(BM_FullVehiclePlantCoupledLpv)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-// The allocator as the lpvfe command sets it (io/batch_allocator.h): a case's columns reuse the memory
-// the previous case freed instead of faulting it in again, as in a campaign or a run of `lpvfe simulate`.
-int main(int argc, char** argv) {
-  lpvfe::io::useBatchAllocator();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return lpvfe::bench::runWithTheCommandsAllocator(argc, argv); }

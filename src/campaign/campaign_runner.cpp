@@ -531,7 +531,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   const detail::MpiWorld world = mpi.world();
   DesignCache own_designs;
   DesignCache& designs = options.designs ? *options.designs : own_designs;
-  detail::PlantPrefetch* plants = nullptr;  // set for the local threads below
+  detail::PlantPrefetch* plants = nullptr;  // set where an idle worker simulates plants ahead: threads, MPI ranks > 0
   const detail::RunCase run = [&](std::size_t index) { return runCaseWith(c, c.cases[index], designs, {}, plants).dump(); };
   if (mpi.active() && world.rank != 0) {
     // The plants of the cases this rank holds, simulated while it waits for a design (mpi_execution.h).

@@ -91,7 +91,7 @@ Eigen::MatrixXd scheduleMatrix(const lpvfe_lpv_design& d, unsigned k, double rho
 // The built tables of the last few distinct gains: a campaign builds an observer per case from the design it
 // shares with many cases, a coupled full vehicle four from one gains file, `estimate` one per corner; the
 // compact schedule's fit and checks (two spectral radii at every grid point and interval midpoint) cost
-// about 0.5 ms a build (bench/estimator_bench BM_LpvObserverConstruction), five times the steps of a
+// about 0.5 ms a build (bench/estimator_bench BM_LpvObserverFirstBuild), five times the steps of a
 // 1 s drive. A hit needs every input of the build bit for bit equal: the tables and segments, the kernel
 // design before the fit (its pointers aside), the bound's decay rate and sample time, the fit's tolerance
 // and whether it was asked for. So it returns exactly the tables a new build would make, and sharing them
