@@ -1,5 +1,6 @@
 #include "campaign/mpi_execution.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
@@ -159,7 +160,7 @@ class Master final : public DesignExchange {
         while (serviceOne()) handled = true;
         handled = flushOutbox() || handled;
         std::unique_lock<std::mutex> lock(mutex_);
-        if (own_done && (own_failure || (outstanding_ == 0 && outbox_.empty()))) break;
+        if (own_done && (own_failure || (noneOutstanding() && outbox_.empty()))) break;
         // Nothing came: wait a little (a publish of rank 0's own case wakes it at once), without spinning
         // the core rank 0's cases run on. 2 ms is far below a case (tens of ms), and every rank has one
         // case queued behind the one it runs, so the wait never idles a rank.
@@ -220,6 +221,11 @@ class Master final : public DesignExchange {
     std::vector<int> waiting;  // ranks that asked while it was being made
   };
 
+  // With mutex_ held: every case handed to another rank has come back.
+  bool noneOutstanding() const {
+    return std::all_of(holding_.begin(), holding_.end(), [](std::size_t n) { return n == 0; });
+  }
+
   // Main thread only (it sends).
   void give(int rank) {
     unsigned long long index = 0;
@@ -228,7 +234,6 @@ class Master final : public DesignExchange {
       if (pending_.empty()) return;
       index = pending_.front();
       pending_.pop_front();
-      ++outstanding_;
       ++holding_[static_cast<std::size_t>(rank)];
     }
     check(MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, rank, kTagWork, MPI_COMM_WORLD), "send");
@@ -267,7 +272,6 @@ class Master final : public DesignExchange {
       bool refill = false;
       {
         const std::lock_guard<std::mutex> lock(mutex_);
-        --outstanding_;
         // Back to two ahead, but not beyond: a rank holding cases lent while it waited for a design runs
         // them down first (refilling it for every record kept it that far ahead to the run's end, while
         // rank 0 ran out of cases: measured on quick.toml, rank 0 idle for the last 0.2 s).
@@ -312,8 +316,7 @@ class Master final : public DesignExchange {
   std::condition_variable changed_;
   std::deque<std::size_t> pending_;
   static constexpr std::size_t kAhead = 2;  // cases a rank holds: the one it runs and one queued
-  std::size_t outstanding_ = 0;  // cases handed to other ranks whose record has not come back
-  std::vector<std::size_t> holding_;  // per rank: its share of outstanding_
+  std::vector<std::size_t> holding_;  // per rank: cases handed to it whose record has not come back
   std::map<std::string, Slot> slots_;
   std::vector<std::size_t> made_by_rank_;
   std::vector<std::pair<int, std::string>> outbox_;  // (rank, design reply) for the main thread to send

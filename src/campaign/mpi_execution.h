@@ -57,7 +57,7 @@ struct MpiRunCounts {
 };
 
 // What a rank other than 0 does while it waits for a design another rank makes, instead of idling (the
-// quick campaign's one design is about a fifth of its work, and every case waits for it): the plants of
+// quick campaign's one design is a fifth to a third of its work, and every case waits for it): the plants of
 // the cases it holds, simulated ahead, as the local threads' PlantPrefetch does. It holds the cases rank 0
 // sent it, and while it waits it asks rank 0 for more, up to kLentCases.
 // `received(index)`: each case as it comes, in order; `starting(slot)`: before the case of received slot

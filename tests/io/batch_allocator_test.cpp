@@ -29,6 +29,7 @@ long faultsOfOneRun(std::size_t blocks, std::size_t bytes) {
   std::vector<unsigned char*> memory;
   for (std::size_t b = 0; b < blocks; ++b) {
     auto* p = static_cast<unsigned char*>(std::malloc(bytes));
+    if (p == nullptr) std::abort();  // 16 MiB in all: a machine without it cannot run the suite anyway
     std::memset(p, static_cast<int>(b + 1), bytes);
     memory.push_back(p);
   }

@@ -6,13 +6,14 @@
 // 3.3 MB), and glibc's defaults hand them back when they are freed (blocks above the mmap threshold are
 // unmapped; the heap top is trimmed beyond twice it). The next case or run then faults every page in
 // again and clears it: measured in bench/simulation_bench (docs/benchmarks.md), a quarter of the bare full
-// vehicle's time was the kernel's page faults and memset, and a campaign case ran 1.2-1.6x faster without
+// vehicle's time was the kernel's page faults and memset, and a campaign case ran 1.3-1.7x faster without
 // them. Keeping the memory costs nothing in speed; the resident size stays near its peak, which a batch
 // process reaches anyway.
 // What is set (glibc only; elsewhere nothing): blocks below 32 MiB come from the heap (a 1-hour 1 kHz
 // column is 29 MB), and the heap keeps up to 256 MiB free at its top. Not when the user chose for
-// themselves (GLIBC_TUNABLES naming glibc.malloc, or a MALLOC_*_ variable): theirs stand. A library user
-// (the Python module) keeps the allocator as the host process set it unless it calls this.
+// themselves (GLIBC_TUNABLES naming glibc.malloc, or a MALLOC_*_ variable): theirs stand. The library
+// never calls it: a program linking it (the Python module's host too) keeps its own allocator settings
+// unless it calls this itself.
 // No result depends on it: allocation changes no arithmetic.
 namespace lpvfe::io {
 
