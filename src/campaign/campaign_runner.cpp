@@ -520,6 +520,11 @@ int mpiRankFromLauncher() { return launchedUnderMpi() ? detail::mpiLaunchRank() 
 
 bool secondaryMpiRank() { return mpiRankFromLauncher() != 0; }
 
+namespace {
+// Plant runs a worker may hold simulated ahead, on threads and on MPI ranks alike (a 30 s run is about 3 MB).
+constexpr std::size_t kPlantsAhead = 32;
+}  // namespace
+
 io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   for (const std::size_t index : options.only) {
     if (index >= c.cases.size()) {
@@ -538,7 +543,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
     // One thread: the rank runs its cases, and its waits, on its main thread.
     std::vector<std::size_t> held;
     std::atomic<std::size_t> running{0};  // the slot of `held` whose case runs (its plant may come ahead too)
-    detail::PlantPrefetch prefetch(c, held, running, 32);
+    detail::PlantPrefetch prefetch(c, held, running, kPlantsAhead);
     plants = &prefetch;
     detail::mpiWorker(run, designs,
                       detail::WorkerPrefetch{[&held](std::size_t index) { held.push_back(index); },
@@ -573,10 +578,10 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
 
   int jobs = 1;
   std::size_t plants_ahead = 0;
-  std::optional<detail::MpiRunCounts> mpi_designs;
+  std::optional<detail::MpiRunCounts> mpi_counts;
   if (mpi.active() && world.size > 1) {
     try {
-      mpi_designs = detail::mpiMaster(world, todo, run, store, designs);
+      mpi_counts = detail::mpiMaster(world, todo, run, store, designs);
     } catch (const std::exception& error) {
       std::cerr << "lpvfe campaign: " << error.what() << " (stopping every MPI rank)\n";
       detail::mpiAbort(1);
@@ -589,7 +594,7 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
     jobs = options.jobs > 0 ? options.jobs : (mpi.active() ? 1 : cores);
     designs.setVerificationThreads(jobs);
     std::atomic<std::size_t> next{0};
-    detail::PlantPrefetch prefetch(c, todo, next, 32);
+    detail::PlantPrefetch prefetch(c, todo, next, kPlantsAhead);
     plants = &prefetch;
     designs.setIdleWork([&prefetch] { return prefetch.prefetchOne(); });
     struct ClearIdleWork {  // the cache may outlive this run (RunOptions::designs)
@@ -623,13 +628,13 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary["ran"] = todo.size();
   summary["resumed"] = already;
-  if (mpi_designs) {
+  if (mpi_counts) {
     // Every design of the run, made once on the rank that first needed it (rank 0's registry).
     std::size_t made = 0;
-    for (const std::size_t n : mpi_designs->made_by_rank) made += n;
+    for (const std::size_t n : mpi_counts->made_by_rank) made += n;
     summary["designs"] = made;
-    summary["designs_by_rank"] = mpi_designs->made_by_rank;
-    plants_ahead = mpi_designs->plants_ahead;  // the other ranks' (rank 0's own cases simulate when they run)
+    summary["designs_by_rank"] = mpi_counts->made_by_rank;
+    plants_ahead = mpi_counts->plants_ahead;  // the other ranks' (rank 0's own cases simulate when they run)
   } else {
     summary["designs"] = designs.designs();
   }
