@@ -567,7 +567,10 @@ io::Json runCampaign(const Campaign& c, const RunOptions& options) {
   std::mutex records_mutex;
   const detail::StoreCase store = [&](std::size_t index, const std::string& text) {
     io::Json record = io::Json::parse(text);
-    io::writeFileAtomically(recordPath(options.out, index), [&](std::ostream& o) { o << text << "\n"; });
+    // Not fsync'ed (io::Durability::kProcessCrash): a record a power cut leaves short does not parse, and
+    // `--resume` runs its case again (loadRecord).
+    io::writeFileAtomically(recordPath(options.out, index), [&](std::ostream& o) { o << text << "\n"; },
+                            io::Durability::kProcessCrash);
     const bool failed = !record["error"].get<std::string>().empty();
     {
       std::lock_guard<std::mutex> lock(records_mutex);

@@ -150,18 +150,10 @@ class TemporaryFile {
   const std::string& path() const { return path_; }
 
   // fsync the data (so the rename cannot expose an empty file after a power cut), then rename.
-  void commit() {
-    const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) {
-      throw std::runtime_error("cannot write '" + target_ + "': reopening the temporary file failed: " +
-                               osMessage(errno));
-    }
-    if (::fsync(fd) != 0) {
-      const int error_number = errno;
-      ::close(fd);
-      throw std::runtime_error("cannot write '" + target_ + "': fsync failed: " + osMessage(error_number));
-    }
-    ::close(fd);
+  // `data_synced`: the caller already fsync'ed it through its own descriptor.
+  void commit(Durability durability, bool data_synced) {
+    const bool durable = durability == Durability::kPowerLoss;
+    if (durable && !data_synced) syncData();
     if (OutputTransaction* transaction = OutputTransaction::current()) {
       transaction->adopt(path_, target_);  // renamed with the others at its commit, or removed
       committed_ = true;
@@ -173,6 +165,7 @@ class TemporaryFile {
     }
     committed_ = true;
     unregisterTemporary(path_);
+    if (!durable) return;
     // Make the rename itself durable. Best effort: some file systems refuse fsync on a directory.
     const int directory_fd = ::open(directoryOf(target_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (directory_fd >= 0) {
@@ -182,6 +175,20 @@ class TemporaryFile {
   }
 
  private:
+  void syncData() const {
+    const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+      throw std::runtime_error("cannot write '" + target_ + "': reopening the temporary file failed: " +
+                               osMessage(errno));
+    }
+    if (::fsync(fd) != 0) {
+      const int error_number = errno;
+      ::close(fd);
+      throw std::runtime_error("cannot write '" + target_ + "': fsync failed: " + osMessage(error_number));
+    }
+    ::close(fd);
+  }
+
   // A hidden name next to the target, unique per process and call; O_EXCL guarantees we never clobber a
   // file we did not create. Mode 0666 lets the umask decide the final permissions, as for any new file.
   void create() {
@@ -228,7 +235,7 @@ class TemporaryFile {
 
 }  // namespace
 
-void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer, Durability durability) {
   checkTarget(path);
   const std::size_t limit = simulatedDiskLimit();
   TemporaryFile temporary(path);
@@ -253,12 +260,14 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
     if (buffer.error() != 0 || !out) {
       throw std::runtime_error("cannot write '" + path + "': writing failed: " + osMessage(buffer.error()));
     }
-    if (::fsync(fd) != 0) throw std::runtime_error("cannot write '" + path + "': fsync failed: " + osMessage(errno));
+    if (durability == Durability::kPowerLoss && ::fsync(fd) != 0) {
+      throw std::runtime_error("cannot write '" + path + "': fsync failed: " + osMessage(errno));
+    }
     closer.open = false;
     // close(2) can report a deferred write error (NFS, some FUSE file systems): it must be checked.
     if (::close(fd) != 0) throw std::runtime_error("cannot write '" + path + "': closing failed: " + osMessage(errno));
   }
-  temporary.commit();
+  temporary.commit(durability, /*data_synced=*/true);
 }
 
 void replaceFileAtomically(const std::string& path, const std::function<void(const std::string& temporary_path)>& writer,
@@ -271,7 +280,7 @@ void replaceFileAtomically(const std::string& path, const std::function<void(con
   const auto size = std::filesystem::file_size(temporary.path(), error);
   if (!error && size > limit) std::filesystem::resize_file(temporary.path(), limit);  // the seam
   if (verify) verify(temporary.path());
-  temporary.commit();
+  temporary.commit(Durability::kPowerLoss, /*data_synced=*/false);
 }
 
 }  // namespace lpvfe::io

@@ -5,6 +5,7 @@
 // the tables.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -118,6 +119,36 @@ TEST(CampaignRun, IdenticalWithOneAndTwoThreadsAndAfterResume) {
   EXPECT_EQ(text(resumed / "cases.csv"), csv);
   EXPECT_EQ(text(resumed / "roc.csv"), text(one / "roc.csv"));
   EXPECT_EQ(records(resumed), records(one));
+}
+
+// A case's record is written without fsync (io::Durability::kProcessCrash): a power cut may leave it empty
+// or short. `--resume` must then run that case again, not trust or choke on the remains.
+TEST(CampaignRun, AResumeRunsAgainTheCasesWhoseRecordsAPowerCutLeftShort) {
+  const Campaign& c = tiny();
+  const fs::path out = scratch("power-cut");
+  RunOptions options;
+  options.out = out.string();
+  options.jobs = 1;
+  options.progress = false;
+  options.designs = &sharedDesigns();
+  options.limit = 3;
+  runCampaign(c, options);
+  std::vector<fs::path> written;
+  for (const auto& entry : fs::directory_iterator(out / "cases")) written.push_back(entry.path());
+  std::sort(written.begin(), written.end());
+  ASSERT_EQ(written.size(), 3u);
+  const std::string whole = text(written[1]);
+  fs::resize_file(written[0], 0);               // the data never reached the disk
+  fs::resize_file(written[1], whole.size() / 2);  // part of it did
+  options.limit.reset();
+  options.resume = true;
+  const io::Json rest = runCampaign(c, options);
+  EXPECT_EQ(rest["resumed"], 1);
+  EXPECT_EQ(rest["ran"], 5);
+  EXPECT_EQ(rest["failed"], 0);
+  EXPECT_EQ(text(out / "cases.csv"), text(reference() / "cases.csv"));
+  EXPECT_EQ(text(out / "roc.csv"), text(reference() / "roc.csv"));
+  EXPECT_EQ(records(out), records(reference()));
 }
 
 // With its own design cache, the second worker waits for the design and simulates the next cases' plants

@@ -160,6 +160,24 @@ TEST(AtomicFile, AWriteThatFailsHalfWayLeavesTheOldFileAndNamesTheOsReason) {
   EXPECT_EQ(readText(path), big);
 }
 
+// Without the fsyncs (records a reader checks and makes again) a write is still all or nothing.
+TEST(AtomicFile, AWriteWithoutFsyncIsStillAllOrNothing) {
+  TemporaryDirectory directory;
+  const std::string path = writeText(directory.file("case-1.json"), "old\n");
+  const std::string big(200000, 'y');
+  {
+    DiskFullAfter full(150000);
+    const std::string message = failureMessage(
+        [&] { writeFileAtomically(path, [&](std::ostream& out) { out << big; }, Durability::kProcessCrash); });
+    EXPECT_THAT(message, HasSubstr("No space left on device"));
+    EXPECT_EQ(readText(path), "old\n");
+    EXPECT_EQ(directory.entryCount(), 1u);
+  }
+  writeFileAtomically(path, [&](std::ostream& out) { out << big; }, Durability::kProcessCrash);
+  EXPECT_EQ(readText(path), big);
+  EXPECT_EQ(directory.entryCount(), 1u);
+}
+
 TEST(AtomicFile, ASeamedLibraryWriteIsCutAndTheVerificationSeesIt) {
   TemporaryDirectory directory;
   const std::string path = directory.file("data.bin");

@@ -29,8 +29,21 @@ namespace lpvfe::io {
 
 inline constexpr const char* kFailWritesAfterVariable = "LPVFE_FAIL_WRITES_AFTER_BYTES";
 
+// What a finished write survives. Both are atomic: a reader never sees a half-written file under the name.
+enum class Durability {
+  // The data and the rename are fsync'ed: after a power cut the file is the old one or the whole new one.
+  kPowerLoss,
+  // No fsync: a crash or kill of the process cannot tear the file, but a power cut or kernel crash within
+  // the file system's commit interval may leave it empty or short. Only for files whose reader detects that
+  // and makes them again: a campaign's per-case records, which `--resume` parses and reruns when they do
+  // not parse (three fsyncs per record were 3 ms each here, a fifth of a short case, and serialised the
+  // workers on the file system's journal).
+  kProcessCrash,
+};
+
 // Writes `path` atomically with `writer` filling a binary-mode std::ostream (no newline translation).
-void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer);
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer,
+                         Durability durability = Durability::kPowerLoss);
 
 // For libraries that insist on opening the file themselves by name (matio): `writer` must create and fully
 // write the file named by its argument (a temporary path in the target's directory) and throw on failure;
