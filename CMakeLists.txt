@@ -32,6 +32,10 @@ endif()
 if(LPVFE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Executables not position-independent here: UBSan's check data hold a pointer per check, each a dynamic
+  # relocation in a PIE (.rela.dyn was a third of every -O0 test program: lpv_tests 165 -> 111 MB).
+  # Shared objects (the Python module) stay position-independent.
+  add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
 endif()
 # The libFuzzer harnesses of the readers (fuzz/, docs/fuzzing.md): clang only; every module they link is
 # instrumented for coverage and the sanitizers. Build them alone: `cmake --build B --target lpvfe_fuzzers`.

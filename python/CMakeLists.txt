@@ -42,8 +42,11 @@ if(LPVFE_BUILD_TESTS)
     list(APPEND python_test_environment "LD_PRELOAD=${asan_runtime} ${ubsan_runtime}"
          "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1" "LPVFE_SANITIZED=1")
   endif()
+  # --basetemp: the tests' files stay in the build tree (pytest empties it at each start) instead of adding
+  # a run's worth to /tmp/pytest-of-<user> each time (it keeps three).
   add_test(NAME python_tests
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${python_test_environment}" TIMEOUT 900)
   add_dependencies(_lpvfe lpvfe)  # the tests compare with the built CLI

@@ -6,18 +6,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 build=build-test
-# The build below takes about 2.5 GB and the fuzzers' build 0.4 GB: say so before the compiler fails half-way.
-need_kib=$((4 * 1024 * 1024))
+# The build below takes about 4 GB and the fuzzers' build 0.4 GB: say so before the compiler fails half-way.
+need_kib=$((5 * 1024 * 1024))
 free_kib=$(df -Pk . | awk 'NR == 2 { print $4 }')
 if [ "$free_kib" -lt "$need_kib" ] && [ ! -d "$build" ]; then
-  echo "scripts/test.sh: $(pwd) has $((free_kib / 1024)) MiB free; the test and fuzzer builds need about 4 GiB" >&2
+  echo "scripts/test.sh: $(pwd) has $((free_kib / 1024)) MiB free; the test and fuzzer builds need about 5 GiB" >&2
   exit 1
 fi
 # -O0 Debug: fast to compile on 2 cores, asserts on; GCC 12 reports false -Wmaybe-uninitialized at -O1 and
 # above inside std::regex and std::function with the sanitizers, which -Werror would turn into failures.
-# -g1: line tables only, enough for the sanitizers' stack traces with file and line; full -g made this build
-# 8.8 GB, mostly duplicated debug info in the statically linked test programs. The benchmarks are not built:
-# no test runs them, and their sanitized -O0 timings would mean nothing (docs/benchmarks.md builds Release).
+# -g1: line tables only, enough for the sanitizers' stack traces with file and line. Full -g with the
+# benchmarks made this build 8.8 GB, which filled a CI machine's disk; -g1 without them 4.7 GB, and
+# executables without PIE (CMakeLists.txt, LPVFE_SANITIZE) take a third off that. The benchmarks are not
+# built: no test runs them, and sanitized -O0 timings would mean nothing (docs/benchmarks.md builds Release).
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DLPVFE_WERROR=ON -DLPVFE_SANITIZE=ON \
   -DCMAKE_C_FLAGS_DEBUG=-g1 -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DCMAKE_Fortran_FLAGS_DEBUG=-g1 \
   -DLPVFE_BUILD_BENCHMARKS=OFF -DPython3_EXECUTABLE=/usr/bin/python3 > "$build.configure.log" ||
