@@ -85,6 +85,17 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
     }
     names_.emplace_back(name);
   }
+  // A spreadsheet in a locale with decimal commas exports ';'-separated (and tab-separated) files: name the
+  // separator instead of reporting a missing column later.
+  if (names_.size() == 1) {
+    for (const char separator : {';', '\t'}) {
+      if (names_.front().find(separator) == std::string::npos) continue;
+      throw InputError(path + ": row 1 (the header) is one column " + inQuotes(names_.front()) + " with " +
+                       (separator == ';' ? "';'" : "tabs") +
+                       " in it: lpvfe reads comma-separated CSV with '.' as the decimal point (save the log as "
+                       "comma-separated)");
+    }
+  }
 }
 
 CsvReader::~CsvReader() = default;

@@ -167,7 +167,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCsv{"DuplicateName", "t,z_def,z_def\n", "row 1 (the header): column name 'z_def' appears twice"},
         BadCsv{"EmptyName", "t,,zs_ddot\n", "row 1 (the header): column 2 has an empty name"},
         BadCsv{"EmptyHeader", "\n0,1\n", "row 1 must be the header (column names), but it is empty"},
-        BadCsv{"EmptyFile", "", "the file is empty; expected a header row of column names"}),
+        BadCsv{"EmptyFile", "", "the file is empty; expected a header row of column names"},
+        BadCsv{"SemicolonSeparated", "t;z_def;zs_ddot\n0;0,5;0\n",
+               "row 1 (the header) is one column 't;z_def;zs_ddot' with ';' in it: lpvfe reads comma-separated CSV with "
+               "'.' as the decimal point (save the log as comma-separated)"},
+        BadCsv{"TabSeparated", "t\tz_def\n0\t0.5\n",
+               "row 1 (the header) is one column 't\tz_def' with tabs in it: lpvfe reads comma-separated CSV with "
+               "'.' as the decimal point (save the log as comma-separated)"}),
     [](const ::testing::TestParamInfo<BadCsv>& param_info) { return std::string(param_info.param.what); });
 
 TEST(TimeSeries, MissingFileAndUnknownExtension) {
