@@ -66,12 +66,7 @@ void LogChecker::row(double* values) {
     what << "time is not increasing (" << t_previous_ << " s, then " << t << " s)";
     fail("t", k, what.str());
   }
-  if (k > 0 && std::abs((t - t_previous_) - expected_sample_time_) > 0.01 * expected_sample_time_) {
-    std::ostringstream what;
-    what << "sample interval " << t - t_previous_ << " s differs from the estimator's sample time " << expected_sample_time_
-         << " s (a gap, or a log at another rate: resample it, or design for its rate with [discrete] sample_time)";
-    fail("t", k, what.str());
-  }
+  if (k > 0) checkInterval(k, t - t_previous_);
   if (k == 0) t_first_ = t;
   t_previous_ = t;
   const double d_c = values[d_c_];
@@ -110,9 +105,33 @@ void LogChecker::row(double* values) {
   }
 }
 
+void LogChecker::checkInterval(std::size_t k, double interval) {
+  const double dt = expected_sample_time_;
+  const double deviation = std::abs(interval - dt);
+  const char* advice = " (a gap, or a log at another rate: resample it, or design for its rate with [discrete] sample_time)";
+  if (deviation > kJitteredInterval * dt) {
+    std::ostringstream what;
+    what << "sample interval " << interval << " s differs from the estimator's sample time " << dt << " s" << advice;
+    fail("t", k, what.str());
+  }
+  if (k == 1) mean_interval_ = dt;
+  mean_interval_ += kRateMeanWeight * (interval - mean_interval_);
+  if (std::abs(mean_interval_ - dt) > kRateTolerance * dt) {
+    std::ostringstream what;
+    what << "the sample intervals average " << numberText(mean_interval_, 4) << " s over the last rows, not the estimator's sample time "
+         << dt << " s" << advice;
+    fail("t", k, what.str());
+  }
+  if (deviation > kRegularInterval * dt) {
+    if (jitter_.count++ == 0) jitter_.first_row = line(k);
+    jitter_.max_deviation = std::max(jitter_.max_deviation, deviation);
+  }
+}
+
 LogReport LogChecker::finish() const {
   LogReport report;
   report.rows = rows_;
+  report.jitter = jitter_;
   if (rows_ < 2) throw InputError(source_ + ": the log has " + std::to_string(rows_) + " rows; need at least 2");
   report.sample_time = (t_previous_ - t_first_) / static_cast<double>(rows_ - 1);
   for (const Sensor& sensor : sensors_) {

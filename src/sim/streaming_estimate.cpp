@@ -207,6 +207,7 @@ StreamedEstimate estimateStream(io::RowSource& log, StreamingEstimateSetup& setu
     const LogReport report = corner.checker.finish();
     result.report.rows = report.rows;
     result.report.sample_time = report.sample_time;
+    result.report.jitter = report.jitter;  // the corners share the time column
     result.report.filled.insert(result.report.filled.end(), report.filled.begin(), report.filled.end());
   }
   if (!t_last_expected || *t_last_expected != t) {

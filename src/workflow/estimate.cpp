@@ -78,6 +78,14 @@ void collectWarnings(EstimateResult& result, const io::GainsFile& gains, const s
     log << "estimate: " << what << "\n";
     result.warnings.push_back(what);
   }
+  if (const sim::LogReport::Jitter& jitter = result.run.report.jitter; jitter.count > 0) {
+    std::string what = data + ": column 't': " + std::to_string(jitter.count) + " sample intervals differ from the sample time " +
+                       numberText(gains.sample_time) + " s by more than 1 % (up to " + numberText(jitter.max_deviation, 3) +
+                       " s, first at row " + std::to_string(jitter.first_row) +
+                       "): taken as timestamp jitter, the samples as uniformly spaced; resample the log if they are not";
+    log << "estimate: " << what << "\n";
+    result.warnings.push_back(what);
+  }
   for (const auto& corner : result.run.corners) {
     if (!corner.units_decided) {
       result.warnings.push_back(data + ": too few excited samples in the first " + numberText(sim::kUnitCheckSpan) +
@@ -177,6 +185,8 @@ io::Json summaryJson(const EstimateResult& result, const std::string& data) {
                            {"outside_limit", filled.outside}};
   }
   summary["held_samples"] = held;
+  const sim::LogReport::Jitter& jitter = result.run.report.jitter;
+  summary["time_jitter"] = {{"intervals", jitter.count}, {"first_row", jitter.first_row}, {"max_deviation", jitter.max_deviation}};
   summary["plausibility_limits"] = {
       {"z_def", result.limits.z_def}, {"zs_ddot", result.limits.zs_ddot}, {"z_def_dot", result.limits.z_def_dot}};
   io::Json metrics = io::Json::object();

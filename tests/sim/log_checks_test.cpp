@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -146,6 +147,46 @@ TEST(LogChecks, ATruthAlphaOutsideZeroToOneIsRefusedNamingTheColumn) {
   columnOf(edges, "alpha")[10] = 0.0;
   columnOf(edges, "alpha")[11] = 1.0;
   EXPECT_NO_THROW(checkLog(edges, kDt, "", LogLimits{}));
+}
+
+// Time stamps jittered around a regular grid (a logger stamping in software) are accepted and reported; a
+// log at another rate within the jitter band, a gap and a single stamp off by more than half a sample are
+// refused; a rate within 1 % is regular, as before.
+TEST(LogChecks, JitteredTimeStampsAreReportedAndAnotherRateIsStillRefused) {
+  const std::size_t rows = 5000;
+  io::TimeSeries jittered = smoothLog(rows, false, false);
+  std::vector<double>& t = columnOf(jittered, "t");
+  double largest = 0.0;
+  for (std::size_t k = 1; k < rows; ++k) {
+    t[k] += 0.2 * kDt * std::sin(1.7 * static_cast<double>(k) * static_cast<double>(k));  // +-0.2 ms, no drift
+  }
+  for (std::size_t k = 1; k < rows; ++k) largest = std::max(largest, std::abs(t[k] - t[k - 1] - kDt));
+  ASSERT_GT(largest, 0.3 * kDt);
+  const LogReport report = checkLog(jittered, kDt, "", LogLimits{});
+  EXPECT_GT(report.jitter.count, rows / 2);
+  EXPECT_EQ(report.jitter.max_deviation, largest);
+  EXPECT_GE(report.jitter.first_row, 3u);
+  EXPECT_NEAR(report.sample_time, kDt, 1e-6);
+
+  const auto stretched = [&](double factor) {
+    io::TimeSeries log = smoothLog(rows, false, false);
+    for (double& stamp : columnOf(log, "t")) stamp *= factor;
+    return log;
+  };
+  io::TimeSeries slightly_slow = stretched(1.005);
+  const LogReport regular = checkLog(slightly_slow, kDt, "", LogLimits{});
+  EXPECT_EQ(regular.jitter.count, 0u);  // 0.5 %: regular, as it always was
+  for (const double factor : {1.111, 0.9, 1.03}) {  // 900 Hz, 1.11 kHz, 971 Hz: inside the jitter band, not jitter
+    const std::string message = refusal(stretched(factor), LogLimits{});
+    EXPECT_NE(message.find("column 't', row "), std::string::npos) << factor << ": " << message;
+    EXPECT_NE(message.find("the sample intervals average"), std::string::npos) << factor << ": " << message;
+  }
+  io::TimeSeries gap = smoothLog(rows, false, false);
+  for (std::size_t k = 2000; k < rows; ++k) columnOf(gap, "t")[k] += kDt;  // one sample missing
+  EXPECT_NE(refusal(gap, LogLimits{}).find("column 't', row 2002: sample interval 0.002 s differs"), std::string::npos);
+  io::TimeSeries late = smoothLog(rows, false, false);
+  columnOf(late, "t")[3000] += 0.6 * kDt;  // row 3002 of the CSV (the header is row 1)
+  EXPECT_NE(refusal(late, LogLimits{}).find("row 3002: sample interval"), std::string::npos);
 }
 
 }  // namespace

@@ -2,8 +2,13 @@
 // Checks a user's log before the estimators see it (docs/interfaces.md: t, z_def, zs_ddot, d_c, optional
 // z_def_dot and alpha), so that nothing is answered silently from bad data:
 //   - required columns present (after the caller's renaming); InputError naming the missing one;
-//   - t finite and strictly increasing, and regularly sampled at the expected sample time (within 1 %):
-//     an estimator runs at a fixed rate, so a gap or a different rate is refused, naming the row;
+//   - t finite and strictly increasing, and regularly sampled at the expected sample time dt: an estimator
+//     runs at a fixed rate, so a gap or a different rate is refused, naming the row. An interval within
+//     1 % of dt is regular. One within +-50 % is timestamp jitter (a logger that stamps its samples in
+//     software) and is accepted, counted and reported (LogReport::jitter), as long as the rate holds: the
+//     intervals' running mean (weight 1/100 per row) must stay within 1 % of dt, so a log at another rate
+//     within 50 % is still refused, a few rows in. The estimators then take the samples as uniformly
+//     spaced at dt: right for jittered stamps, an approximation for truly irregular samples;
 //   - d_c outside [0, 1] (percent?) refused with the row and value; a truth column alpha that is not a
 //     number in [0, 1] refused naming the column and row (metrics against a wrong truth are wrong numbers);
 //   - sensor samples (z_def, zs_ddot, z_def_dot) that are NaN or infinite, or beyond the plausibility limits
@@ -21,6 +26,10 @@
 
 namespace lpvfe::sim {
 
+inline constexpr double kRegularInterval = 0.01;    // |interval - dt| / dt of a regular sample
+inline constexpr double kJitteredInterval = 0.5;    // the most a jittered stamp's interval differs, / dt
+inline constexpr double kRateTolerance = 0.01;      // the intervals' running mean, |mean - dt| / dt
+inline constexpr double kRateMeanWeight = 0.01;     // the running mean's weight per row
 inline constexpr double kMaxOutsideFraction = 0.01;
 inline constexpr std::size_t kMaxOutsideSamples = 10;
 
@@ -36,6 +45,12 @@ struct LogReport {
     double limit = std::numeric_limits<double>::infinity();  // the column's plausibility bound (SI)
   };
   std::vector<Filled> filled;  // columns where values were held
+  // Sample intervals more than 1 % but at most 50 % away from dt (timestamp jitter, accepted).
+  struct Jitter {
+    std::size_t count = 0;
+    std::size_t first_row = 0;   // 1-based data row as in Filled (0: none)
+    double max_deviation = 0.0;  // s, the largest |interval - dt|
+  } jitter;
 };
 
 // The same checks one row at a time, for a log streamed in constant memory (sim/streaming_estimate.h):
@@ -61,6 +76,7 @@ class LogChecker {
     double previous = 0.0;
   };
   [[noreturn]] void fail(const std::string& column, std::size_t k, const std::string& what) const;
+  void checkInterval(std::size_t k, double interval);
   std::string source_;
   double expected_sample_time_;
   std::size_t t_, d_c_;
@@ -69,6 +85,8 @@ class LogChecker {
   std::vector<Sensor> sensors_;
   std::size_t rows_ = 0;
   double t_first_ = 0.0, t_previous_ = 0.0;
+  double mean_interval_ = 0.0;  // running mean of the intervals (kRateMeanWeight), starts at dt
+  LogReport::Jitter jitter_;
 };
 
 // `suffix` selects a corner's columns ("" or "_fl", ...). Modifies `log` in place (held values).

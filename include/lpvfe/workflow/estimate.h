@@ -57,7 +57,7 @@ estimation::VerdictOptions verdictOptions(const EstimateOptions& options);
 EstimateResult estimateRows(const io::GainsFile& gains, io::RowSource& source, io::RowSink* out, const EstimateOptions& options,
                             std::ostream& log, std::vector<std::string> warnings = {});
 
-// The JSON summary of `lpvfe estimate --json`: data, output, samples, held_samples, plausibility_limits,
+// The JSON summary of `lpvfe estimate --json`: data, output, samples, held_samples, time_jitter, plausibility_limits,
 // estimators (alpha_hat_end, the verdict figures, and the metrics with an alpha column), sensor_noise,
 // sensor_lag, warnings.
 io::Json summaryJson(const EstimateResult& result, const std::string& data);
