@@ -1,4 +1,4 @@
-// lpvfe estimate --gains G --data LOG [-o OUT.csv] [--estimators lpv,...] [--map NAME=COLUMN]...
+// lpvfe estimate --gains G --data LOG [-o OUT.csv] [--estimators lpv,...] [--map NAME=COLUMN]... [--fill-gaps N]
 //                [--corner C | --full-vehicle VEHICLE] [--json]
 // Runs the LPV observer (and any baselines named) on a user's logged data, exactly as online
 // (workflow/estimate.h); --full-vehicle runs all four corners, the LPV observers coupled through the body.
@@ -49,6 +49,10 @@ void registerEstimate(CLI::App& app) {
   sub->add_option("--shift", options.run.shifts,
                   "move a log column in time: COLUMN=SECONDS (repeatable; > 0 delays it, < 0 brings it earlier),\n"
                   "e.g. zs_ddot=-0.003 for an accelerometer 3 ms late (the sensor-lag warning gives the figure)");
+  sub->add_option("--fill-gaps", options.run.fill_gaps,
+                  "fill a gap of up to N missing samples (dropped frames) by holding the row before it;\n"
+                  "without it a gap refuses the log (0: off)")
+      ->capture_default_str();
   sub->add_option("--alarm-threshold", options.run.alarm_threshold, "loss 1 - alpha_hat that raises the fault alarm")
       ->capture_default_str();
   sub->add_option("--alarm-persistence", options.run.alarm_persistence, "s the loss must persist before the alarm")

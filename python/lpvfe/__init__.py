@@ -151,7 +151,7 @@ def _as_list(items):
 def estimate(gains, data=None, *, t=None, z_def=None, zs_ddot=None, d_c=None, z_def_dot=None, alpha=None,
              estimators=("lpv",), maps=(), scales=(), corner="", full_vehicle="",
              alarm_threshold=DEFAULT_ALARM_THRESHOLD, alarm_persistence=DEFAULT_ALARM_PERSISTENCE,
-             source="<arrays>", allow_edited=False, shifts=()):
+             source="<arrays>", allow_edited=False, shifts=(), fill_gaps=0):
     """Runs the fault estimators on a log held in numpy arrays, exactly as `lpvfe estimate` -> Run.
 
     gains: Gains or a gains file path.
@@ -163,6 +163,8 @@ def estimate(gains, data=None, *, t=None, z_def=None, zs_ddot=None, d_c=None, z_
     maps: ["NAME=COLUMN", ...] reads COLUMN as NAME; scales: ["COLUMN=FACTOR", ...] converts to SI;
     shifts: ["COLUMN=SECONDS", ...] realigns a lagging sensor (> 0 delays the column, < 0 brings it
       earlier; e.g. "zs_ddot=-0.003" for an accelerometer 3 ms late: the sensor-lag warning gives the figure).
+    fill_gaps: N fills a gap of up to N missing samples (dropped frames) by holding the row before it,
+      reported in .summary["filled_gaps"]; 0 (the default) refuses a gap.
     corner: fl, fr, rl or rr (the _<corner> columns of a full-vehicle log); full_vehicle: a vehicle file
       with [full_vehicle] to run all four corners coupled.
     alarm_threshold: loss 1 - alpha_hat of the fault alarm; alarm_persistence: s.
@@ -180,13 +182,14 @@ def estimate(gains, data=None, *, t=None, z_def=None, zs_ddot=None, d_c=None, z_
     names = [str(name) for name in columns]
     out, summary, log = _lpvfe.estimate_arrays(
         gains, names, list(columns.values()), source, _as_list(estimators), _as_list(maps), _as_list(scales), corner,
-        _os.fspath(full_vehicle), float(alarm_threshold), float(alarm_persistence), allow_edited, _as_list(shifts))
+        _os.fspath(full_vehicle), float(alarm_threshold), float(alarm_persistence), allow_edited, _as_list(shifts),
+        int(fill_gaps))
     return Run(out, summary, log)
 
 
 def estimate_file(gains, data, output=None, *, estimators=("lpv",), maps=(), scales=(), corner="", full_vehicle="",
                   alarm_threshold=DEFAULT_ALARM_THRESHOLD, alarm_persistence=DEFAULT_ALARM_PERSISTENCE,
-                  allow_edited=False, overwrite_input=False, shifts=()):
+                  allow_edited=False, overwrite_input=False, shifts=(), fill_gaps=0):
     """Runs `lpvfe estimate --gains GAINS --data DATA [-o OUTPUT]` in process -> Run.
 
     data: a .csv (streamed in constant memory) or .mat log. output: the file written (None: the CLI's
@@ -195,7 +198,7 @@ def estimate_file(gains, data, output=None, *, estimators=("lpv",), maps=(), sca
     written, summary, log = _lpvfe.estimate_file(
         gains, data, _optional_path(output), _as_list(estimators), _as_list(maps), _as_list(scales), corner,
         _os.fspath(full_vehicle), float(alarm_threshold), float(alarm_persistence), allow_edited, overwrite_input,
-        _as_list(shifts))
+        _as_list(shifts), int(fill_gaps))
     return Run(_lpvfe.read_log(written), summary, log)
 
 

@@ -46,11 +46,12 @@ py::tuple estimateArrays(const py::object& gains_argument, const std::vector<std
                          const std::string& source, const std::vector<std::string>& estimators,
                          const std::vector<std::string>& maps, const std::vector<std::string>& scales, const std::string& corner,
                          const std::string& full_vehicle, double alarm_threshold, double alarm_persistence, bool allow_edited,
-                         const std::vector<std::string>& shifts) {
+                         const std::vector<std::string>& shifts, std::size_t fill_gaps) {
   if (names.size() != columns.size()) throw py::value_error("names and columns differ in length");
   workflow::EstimateOptions options =
       estimateOptions(estimators, maps, scales, corner, full_vehicle, alarm_threshold, alarm_persistence);
   options.shifts = shifts;
+  options.fill_gaps = fill_gaps;
   std::ostringstream log;
   std::vector<std::string> warnings;
   std::string path;
@@ -78,10 +79,11 @@ py::tuple estimateFile(const py::object& gains_argument, const py::object& data,
                        const std::vector<std::string>& estimators, const std::vector<std::string>& maps,
                        const std::vector<std::string>& scales, const std::string& corner, const std::string& full_vehicle,
                        double alarm_threshold, double alarm_persistence, bool allow_edited, bool overwrite_input,
-                       const std::vector<std::string>& shifts) {
+                       const std::vector<std::string>& shifts, std::size_t fill_gaps) {
   workflow::EstimateOptions options =
       estimateOptions(estimators, maps, scales, corner, full_vehicle, alarm_threshold, alarm_persistence);
   options.shifts = shifts;
+  options.fill_gaps = fill_gaps;
   options.data = pathArgument(data);
   if (!output.is_none()) options.output = pathArgument(output);
   std::ostringstream log;
@@ -189,10 +191,12 @@ class StreamingEstimator {
 void registerEstimate(py::module_& module) {
   module.def("estimate_arrays", &estimateArrays, py::arg("gains"), py::arg("names"), py::arg("columns"), py::arg("source"),
              py::arg("estimators"), py::arg("maps"), py::arg("scales"), py::arg("corner"), py::arg("full_vehicle"),
-             py::arg("alarm_threshold"), py::arg("alarm_persistence"), py::arg("allow_edited"), py::arg("shifts"));
+             py::arg("alarm_threshold"), py::arg("alarm_persistence"), py::arg("allow_edited"), py::arg("shifts"),
+             py::arg("fill_gaps"));
   module.def("estimate_file", &estimateFile, py::arg("gains"), py::arg("data"), py::arg("output"), py::arg("estimators"),
              py::arg("maps"), py::arg("scales"), py::arg("corner"), py::arg("full_vehicle"), py::arg("alarm_threshold"),
-             py::arg("alarm_persistence"), py::arg("allow_edited"), py::arg("overwrite_input"), py::arg("shifts"));
+             py::arg("alarm_persistence"), py::arg("allow_edited"), py::arg("overwrite_input"), py::arg("shifts"),
+             py::arg("fill_gaps"));
   module.attr("DEFAULT_ALARM_THRESHOLD") = estimation::AlarmOptions{}.threshold;
   module.attr("DEFAULT_ALARM_PERSISTENCE") = estimation::AlarmOptions{}.persistence;
 

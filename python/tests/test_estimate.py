@@ -39,6 +39,29 @@ def test_a_shifted_column_equals_the_clis_shift(cli, gains, gains_path, log_csv,
     assert not same_bits(run["alpha_hat_lpv"], lpvfe.estimate(gains, numpy_columns(log_csv))["alpha_hat_lpv"])
 
 
+def test_dropped_samples_are_filled_as_the_clis_fill_gaps(cli, gains, gains_path, log_csv, scratch):
+    columns = numpy_columns(log_csv)
+    dropped = {name: np.delete(values, [700, 701]) for name, values in columns.items()}
+    try:
+        lpvfe.estimate(gains, dropped)
+        raise AssertionError("a gap of two samples was accepted")
+    except ValueError as error:
+        assert "--fill-gaps" in str(error)
+    dropped_csv = scratch / "dropped.csv"
+    with open(dropped_csv, "w") as f:
+        f.write(",".join(dropped) + "\n")
+        for row in zip(*dropped.values()):
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+    cli_out = scratch / "cli-filled.csv"
+    summary = cli_json(cli.run(["estimate", "--gains", gains_path, "--data", dropped_csv, "-o", cli_out, "--fill-gaps", "2",
+                                "--json"], scratch))
+    run = lpvfe.estimate(gains, dropped, fill_gaps=2)
+    assert run.summary["filled_gaps"] == summary["filled_gaps"]
+    assert run.summary["filled_gaps"]["samples"] == 2
+    assert len(run["t"]) == len(columns["t"])
+    assert same_bits(run["alpha_hat_lpv"], numpy_columns(cli_out)["alpha_hat_lpv"])
+
+
 def test_estimate_file_writes_what_the_cli_writes(cli, gains_path, log_csv, scratch):
     cli_out = scratch / "cli-file.csv"
     cli_json(cli.run(["estimate", "--gains", gains_path, "--data", log_csv, "-o", cli_out, "--json"], scratch))

@@ -9,13 +9,6 @@
 #include "lpvfe/number_text.h"
 
 namespace lpvfe::sim {
-namespace {
-
-// CSV line of data row k (0-based): the header is line 1.
-std::size_t line(std::size_t k) { return k + 2; }
-
-}  // namespace
-
 LogChecker::LogChecker(std::string source, const std::vector<std::string>& names, double expected_sample_time,
                        const std::string& suffix, const LogLimits& limits)
     : source_(std::move(source)), expected_sample_time_(expected_sample_time) {
@@ -50,6 +43,8 @@ LogChecker::LogChecker(std::string source, const std::vector<std::string>& names
     sensor(static_cast<std::size_t>(rate), "z_def_dot" + suffix, limits.z_def_dot, "m/s", "the log must be in m/s (mm/s?)");
   }
 }
+
+std::size_t LogChecker::line(std::size_t k) const { return (file_rows_ ? file_rows_(k) : k + 1) + 1; }
 
 void LogChecker::fail(const std::string& column, std::size_t k, const std::string& what) const {
   std::ostringstream message;
@@ -108,7 +103,9 @@ void LogChecker::row(double* values) {
 void LogChecker::checkInterval(std::size_t k, double interval) {
   const double dt = expected_sample_time_;
   const double deviation = std::abs(interval - dt);
-  const char* advice = " (a gap, or a log at another rate: resample it, or design for its rate with [discrete] sample_time)";
+  const char* advice =
+      " (a gap of missing samples, which `lpvfe estimate --fill-gaps N` fills, or a log at another rate: resample it, or design for "
+      "its rate with [discrete] sample_time)";
   if (deviation > kJitteredInterval * dt) {
     std::ostringstream what;
     what << "sample interval " << interval << " s differs from the estimator's sample time " << dt << " s" << advice;

@@ -8,6 +8,7 @@
 
 #include "lpvfe/error.h"
 #include "lpvfe/estimation/coupled_corner_observers.h"
+#include "lpvfe/io/gap_filled_rows.h"
 #include "lpvfe/number_text.h"
 
 namespace lpvfe::sim {
@@ -109,13 +110,28 @@ struct EstimatorState {
 StreamedEstimate estimateStream(io::RowSource& log, StreamingEstimateSetup& setup, io::RowSink* out) {
   // --shift: the columns realigned before anything reads them (the checks, the sensor-lag check included,
   // see the aligned log)
+  // --fill-gaps: dropped samples put back first, so that the shift and the checks see a regular grid.
+  std::optional<io::GapFilledRows> filled;
+  if (setup.fill_gaps > 0) {
+    if (const std::ptrdiff_t t_column = indexOf(log.names(), "t"); t_column >= 0) {
+      double t_to_seconds = 1.0;
+      for (const auto& [column, factor] : setup.scales) {
+        if (column == "t") t_to_seconds *= factor;
+      }
+      filled.emplace(log, static_cast<std::size_t>(t_column), setup.gains->sample_time, setup.fill_gaps, t_to_seconds);
+    }
+  }
+  io::RowSource& unshifted = filled ? static_cast<io::RowSource&>(*filled) : log;
   std::optional<io::ShiftedRows> shifted;
-  if (!setup.shifts.empty()) shifted.emplace(log, setup.shifts);
-  io::RowSource& source = shifted ? static_cast<io::RowSource&>(*shifted) : log;
+  if (!setup.shifts.empty()) shifted.emplace(unshifted, setup.shifts);
+  io::RowSource& source = shifted ? static_cast<io::RowSource&>(*shifted) : unshifted;
   const io::GainsFile& gains = *setup.gains;
   const std::vector<std::string>& names = source.names();
   std::vector<CornerState> corners;
   for (const std::string& suffix : setup.suffixes) corners.emplace_back(source, suffix, setup);
+  if (filled) {
+    for (CornerState& corner : corners) corner.checker.setFileRows([&filled](std::size_t k) { return filled->fileRow(k); });
+  }
   // --scale factors by column index.
   std::vector<std::pair<std::size_t, double>> scales;
   for (const auto& [column, factor] : setup.scales) {
@@ -209,6 +225,10 @@ StreamedEstimate estimateStream(io::RowSource& log, StreamingEstimateSetup& setu
     result.report.sample_time = report.sample_time;
     result.report.jitter = report.jitter;  // the corners share the time column
     result.report.filled.insert(result.report.filled.end(), report.filled.begin(), report.filled.end());
+  }
+  if (filled) {
+    const std::size_t first = filled->firstGapFileRow();
+    result.filled_gaps = {filled->gaps(), filled->inserted(), filled->largest(), first == 0 ? 0 : first + 1};
   }
   if (!t_last_expected || *t_last_expected != t) {
     throw std::runtime_error(source.source() + ": the last time stamp read (" + numberText(t) +

@@ -78,6 +78,13 @@ void collectWarnings(EstimateResult& result, const io::GainsFile& gains, const s
     log << "estimate: " << what << "\n";
     result.warnings.push_back(what);
   }
+  if (const sim::StreamedEstimate::FilledGaps& gaps = result.run.filled_gaps; gaps.gaps > 0) {
+    std::string what = data + ": column 't': " + std::to_string(gaps.gaps) + " gaps filled with " + std::to_string(gaps.inserted) +
+                       " samples held from the row before each (up to " + std::to_string(gaps.largest) +
+                       " missing in one, the first before row " + std::to_string(gaps.first_row) + "; --fill-gaps)";
+    log << "estimate: " << what << "\n";
+    result.warnings.push_back(what);
+  }
   if (const sim::LogReport::Jitter& jitter = result.run.report.jitter; jitter.count > 0) {
     std::string what = data + ": column 't': " + std::to_string(jitter.count) + " sample intervals differ from the sample time " +
                        numberText(gains.sample_time) + " s by more than 1 % (up to " + numberText(jitter.max_deviation, 3) +
@@ -103,6 +110,7 @@ sim::StreamingEstimateSetup prepareSetup(const io::GainsFile& gains, io::RowSour
   sim::StreamingEstimateSetup setup;
   setup.scales = parseScales(source.names(), source.source(), options.scales);
   setup.shifts = parseShifts(source.names(), source.source(), options.shifts, gains.sample_time);
+  setup.fill_gaps = options.fill_gaps;
   setup.verdict = verdictOptions(options);
   setup.gains = &gains;
   setup.limits = sim::plausibilityLimits(gains.vehicle);
@@ -187,6 +195,8 @@ io::Json summaryJson(const EstimateResult& result, const std::string& data) {
   summary["held_samples"] = held;
   const sim::LogReport::Jitter& jitter = result.run.report.jitter;
   summary["time_jitter"] = {{"intervals", jitter.count}, {"first_row", jitter.first_row}, {"max_deviation", jitter.max_deviation}};
+  const sim::StreamedEstimate::FilledGaps& gaps = result.run.filled_gaps;
+  summary["filled_gaps"] = {{"gaps", gaps.gaps}, {"samples", gaps.inserted}, {"largest", gaps.largest}, {"first_row", gaps.first_row}};
   summary["plausibility_limits"] = {
       {"z_def", result.limits.z_def}, {"zs_ddot", result.limits.zs_ddot}, {"z_def_dot", result.limits.z_def_dot}};
   io::Json metrics = io::Json::object();

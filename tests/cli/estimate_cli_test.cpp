@@ -151,6 +151,54 @@ TEST(EstimateCli, BadLogsAreRefusedOrHeldWithTheColumnAndRowNamed) {
 }
 
 
+// Dropped samples (rows missing from the log): refused naming the file's row, filled with --fill-gaps N
+// (the row before each gap held), the output back on the full grid and its estimate the clean log's up to
+// the first gap and close to it after; a gap longer than N is still refused, naming the file's row.
+TEST(EstimateCli, DroppedSamplesAreRefusedOrFilledWithFillGaps) {
+  const Fixture& f = fixture();
+  TemporaryDirectory scratch;
+  const io::TimeSeries log = io::readTimeSeries(f.run.string());
+  const std::string dropped = csvWith(log, [](auto& columns) {
+    for (auto& c : columns) {
+      c.erase(c.begin() + 2000, c.begin() + 2003);  // three samples, then one
+      c.erase(c.begin() + 1000);
+    }
+  }, scratch, "dropped.csv");
+  const std::string out = (scratch.path() / "o.csv").string();
+  const auto run = [&](const std::string& options) {
+    return runCli("estimate --gains '" + f.gains.string() + "' --data '" + dropped + "' -o '" + out + "' --json " + options, scratch);
+  };
+  const CommandResult refused = run("");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("column 't', row 1002: sample interval 0.002 s"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--fill-gaps"), std::string::npos) << refused.err;
+
+  const CommandResult too_long = run("--fill-gaps 2");
+  EXPECT_EQ(too_long.exit_code, 2);
+  // the file's row after the three missing samples: data row 2000 (rows 1000 and 2000-2002 are gone)
+  EXPECT_NE(too_long.err.find("column 't', row 2001: sample interval 0.004 s"), std::string::npos) << too_long.err;
+
+  const CommandResult filled = run("--fill-gaps 3");
+  ASSERT_EQ(filled.exit_code, 0) << filled.err;
+  const auto summary = nlohmann::json::parse(filled.out);
+  EXPECT_EQ(summary["filled_gaps"]["gaps"], 2);
+  EXPECT_EQ(summary["filled_gaps"]["samples"], 4);
+  EXPECT_EQ(summary["filled_gaps"]["largest"], 3);
+  EXPECT_EQ(summary["filled_gaps"]["first_row"], 1002);
+  EXPECT_EQ(summary["samples"], log.rows());
+  EXPECT_NE(filled.err.find("2 gaps filled with 4 samples"), std::string::npos) << filled.err;
+  const io::TimeSeries estimated = io::readTimeSeries(out);
+  const auto& clean = log.column("alpha_hat_lpv");
+  const auto& gapped = estimated.column("alpha_hat_lpv");
+  ASSERT_EQ(gapped.size(), clean.size());
+  for (std::size_t k = 0; k < 1000; ++k) ASSERT_EQ(gapped[k], clean[k]) << "row " << k;
+  double largest = 0.0;
+  for (std::size_t k = 0; k < clean.size(); ++k) largest = std::max(largest, std::abs(gapped[k] - clean[k]));
+  EXPECT_GT(largest, 0.0);   // the held samples do enter the estimate
+  EXPECT_LT(largest, 0.02);  // four of 4,000 samples held
+  for (std::size_t k = 0; k < clean.size(); ++k) ASSERT_NEAR(estimated.column("t")[k], log.column("t")[k], 1e-12) << k;
+}
+
 TEST(EstimateCli, AnAccelerationInGIsRefusedNamingTheColumnAndScaleFixesIt) {
   const Fixture& f = fixture();
   TemporaryDirectory scratch;

@@ -10,9 +10,11 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "lpvfe/error.h"
 #include "lpvfe/io/data_directory.h"
+#include "lpvfe/io/row_source.h"
 
 namespace lpvfe::io::testing {
 
@@ -105,6 +107,14 @@ std::string inputErrorMessage(Action&& action) {
   }
   ADD_FAILURE() << "expected lpvfe::InputError, nothing was thrown";
   return "";
+}
+
+// Every row a source gives, in order.
+inline std::vector<std::vector<double>> readAllRows(RowSource& rows) {
+  std::vector<std::vector<double>> out;
+  std::vector<double> row(rows.names().size());
+  while (rows.next(row.data())) out.push_back(row);
+  return out;
 }
 
 }  // namespace lpvfe::io::testing

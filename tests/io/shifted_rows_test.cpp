@@ -15,6 +15,7 @@ namespace lpvfe::io {
 namespace {
 
 using testing::inputErrorMessage;
+using testing::readAllRows;
 
 // t = k / 1000, a = k^2 (not linear: interpolation between neighbours is visible), b = -k.
 TimeSeries rampLog(std::size_t rows) {
@@ -32,13 +33,6 @@ TimeSeries rampLog(std::size_t rows) {
   return log;
 }
 
-std::vector<std::vector<double>> readAll(RowSource& rows) {
-  std::vector<std::vector<double>> out;
-  std::vector<double> row(rows.names().size());
-  while (rows.next(row.data())) out.push_back(row);
-  return out;
-}
-
 double logged(const TimeSeries& log, const char* column, long long k) {
   const auto& values = log.column(column);
   const long long last = static_cast<long long>(values.size()) - 1;
@@ -51,7 +45,7 @@ TEST(ShiftedRows, WholeRowShiftsCopyTheLoggedValuesAndHoldTheEnds) {
     SCOPED_TRACE(shift);
     TimeSeriesRows inner(log);
     ShiftedRows shifted(inner, {{"a", shift}});
-    const auto rows = readAll(shifted);
+    const auto rows = readAllRows(shifted);
     ASSERT_EQ(rows.size(), log.rows());
     for (long long k = 0; k < 50; ++k) {
       const auto& row = rows[static_cast<std::size_t>(k)];
@@ -68,7 +62,7 @@ TEST(ShiftedRows, AFractionalShiftInterpolatesBetweenTheTwoLoggedNeighbours) {
   const TimeSeries log = rampLog(40);
   TimeSeriesRows inner(log);
   ShiftedRows shifted(inner, {{"a", -2.25}, {"b", 0.5}});
-  const auto rows = readAll(shifted);
+  const auto rows = readAllRows(shifted);
   ASSERT_EQ(rows.size(), log.rows());
   for (long long k = 1; k + 3 < 40; ++k) {
     // a at position k + 2.25: between k + 2 and k + 3; b at k - 0.5: between k - 1 and k

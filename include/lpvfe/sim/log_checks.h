@@ -17,8 +17,10 @@
 //     refused (nothing to hold), and so is one with more than kMaxOutsideFraction of its samples (and more
 //     than kMaxOutsideSamples) outside the limit: that is a unit (millimetres, mm/s^2), not a spike.
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lpvfe/io/time_series.h"
@@ -65,6 +67,9 @@ class LogChecker {
   void row(double* values);
   LogReport finish() const;
   std::size_t rows() const { return rows_; }
+  // The 1-based data row of the file that checked row k (0-based) is, when a source inserted rows
+  // (io/gap_filled_rows.h): messages and reports name the file's rows. Default: k + 1.
+  void setFileRows(std::function<std::size_t(std::size_t)> file_row) { file_rows_ = std::move(file_row); }
 
  private:
   struct Sensor {
@@ -77,6 +82,8 @@ class LogChecker {
   };
   [[noreturn]] void fail(const std::string& column, std::size_t k, const std::string& what) const;
   void checkInterval(std::size_t k, double interval);
+  std::size_t line(std::size_t k) const;  // the CSV line of checked row k (the header is line 1)
+  std::function<std::size_t(std::size_t)> file_rows_;
   std::string source_;
   double expected_sample_time_;
   std::size_t t_, d_c_;

@@ -52,6 +52,7 @@ struct StreamingEstimateSetup {
   LogLimits limits;
   std::vector<std::pair<std::string, double>> scales;  // --scale COLUMN=FACTOR, applied as rows are read
   std::vector<io::ColumnShift> shifts;                 // --shift COLUMN=SECONDS in samples (io/shifted_rows.h)
+  std::size_t fill_gaps = 0;  // --fill-gaps N: gaps of up to N missing samples filled (io/gap_filled_rows.h); 0 none
 };
 
 struct StreamedEstimate {
@@ -72,6 +73,10 @@ struct StreamedEstimate {
   };
   std::vector<Estimator> estimators;
   std::vector<std::string> replaced;  // the log's columns replaced by this run's
+  struct FilledGaps {  // with --fill-gaps
+    std::size_t gaps = 0, inserted = 0, largest = 0;  // gaps filled, rows inserted, the most in one gap
+    std::size_t first_row = 0;                         // the CSV line after the first gap filled, 0 if none
+  } filled_gaps;
 };
 
 // Runs the estimators over `source` and hands the output rows to `out` (nullptr: none, for the benchmark).

@@ -33,6 +33,7 @@ struct EstimateOptions {
   double alarm_threshold = estimation::AlarmOptions{}.threshold;    // loss 1 - alpha_hat, in (hysteresis, 1)
   double alarm_persistence = estimation::AlarmOptions{}.persistence;  // s, > 0
   std::vector<std::string> shifts;  // COLUMN=SECONDS: the column realigned in time (io/shifted_rows.h)
+  std::size_t fill_gaps = 0;        // gaps of up to this many missing samples filled (io/gap_filled_rows.h)
 };
 
 struct EstimateResult {
@@ -57,7 +58,8 @@ estimation::VerdictOptions verdictOptions(const EstimateOptions& options);
 EstimateResult estimateRows(const io::GainsFile& gains, io::RowSource& source, io::RowSink* out, const EstimateOptions& options,
                             std::ostream& log, std::vector<std::string> warnings = {});
 
-// The JSON summary of `lpvfe estimate --json`: data, output, samples, held_samples, time_jitter, plausibility_limits,
+// The JSON summary of `lpvfe estimate --json`: data, output, samples, held_samples, time_jitter, filled_gaps,
+// plausibility_limits,
 // estimators (alpha_hat_end, the verdict figures, and the metrics with an alpha column), sensor_noise,
 // sensor_lag, warnings.
 io::Json summaryJson(const EstimateResult& result, const std::string& data);
