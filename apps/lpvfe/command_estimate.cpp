@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "lpvfe/io/gap_filled_rows.h"
 #include "lpvfe/io/output_guard.h"
 #include "lpvfe/workflow/estimate.h"
 #include "lpvfe/workflow/gains_loading.h"
@@ -52,7 +53,8 @@ void registerEstimate(CLI::App& app) {
   sub->add_option("--fill-gaps", options.run.fill_gaps,
                   "fill a gap of up to N missing samples (dropped frames) by holding the row before it;\n"
                   "without it a gap refuses the log (0: off)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, static_cast<int>(io::GapFilledRows::kMaxMissing)));  // as an int: "-1" must not wrap
   sub->add_option("--alarm-threshold", options.run.alarm_threshold, "loss 1 - alpha_hat that raises the fault alarm")
       ->capture_default_str();
   sub->add_option("--alarm-persistence", options.run.alarm_persistence, "s the loss must persist before the alarm")

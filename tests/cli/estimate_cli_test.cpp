@@ -173,6 +173,10 @@ TEST(EstimateCli, DroppedSamplesAreRefusedOrFilledWithFillGaps) {
   EXPECT_NE(refused.err.find("column 't', row 1002: sample interval 0.002 s"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("--fill-gaps"), std::string::npos) << refused.err;
 
+  const CommandResult negative = run("--fill-gaps -1");  // not wrapped into a huge unsigned number
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_NE(negative.err.find("--fill-gaps: Value -1 not in range 0 to 1000"), std::string::npos) << negative.err;
+
   const CommandResult too_long = run("--fill-gaps 2");
   EXPECT_EQ(too_long.exit_code, 2);
   // the file's row after the three missing samples: data row 2000 (rows 1000 and 2000-2002 are gone)
