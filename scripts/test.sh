@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 build=build-test
-# The build below takes about 4 GB and the fuzzers' build 0.4 GB: say so before the compiler fails half-way.
+# The build below takes about 4.3 GB (pytest's files included) and the fuzzers' build 0.4 GB: say so
+# before the compiler fails half-way.
 need_kib=$((5 * 1024 * 1024))
 free_kib=$(df -Pk . | awk 'NR == 2 { print $4 }')
 if [ "$free_kib" -lt "$need_kib" ] && [ ! -d "$build" ]; then
@@ -17,8 +18,8 @@ fi
 # above inside std::regex and std::function with the sanitizers, which -Werror would turn into failures.
 # -g1: line tables only, enough for the sanitizers' stack traces with file and line. Full -g with the
 # benchmarks made this build 8.8 GB, which filled a CI machine's disk; -g1 without them 4.7 GB, and
-# executables without PIE (CMakeLists.txt, LPVFE_SANITIZE) take a third off that. The benchmarks are not
-# built: no test runs them, and sanitized -O0 timings would mean nothing (docs/benchmarks.md builds Release).
+# executables without PIE (CMakeLists.txt, LPVFE_SANITIZE) 4.3 GB. The benchmarks are not built: no test
+# runs them, and sanitized -O0 timings would mean nothing (docs/benchmarks.md builds Release).
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DLPVFE_WERROR=ON -DLPVFE_SANITIZE=ON \
   -DCMAKE_C_FLAGS_DEBUG=-g1 -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DCMAKE_Fortran_FLAGS_DEBUG=-g1 \
   -DLPVFE_BUILD_BENCHMARKS=OFF -DPython3_EXECUTABLE=/usr/bin/python3 > "$build.configure.log" ||
