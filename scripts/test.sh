@@ -19,8 +19,8 @@ fi
 # -g1: line tables only, enough for the sanitizers' stack traces with file and line. Full -g with the
 # benchmarks made this build 8.8 GB, which filled a CI machine's disk; -g1 without them 4.7 GB, and
 # executables without PIE (CMakeLists.txt, LPVFE_SANITIZE) 3.95 GB, with pytest's 0.35 GB now kept here
-# too. The benchmarks are not built: no test
-# runs them, and sanitized -O0 timings would mean nothing (docs/benchmarks.md builds Release).
+# too. The benchmarks are not built: no test runs them, and sanitized -O0 timings would mean nothing
+# (docs/benchmarks.md builds Release).
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DLPVFE_WERROR=ON -DLPVFE_SANITIZE=ON \
   -DCMAKE_C_FLAGS_DEBUG=-g1 -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DCMAKE_Fortran_FLAGS_DEBUG=-g1 \
   -DLPVFE_BUILD_BENCHMARKS=OFF -DPython3_EXECUTABLE=/usr/bin/python3 > "$build.configure.log" ||
