@@ -108,8 +108,6 @@ struct EstimatorState {
 }  // namespace
 
 StreamedEstimate estimateStream(io::RowSource& log, StreamingEstimateSetup& setup, io::RowSink* out) {
-  // --shift: the columns realigned before anything reads them (the checks, the sensor-lag check included,
-  // see the aligned log)
   // --fill-gaps: dropped samples put back first, so that the shift and the checks see a regular grid.
   std::optional<io::GapFilledRows> filled;
   if (setup.fill_gaps > 0) {
@@ -122,6 +120,8 @@ StreamedEstimate estimateStream(io::RowSource& log, StreamingEstimateSetup& setu
     }
   }
   io::RowSource& unshifted = filled ? static_cast<io::RowSource&>(*filled) : log;
+  // --shift: the columns realigned before anything reads them (the checks, the sensor-lag check included,
+  // see the aligned log)
   std::optional<io::ShiftedRows> shifted;
   if (!setup.shifts.empty()) shifted.emplace(unshifted, setup.shifts);
   io::RowSource& source = shifted ? static_cast<io::RowSource&>(*shifted) : unshifted;
