@@ -64,6 +64,16 @@ DesignCache& sharedDesigns() {
   return designs;
 }
 
+// A quiet run into `out` on `jobs` threads with the shared design cache (or `designs`).
+RunOptions quietRun(const fs::path& out, int jobs, DesignCache& designs = sharedDesigns()) {
+  RunOptions options;
+  options.out = out.string();
+  options.jobs = jobs;
+  options.progress = false;
+  options.designs = &designs;
+  return options;
+}
+
 const Campaign& tiny() {
   static const Campaign c = [] {
     io::setDataDirectory(LPVFE_SOURCE_DIR);
@@ -76,11 +86,7 @@ const Campaign& tiny() {
 const fs::path& reference() {
   static const fs::path out = [] {
     const fs::path dir = scratch("jobs1");
-    RunOptions options;
-    options.out = dir.string();
-    options.jobs = 1;
-    options.progress = false;
-    options.designs = &sharedDesigns();
+    RunOptions options = quietRun(dir, 1);
     runCampaign(tiny(), options);
     return dir;
   }();
@@ -95,11 +101,7 @@ TEST(CampaignRun, IdenticalWithOneAndTwoThreadsAndAfterResume) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7) << csv;  // header + 6 cases x 1 estimator
 
   const fs::path two = scratch("jobs2");
-  RunOptions options;
-  options.out = two.string();
-  options.jobs = 2;
-  options.progress = false;
-  options.designs = &sharedDesigns();
+  RunOptions options = quietRun(two, 2);
   runCampaign(c, options);
   EXPECT_EQ(text(two / "cases.csv"), csv);
   EXPECT_EQ(text(two / "roc.csv"), text(one / "roc.csv"));
@@ -126,11 +128,7 @@ TEST(CampaignRun, IdenticalWithOneAndTwoThreadsAndAfterResume) {
 TEST(CampaignRun, AResumeRunsAgainTheCasesWhoseRecordsAPowerCutLeftShort) {
   const Campaign& c = tiny();
   const fs::path out = scratch("power-cut");
-  RunOptions options;
-  options.out = out.string();
-  options.jobs = 1;
-  options.progress = false;
-  options.designs = &sharedDesigns();
+  RunOptions options = quietRun(out, 1);
   options.limit = 3;
   runCampaign(c, options);
   std::vector<fs::path> written;
@@ -156,11 +154,7 @@ TEST(CampaignRun, AResumeRunsAgainTheCasesWhoseRecordsAPowerCutLeftShort) {
 TEST(CampaignRun, PlantsSimulatedWhileWaitingForTheDesignChangeNothing) {
   const fs::path out = scratch("prefetch");
   DesignCache fresh;
-  RunOptions options;
-  options.out = out.string();
-  options.jobs = 2;
-  options.progress = false;
-  options.designs = &fresh;
+  RunOptions options = quietRun(out, 2, fresh);
   const io::Json summary = runCampaign(tiny(), options);
   EXPECT_GE(summary["plants_ahead"].get<std::size_t>(), 1u) << "the waiting worker simulated ahead";
   EXPECT_EQ(text(out / "cases.csv"), text(reference() / "cases.csv"));
@@ -231,11 +225,7 @@ TEST(CampaignRun, AFailingCaseIsRecordedAndTheOthersComplete) {
   Campaign c = tiny();
   c.cases[1].spec.drive.plant_damper.c_nom_scale = -1.0;  // the plant refuses it when the case runs
   const fs::path out = scratch("failing");
-  RunOptions options;
-  options.out = out.string();
-  options.jobs = 2;
-  options.progress = false;
-  options.designs = &sharedDesigns();
+  RunOptions options = quietRun(out, 2);
   const io::Json summary = runCampaign(c, options);
   EXPECT_EQ(summary["completed"], 6);
   EXPECT_EQ(summary["failed"], 1);
@@ -295,11 +285,7 @@ TEST(CampaignRun, MpiMakesEachDesignOnceAndEveryRankUsesIt) {
   const std::string file = std::string(LPVFE_SOURCE_DIR) + "/tests/campaign/data/two-designs.toml";
   const fs::path local = scratch("two-designs-local"), mpi = scratch("two-designs-mpi");
   io::setDataDirectory(LPVFE_SOURCE_DIR);
-  RunOptions options;
-  options.out = local.string();
-  options.jobs = 1;
-  options.progress = false;
-  options.designs = &sharedDesigns();  // the 6 Hz design is the tiny campaign's (a design is slow under the sanitizers)
+  RunOptions options = quietRun(local, 1);  // the 6 Hz design is the tiny campaign's (a design is slow under the sanitizers)
   runCampaign(loadCampaign(file), options);
   ASSERT_EQ(runUnderMpi(2, file, "--quiet --json --no-page", mpi), 0) << text(mpi.string() + ".err");
   const io::Json summary = io::Json::parse(text(mpi.string() + ".json"));
