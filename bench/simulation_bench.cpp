@@ -1,7 +1,8 @@
 // Simulated seconds per CPU second (per core) of the plant models (what `lpvfe simulate` spends its time on;
 // output writing not included), of the estimators on their output, and of the two together: the campaign
 // pipeline's halves and the speed targets (docs/benchmarks.md, "Simulation" and "Pipeline"):
-//   QuarterCarNonlinear      the bare plant: nonlinear quarter car, 6 Hz sine road, duty 0.3, RK4 x 4 per 1 ms
+//   QuarterCarNonlinear      the bare plant: nonlinear quarter car, 6 Hz sine road, duty 0.3, RK4, 1 step per
+//                            1 ms with the sign switches located (time_integration.h)
 //   QuarterCarLpv            the bare estimator on the plant's stored output: the LPV observer with its alarm
 //                            and verdict (sim::runEstimators), as a campaign case runs it
 //   QuarterCarPlantLpv       both, as one case runs them                      target >= 5,000x real time

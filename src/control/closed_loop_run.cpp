@@ -124,10 +124,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const io::GainsFile& 
       break;
     }
     const double duty = command.d_c;
-    auto rhs = [&](const State& s, State& ds, double tau) {
-      ds = plant.derivative(s, vehicle::CornerInputs{road->height(tau), duty, alpha});
-    };
-    if (k + 1 < n) vehicle::advance(x, t, scenario.dt, rhs, spec.integration);
+    auto inputs_at = [&](double tau) { return vehicle::CornerInputs{road->height(tau), duty, alpha}; };
+    if (k + 1 < n) vehicle::advancePlant(plant, x, t, scenario.dt, inputs_at, spec.integration);
   }
   result.metrics = metrics.finish();
   if (tail_count > 0) result.alpha_hat_end = tail_sum / static_cast<double>(tail_count);

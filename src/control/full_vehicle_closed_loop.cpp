@@ -171,12 +171,12 @@ FullVehicleClosedLoopResult runFullVehicleClosedLoop(const FullVehicleClosedLoop
       result.finite = false;
       break;
     }
-    auto rhs = [&](const State& s, State& ds, double tau) {
+    auto inputs_at = [&](double tau) {
       vehicle::FullVehicleInputs now = held;
       for (std::size_t i = 0; i < 4; ++i) now.z_r[i] = tracks[i].heightAt(tau);
-      ds = plant.derivative(s, now);
+      return now;
     };
-    if (k + 1 < n) vehicle::advance(x, t, scenario.dt, rhs, spec.integration);
+    if (k + 1 < n) vehicle::advancePlant(plant, x, t, scenario.dt, inputs_at, spec.integration);
   }
   if (spec.record) {
     result.series.source = scenario.source;

@@ -116,10 +116,8 @@ io::TimeSeries simulateQuarterCar(const Scenario& scenario, const SimulationOpti
     record.set(k, truth, sensors.measure(truth.z_def, truth.zs_ddot), force_sensor.measure(truth.u_f), held.d_c,
                held.alpha, held.z_r);
     time[k] = t;
-    auto rhs = [&](const State& s, State& ds, double tau) {
-      ds = model.derivative(s, vehicle::CornerInputs{road->height(tau), held.d_c, held.alpha});
-    };
-    if (k + 1 < n) vehicle::advance(x, t, scenario.dt, rhs, options.integration);
+    auto inputs_at = [&](double tau) { return vehicle::CornerInputs{road->height(tau), held.d_c, held.alpha}; };
+    if (k + 1 < n) vehicle::advancePlant(model, x, t, scenario.dt, inputs_at, options.integration);
     reportProgress(options, k, t);
   }
   io::TimeSeries series;
@@ -179,12 +177,12 @@ io::TimeSeries simulateFullVehicle(const Scenario& scenario, const SimulationOpt
                      force_sensors[i].measure(truth[i].u_f), held.d_c[i], held.alpha[i], held.z_r[i]);
     }
     time[k] = t;
-    auto rhs = [&](const State& s, State& ds, double tau) {
+    auto inputs_at = [&](double tau) {
       vehicle::FullVehicleInputs now = held;
       for (std::size_t i = 0; i < vehicle::kCornerCount; ++i) now.z_r[i] = tracks[i].heightAt(tau);
-      ds = model.derivative(s, now);
+      return now;
     };
-    if (k + 1 < n) vehicle::advance(x, t, scenario.dt, rhs, options.integration);
+    if (k + 1 < n) vehicle::advancePlant(model, x, t, scenario.dt, inputs_at, options.integration);
     reportProgress(options, k, t);
   }
   io::TimeSeries series;

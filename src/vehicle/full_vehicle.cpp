@@ -1,5 +1,6 @@
 #include "lpvfe/vehicle/full_vehicle.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,7 +36,13 @@ FullVehicle::FullVehicle(const FullVehicleParameters& parameters)
   for (size_t i = 0; i < kCornerCount; ++i) {
     const CornerParameters& c = parameters.corners[i].corner;
     static_tyre_load_[i] = (c.m_s + c.m_us) * kGravity;
+    fastest_rate_ = std::max(fastest_rate_, fastestCornerRate(parameters.corners[i]));
   }
+}
+
+double FullVehicle::cornerRate(const State& x, std::size_t i) const {
+  const double z_s_dot = x(kBodyRate) + corner_x_[i] * x(kBodyRate + 1) - corner_y_[i] * x(kBodyRate + 2);
+  return z_s_dot - x(kWheelRate + static_cast<int>(i));
 }
 
 FullVehicle::CornerForces FullVehicle::cornerForces(const State& x, const FullVehicleInputs& input) const {
@@ -43,9 +50,8 @@ FullVehicle::CornerForces FullVehicle::cornerForces(const State& x, const FullVe
   for (size_t i = 0; i < kCornerCount; ++i) {
     const int k = static_cast<int>(i);
     const double z_s = x(kBody) + corner_x_[i] * x(kBody + 1) - corner_y_[i] * x(kBody + 2);
-    const double z_s_dot = x(kBodyRate) + corner_x_[i] * x(kBodyRate + 1) - corner_y_[i] * x(kBodyRate + 2);
     f.z_def[i] = z_s - x(kWheel + k);
-    f.z_def_dot[i] = z_s_dot - x(kWheelRate + k);
+    f.z_def_dot[i] = cornerRate(x, i);
     f.spring[i] = springForce(parameters_.corners[i], f.z_def[i]);
     f.delivered[i] = input.alpha[i] * x(kDamperForce + k);
     f.tyre[i] = tyreForce(parameters_.corners[i], x(kWheel + k), input.z_r[i], static_tyre_load_[i]);
@@ -66,6 +72,19 @@ Eigen::Vector3d FullVehicle::bodyAccelerations(const CornerForces& f) const {
 }
 
 FullVehicle::State FullVehicle::derivative(const State& x, const FullVehicleInputs& input) const {
+  std::array<double, kCornerCount> signs{};
+  for (size_t i = 0; i < kCornerCount; ++i) signs[i] = dampers_[i].sign(cornerRate(x, i));
+  return derivative(x, input, signs);
+}
+
+std::array<double, kCornerCount> FullVehicle::deflectionRates(const State& x) const {
+  std::array<double, kCornerCount> rates{};
+  for (size_t i = 0; i < kCornerCount; ++i) rates[i] = dampers_[i].signJumps() ? cornerRate(x, i) : 0.0;
+  return rates;
+}
+
+FullVehicle::State FullVehicle::derivative(const State& x, const FullVehicleInputs& input,
+                                           const std::array<double, kCornerCount>& held_signs) const {
   const CornerForces f = cornerForces(x, input);
   State dx;
   dx.segment<3>(kBody) = x.segment<3>(kBodyRate);
@@ -74,7 +93,7 @@ FullVehicle::State FullVehicle::derivative(const State& x, const FullVehicleInpu
     const int k = static_cast<int>(i);
     dx(kWheel + k) = x(kWheelRate + k);
     dx(kWheelRate + k) = (f.spring[i] + f.delivered[i] + f.tyre[i]) / parameters_.corners[i].corner.m_us;
-    dx(kDamperForce + k) = dampers_[i].forceRate(x(kDamperForce + k), f.z_def[i], f.z_def_dot[i], input.d_c[i]);
+    dx(kDamperForce + k) = dampers_[i].forceRate(x(kDamperForce + k), f.z_def[i], f.z_def_dot[i], input.d_c[i], held_signs[i]);
   }
   return dx;
 }

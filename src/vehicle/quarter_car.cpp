@@ -41,6 +41,7 @@ QuarterCar::QuarterCar(const VehicleParameters& vehicle, bool nonlinear_terms)
     vehicle_.spring = SpringNonlinearity{};
     vehicle_.tyre_lift_off = false;
   }
+  fastest_rate_ = fastestCornerRate(vehicle_);
 }
 
 CornerOutputs QuarterCar::outputs(const State& x, const CornerInputs& input) const {

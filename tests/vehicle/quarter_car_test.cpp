@@ -95,7 +95,7 @@ TEST(NonlinearQuarterCar, WithNonlinearTermsOffMatchesTheExactLinearSolution) {
     scale = std::max(scale, exact.norm());
   }
   EXPECT_LT(worst / scale, 1e-6);
-  // The default RK4 with 4 substeps per millisecond meets the same bound.
+  // The default RK4 of advance() (4 substeps per millisecond when no sign switch is located) meets the same bound.
   x = s0;
   worst = 0.0;
   for (int k = 0; k < 1000; ++k) {

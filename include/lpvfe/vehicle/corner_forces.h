@@ -15,7 +15,7 @@ namespace lpvfe::vehicle {
 inline constexpr double kGravity = 9.81;  // m/s^2
 
 // Suspension spring force for deflection z_def = z_s - z_us, N.
-// Inline, as tyreForce: both are evaluated in every derivative of the plant (16 times per sample and corner).
+// Inline, as tyreForce: both are evaluated in every derivative of the plant (every RK4 stage, per corner).
 inline double springForce(const VehicleParameters& vehicle, double z_def) {
   const SpringNonlinearity& spring = vehicle.spring;
   double force = vehicle.corner.k_s * z_def + spring.k_s3 * z_def * z_def * z_def;
@@ -32,6 +32,14 @@ inline double tyreForce(const VehicleParameters& vehicle, double z_us, double z_
   const double force = vehicle.corner.k_t * (z_r - z_us);
   if (vehicle.tyre_lift_off) return std::max(force, -static_tyre_load);
   return force;
+}
+
+// An upper bound on the fastest rate of one corner's dynamics, 1/s: the damper's lag 1/tau, and the wheel on
+// its stiffest springs, sqrt((k_t + k_s + bump_stop_k) / m_us) (the wheel hop's bound; the cubic spring term
+// is left out). The plants' integrator takes its steps so that step x rate stays small (time_integration.h).
+inline double fastestCornerRate(const VehicleParameters& vehicle) {
+  const double stiffness = vehicle.corner.k_t + vehicle.corner.k_s + std::max(vehicle.spring.bump_stop_k, 0.0);
+  return std::max(1.0 / vehicle.damper.tau, std::sqrt(stiffness / vehicle.corner.m_us));
 }
 
 }  // namespace lpvfe::vehicle

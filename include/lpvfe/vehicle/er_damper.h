@@ -34,7 +34,7 @@ class ErDamper {
 
   const DamperParameters& parameters() const { return parameters_; }
 
-  // Defined here, inline: the plant's RK4 calls forceRate 16 times per sample and the calls across
+  // Defined here, inline: the plant's RK4 calls forceRate at every stage and the calls across
   // translation units were a fifth of the plant's time (the arithmetic is unchanged, so are the results).
   // sign(v), or its smooth version tanh(v / v0).
   double sign(double z_def_dot) const {
@@ -58,7 +58,19 @@ class ErDamper {
   }
   // dF_ER/dt of eq (12), N/s.
   double forceRate(double force, double z_def, double z_def_dot, double d_c) const {
-    return (saturatedStaticForce(z_def, z_def_dot, d_c) - force) / parameters_.tau;
+    return forceRate(force, z_def, z_def_dot, d_c, sign(z_def_dot));
+  }
+
+  // True when sign() is the exact sign: the force rate then jumps by 2 beta1 d_c^beta2 / tau where the
+  // deflection rate crosses zero, and the plant's integrator locates that instant (time_integration.h).
+  bool signJumps() const { return !(parameters_.smooth_sign_velocity > 0.0); }
+  // dF_ER/dt with the value of sign(z_def_dot) given: the integrator holds it over a step that does not
+  // cross z_def_dot = 0, so each step integrates one smooth branch of the force law. A damper whose sign is
+  // smooth (signJumps() false) ignores `held_sign` and uses tanh(z_def_dot / v0).
+  double forceRate(double force, double z_def, double z_def_dot, double d_c, double held_sign) const {
+    const double direction = signJumps() ? held_sign : sign(z_def_dot);
+    const double stat = parameters_.k_nom * z_def + parameters_.c_nom * z_def_dot + controlledForce(d_c) * direction;
+    return (std::clamp(stat, -parameters_.force_max, parameters_.force_max) - force) / parameters_.tau;
   }
 
   // Inverse of the static map in d_c: the duty that makes staticForce(z_def, z_def_dot, d_c) equal

@@ -30,10 +30,19 @@ class FullVehicle {
  public:
   static constexpr int kStateCount = 18;
   using State = Eigen::Matrix<double, kStateCount, 1>;
+  using Inputs = FullVehicleInputs;
+  // Four dampers whose sign terms switch (vehicle/time_integration.h, advancePlant).
+  static constexpr std::size_t kSignSwitchCount = kCornerCount;
 
   explicit FullVehicle(const FullVehicleParameters& parameters);
 
   State derivative(const State& x, const FullVehicleInputs& input) const;
+  // The derivative with sign(z_def_dot,i) held at held_signs[i] (the integrator's branch, see ErDamper).
+  State derivative(const State& x, const FullVehicleInputs& input, const std::array<double, kCornerCount>& held_signs) const;
+  // The fastest rate of any corner's dynamics, 1/s (fastestCornerRate): what the integrator's step is sized by.
+  double fastestRate() const { return fastest_rate_; }
+  // The deflection rate of each corner, where its damper's sign switches; 0 for a damper whose sign is smooth.
+  std::array<double, kCornerCount> deflectionRates(const State& x) const;
   std::array<CornerOutputs, kCornerCount> outputs(const State& x, const FullVehicleInputs& input) const;
   const FullVehicleParameters& parameters() const { return parameters_; }
   // Longitudinal (x_i) and lateral (y_i) position of corner i relative to the centre of gravity, m.
@@ -41,6 +50,8 @@ class FullVehicle {
   double cornerY(int corner) const { return corner_y_[static_cast<size_t>(corner)]; }
 
  private:
+  // z_def_dot of corner i: the body's rate at the corner minus the wheel's.
+  double cornerRate(const State& x, std::size_t i) const;
   // Forces of every corner at state x; the body accelerations follow from them.
   struct CornerForces {
     std::array<double, kCornerCount> z_def{}, z_def_dot{}, spring{}, delivered{}, tyre{};
@@ -51,6 +62,7 @@ class FullVehicle {
   FullVehicleParameters parameters_;
   std::array<ErDamper, kCornerCount> dampers_;
   std::array<double, kCornerCount> corner_x_{}, corner_y_{}, static_tyre_load_{};
+  double fastest_rate_ = 0.0;
 };
 
 }  // namespace lpvfe::vehicle

@@ -9,6 +9,9 @@
 // (k_t (z_us - z_r), optionally unable to pull: lift-off). The linear QoV model of eqs (5)-(9) is
 // linearQuarterCarMatrices(); it has no damping term: all damping is inside F_ER.
 // State of the simulation model: [z_s, z_s', z_us, z_us', F_ER]; units m, m/s, N.
+#include <array>
+#include <cstddef>
+
 #include <Eigen/Dense>
 
 #include "lpvfe/vehicle/corner_forces.h"
@@ -55,13 +58,22 @@ class QuarterCar {
  public:
   static constexpr int kStateCount = 5;
   using State = Eigen::Matrix<double, kStateCount, 1>;
+  using Inputs = CornerInputs;
+  // One damper whose sign term switches (vehicle/time_integration.h, advancePlant).
+  static constexpr std::size_t kSignSwitchCount = 1;
 
   // `nonlinear_terms` false uses the linear spring and tyre (no bump stop, no lift-off) whatever the
   // parameters say; the damper keeps its own model (its sign term is the point of the paper).
   QuarterCar(const VehicleParameters& vehicle, bool nonlinear_terms);
 
-  // Inline (below): the integrator calls it 16 times per sample.
+  // Inline (below): the integrator calls it at every RK4 stage.
   State derivative(const State& x, const CornerInputs& input) const;
+  // The derivative with sign(z_def_dot) held at held_sign[0] (the integrator's branch, see ErDamper).
+  State derivative(const State& x, const CornerInputs& input, const std::array<double, 1>& held_sign) const;
+  // The fastest rate of the dynamics, 1/s (fastestCornerRate): what the integrator's step is sized by.
+  double fastestRate() const { return fastest_rate_; }
+  // The deflection rate where the damper's sign switches; 0 for a damper whose sign is smooth.
+  std::array<double, 1> deflectionRates(const State& x) const { return {damper_.signJumps() ? x(1) - x(3) : 0.0}; }
   CornerOutputs outputs(const State& x, const CornerInputs& input) const;
   const VehicleParameters& parameters() const { return vehicle_; }
   const ErDamper& damper() const { return damper_; }
@@ -77,9 +89,15 @@ class QuarterCar {
   VehicleParameters vehicle_;
   ErDamper damper_;
   double static_tyre_load_;
+  double fastest_rate_;
 };
 
 inline QuarterCar::State QuarterCar::derivative(const State& x, const CornerInputs& input) const {
+  return derivative(x, input, {damper_.sign(x(1) - x(3))});
+}
+
+inline QuarterCar::State QuarterCar::derivative(const State& x, const CornerInputs& input,
+                                                const std::array<double, 1>& held_sign) const {
   const double z_def = x(0) - x(2);
   const double z_def_dot = x(1) - x(3);
   const double spring = springForce(vehicle_, z_def);
@@ -90,7 +108,7 @@ inline QuarterCar::State QuarterCar::derivative(const State& x, const CornerInpu
   dx(1) = (-spring - u_f) / vehicle_.corner.m_s;
   dx(2) = x(3);
   dx(3) = (spring + u_f + tyre) / vehicle_.corner.m_us;
-  dx(4) = damper_.forceRate(x(4), z_def, z_def_dot, input.d_c);
+  dx(4) = damper_.forceRate(x(4), z_def, z_def_dot, input.d_c, held_sign[0]);
   return dx;
 }
 
