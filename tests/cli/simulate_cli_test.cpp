@@ -105,6 +105,32 @@ force_max = 21.0
   EXPECT_NE(result.err.find("vehicle.m_s"), std::string::npos) << result.err;
 }
 
+TEST(SimulateCli, ADamperLagInTheWrongUnitIsRefusedBeforeAnyOutput) {
+  // tau = 2e-9 s, a lag in the wrong unit: the plant would need 1.7 million RK4 steps per sample
+  // (the steps are sized by 1/tau, time_integration.h), so simulate refuses it and writes nothing.
+  TemporaryDirectory scratch;
+  scratch.write("quick-lag.toml", R"([vehicle]
+m_s = 2.27
+m_us = 0.25
+k_s = 1396.8
+k_t = 12269.81
+[damper]
+k_nom = 47.2458
+c_nom = 59.97
+tau = 2e-9
+beta1 = 35.8
+beta2 = 1.0
+force_max = 21.0
+)");
+  const auto scenario = scratch.write("run.toml", replaceOnce(kValidScenario, "\"soben-car\"", "\"quick-lag.toml\""));
+  const auto output = scratch.path() / "x.csv";
+  const CommandResult result = runCli("simulate '" + scenario.string() + "' -o '" + output.string() + "'", scratch);
+  EXPECT_NE(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("RK4 steps per sample"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("units"), std::string::npos) << result.err;
+  EXPECT_FALSE(std::filesystem::exists(output));
+}
+
 TEST(SimulateCli, MissingScenarioFileAndMissingArgumentAreBadInput) {
   TemporaryDirectory scratch;
   const CommandResult missing = runCli("simulate /nonexistent/scenario.toml", scratch);

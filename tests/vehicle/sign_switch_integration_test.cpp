@@ -10,6 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "lpvfe/vehicle/full_vehicle.h"
 #include "lpvfe/vehicle/quarter_car.h"
@@ -184,6 +187,26 @@ TEST(SignSwitchIntegration, TheStepIsSizedByTheFastestRate) {
   }
   EXPECT_LT(worst, 1e-4);
   EXPECT_FALSE(std::abs(forced(4)) < 1e3) << "one step per sample at h / tau = 5 should have diverged";
+}
+
+TEST(SignSwitchIntegration, ARateThatWouldNeedThousandsOfStepsPerSampleIsRefused) {
+  EXPECT_EQ(automaticSubsteps(1e-3, 221.0), 1);
+  EXPECT_EQ(automaticSubsteps(1e-3, 5000.0), 17);
+  EXPECT_EQ(automaticSubsteps(1e-3, 3e5), 1000);
+  for (double rate : {3.1e5, 1e300, std::numeric_limits<double>::infinity(), std::nan("")}) {
+    try {
+      (void)automaticSubsteps(1e-3, rate);
+      ADD_FAILURE() << "rate " << rate << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("check the vehicle's units"), std::string::npos) << e.what();
+    }
+  }
+  VehicleParameters vehicle;
+  vehicle.damper.tau = 1e-9;  // a lag typed in the wrong unit
+  const QuarterCar model(vehicle, true);
+  QuarterCar::State x = QuarterCar::State::Zero();
+  auto inputs_at = [](double) { return CornerInputs{}; };
+  EXPECT_THROW(advancePlant(model, x, 0.0, kDt, inputs_at, kLocated), std::invalid_argument);
 }
 
 TEST(SignSwitchIntegration, TheFullVehicleLocatesEachCornersSwitches) {

@@ -23,6 +23,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <boost/math/tools/toms748_solve.hpp>
@@ -48,6 +51,25 @@ inline constexpr int kUnlocatedSubsteps = 4;
 // The largest step x fastest rate advancePlant's automatic steps take: RK4's error per step on a mode of
 // that rate is ~(0.3)^5 / 120 = 2e-5 of it, and its stability limit (2.78 on the real axis) is far off.
 inline constexpr double kLocatedStepRate = 0.3;
+
+// The most automatic steps per sample: a model that needs more (a damper lag under 3.3 us at dt = 1 ms)
+// is a unit slip far more often than a plant, and would take minutes per simulated second.
+inline constexpr int kMaxAutomaticSubsteps = 1000;
+
+// The fewest RK4 steps per sample of dt with step x fastest_rate <= kLocatedStepRate. Throws
+// std::invalid_argument (naming the rate) above kMaxAutomaticSubsteps, or for a rate that is not finite.
+inline int automaticSubsteps(double dt, double fastest_rate) {
+  const double steps = std::ceil(dt * fastest_rate / kLocatedStepRate);
+  if (!(steps <= kMaxAutomaticSubsteps)) {
+    std::ostringstream message;
+    message << "the plant's fastest rate, " << fastest_rate
+            << " 1/s (1/tau of a damper, or a wheel on its springs: sqrt((k_t + k_s + bump_stop_k) / m_us)), would need"
+               " more than " << kMaxAutomaticSubsteps << " RK4 steps per sample of dt = " << dt
+            << " s; check the vehicle's units (tau in s, masses in kg, stiffnesses in N/m) and the plant damper's tau_scale";
+    throw std::invalid_argument(message.str());
+  }
+  return std::max(1, static_cast<int>(steps));
+}
 
 // Advances x from t to t + dt. rhs(x, dxdt, time) evaluates the model with its time-varying inputs.
 // GCC 12 reports a false -Wmaybe-uninitialized (and, for 18 states, -Wuninitialized) inside odeint's
@@ -99,6 +121,8 @@ inline bool leavesBranch(double held, double g1) { return held * g1 < 0.0 || (he
 // crosses zero (g0 and g1 of opposite signs, so it does). Its error is O(h^4) in the instant, far below
 // the step's own error.
 inline double hermiteZero(double g0, double r0, double g1, double r1, double h) {
+  // Rates overflowed to infinity would make the cubic NaN: fall back to the chord, which brackets.
+  if (!(std::isfinite(r0) && std::isfinite(r1))) r0 = r1 = (g1 - g0) / h;
   auto p = [&](double s) {
     const double s2 = s * s, s3 = s2 * s;
     return (2 * s3 - 3 * s2 + 1) * g0 + (s3 - 2 * s2 + s) * h * r0 + (-2 * s3 + 3 * s2) * g1 + (s3 - s2) * h * r1;
@@ -147,7 +171,9 @@ void advanceAcrossSignSwitches(State& x, double t, double dt, SignedRhs&& rhs, S
       const std::array<double, K> g1 = surface(trial);
       bool left = false;
       for (std::size_t i = 0; i < K; ++i) left = left || detail::leavesBranch(signs[i], g1[i]);
-      if (!left || split == kMaxSplits || span < negligible) {
+      // A diverged trial (a plant driven beyond its stability, as the closed loops check for) is returned
+      // as it is: there is no switch to locate in it.
+      if (!left || split == kMaxSplits || span < negligible || !trial.allFinite()) {
         x = trial;
         break;
       }
@@ -188,7 +214,7 @@ void advancePlant(const Model& model, typename Model::State& x, double t, double
       };
       auto surface = [&](const State& s) { return model.deflectionRates(s); };
       IntegrationSettings sized = settings;
-      if (sized.substeps <= 0) sized.substeps = std::max(1, static_cast<int>(std::ceil(dt * model.fastestRate() / kLocatedStepRate)));
+      if (sized.substeps <= 0) sized.substeps = automaticSubsteps(dt, model.fastestRate());
       advanceAcrossSignSwitches<State, kSwitches>(x, t, dt, rhs, surface, sized);
       return;
     }
