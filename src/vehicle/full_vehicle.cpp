@@ -79,7 +79,7 @@ FullVehicle::State FullVehicle::derivative(const State& x, const FullVehicleInpu
 
 std::array<double, kCornerCount> FullVehicle::deflectionRates(const State& x) const {
   std::array<double, kCornerCount> rates{};
-  for (size_t i = 0; i < kCornerCount; ++i) rates[i] = dampers_[i].signJumps() ? cornerRate(x, i) : 0.0;
+  for (size_t i = 0; i < kCornerCount; ++i) rates[i] = dampers_[i].signJumps() ? cornerRate(x, i) : 1.0;
   return rates;
 }
 

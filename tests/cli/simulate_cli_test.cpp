@@ -21,6 +21,21 @@ std::string replaceOnce(std::string text, const std::string& from, const std::st
   return text.replace(at, from.size(), to);
 }
 
+// The Soben-car's vehicle file (vehicles/soben-car.toml), for tests that change one key of it.
+const std::string kSobenCarVehicle = R"([vehicle]
+m_s = 2.27
+m_us = 0.25
+k_s = 1396.8
+k_t = 12269.81
+[damper]
+k_nom = 47.2458
+c_nom = 59.97
+tau = 0.02
+beta1 = 35.8
+beta2 = 1.0
+force_max = 21.0
+)";
+
 TEST(SimulateCli, WritesTheTimeSeriesAndAJsonSummary) {
   TemporaryDirectory scratch;
   const auto scenario = scratch.write("run.toml", kValidScenario);
@@ -85,19 +100,7 @@ TEST(SimulateCli, RejectsBadScenariosNamingTheFileAndTheKeyWithExitCodeTwo) {
 
 TEST(SimulateCli, RejectsANegativeMassInTheVehicleFileNamingItAndTheKey) {
   TemporaryDirectory scratch;
-  scratch.write("heavy.toml", R"([vehicle]
-m_s = -2.27
-m_us = 0.25
-k_s = 1396.8
-k_t = 12269.81
-[damper]
-k_nom = 47.2458
-c_nom = 59.97
-tau = 0.02
-beta1 = 35.8
-beta2 = 1.0
-force_max = 21.0
-)");
+  scratch.write("heavy.toml", replaceOnce(kSobenCarVehicle, "m_s = 2.27", "m_s = -2.27"));
   const auto scenario = scratch.write("run.toml", replaceOnce(kValidScenario, "\"soben-car\"", "\"heavy.toml\""));
   const CommandResult result = runCli("simulate '" + scenario.string() + "' -o '" + (scratch.path() / "x.csv").string() + "'", scratch);
   EXPECT_EQ(result.exit_code, 2) << result.err;
@@ -109,19 +112,7 @@ TEST(SimulateCli, ADamperLagInTheWrongUnitIsRefusedBeforeAnyOutput) {
   // tau = 2e-9 s, a lag in the wrong unit: the plant would need 1.7 million RK4 steps per sample
   // (the steps are sized by 1/tau, time_integration.h), so simulate refuses it and writes nothing.
   TemporaryDirectory scratch;
-  scratch.write("quick-lag.toml", R"([vehicle]
-m_s = 2.27
-m_us = 0.25
-k_s = 1396.8
-k_t = 12269.81
-[damper]
-k_nom = 47.2458
-c_nom = 59.97
-tau = 2e-9
-beta1 = 35.8
-beta2 = 1.0
-force_max = 21.0
-)");
+  scratch.write("quick-lag.toml", replaceOnce(kSobenCarVehicle, "tau = 0.02", "tau = 2e-9"));
   const auto scenario = scratch.write("run.toml", replaceOnce(kValidScenario, "\"soben-car\"", "\"quick-lag.toml\""));
   const auto output = scratch.path() / "x.csv";
   const CommandResult result = runCli("simulate '" + scenario.string() + "' -o '" + output.string() + "'", scratch);

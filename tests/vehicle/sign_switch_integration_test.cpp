@@ -104,7 +104,7 @@ TEST(SignSwitchIntegration, ASmoothSignIsNeverSplitAndStepsAsPlainRk4) {
   VehicleParameters vehicle;
   vehicle.damper.smooth_sign_velocity = 0.01;  // tanh(v / v0): no jump to locate
   const QuarterCar model(vehicle, true);
-  EXPECT_EQ(model.deflectionRates(QuarterCar::State::Constant(0.3))[0], 0.0);
+  EXPECT_EQ(model.deflectionRates(QuarterCar::State::Constant(0.3))[0], 1.0);  // never zero: never located
   QuarterCar::State located = QuarterCar::State::Zero(), plain = located;
   auto inputs_at = [&](double tau) { return CornerInputs{road(tau), 0.5, 1.0}; };
   auto rhs = [&](const QuarterCar::State& s, QuarterCar::State& ds, double tau) { ds = model.derivative(s, inputs_at(tau)); };

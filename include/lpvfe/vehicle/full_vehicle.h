@@ -41,7 +41,8 @@ class FullVehicle {
   State derivative(const State& x, const FullVehicleInputs& input, const std::array<double, kCornerCount>& held_signs) const;
   // The fastest rate of any corner's dynamics, 1/s (fastestCornerRate): what the integrator's step is sized by.
   double fastestRate() const { return fastest_rate_; }
-  // The deflection rate of each corner, where its damper's sign switches; 0 for a damper whose sign is smooth.
+  // The deflection rate of each corner, where its damper's sign switches; a constant 1 for a damper whose
+  // sign is smooth (never zero, so never located and never taken for a rate at rest).
   std::array<double, kCornerCount> deflectionRates(const State& x) const;
   std::array<CornerOutputs, kCornerCount> outputs(const State& x, const FullVehicleInputs& input) const;
   const FullVehicleParameters& parameters() const { return parameters_; }

@@ -72,8 +72,9 @@ class QuarterCar {
   State derivative(const State& x, const CornerInputs& input, const std::array<double, 1>& held_sign) const;
   // The fastest rate of the dynamics, 1/s (fastestCornerRate): what the integrator's step is sized by.
   double fastestRate() const { return fastest_rate_; }
-  // The deflection rate where the damper's sign switches; 0 for a damper whose sign is smooth.
-  std::array<double, 1> deflectionRates(const State& x) const { return {damper_.signJumps() ? x(1) - x(3) : 0.0}; }
+  // The deflection rate where the damper's sign switches; a constant 1 for a damper whose sign is smooth
+  // (never zero, so never located and never taken for a rate at rest).
+  std::array<double, 1> deflectionRates(const State& x) const { return {damper_.signJumps() ? x(1) - x(3) : 1.0}; }
   CornerOutputs outputs(const State& x, const CornerInputs& input) const;
   const VehicleParameters& parameters() const { return vehicle_; }
   const ErDamper& damper() const { return damper_; }

@@ -138,9 +138,9 @@ inline double hermiteZero(double g0, double r0, double g1, double r1, double h) 
 // Advances x from t to t + dt with classical RK4 (settings.substeps steps, 1 if 0), splitting a step where a
 // damper's deflection rate changes sign. The model is given as
 //   rhs(x, dxdt, time, signs)  the derivative with sign(z_def_dot_i) replaced by signs[i] (held), and
-//   surface(x)                 the deflection rates z_def_dot_i, one per damper (0 for a damper whose sign
-//                              is smooth: never located). It must be linear in the state (rates of
-//                              positions are) and must not read the states whose rate the signs change,
+//   surface(x)                 the deflection rates z_def_dot_i, one per damper (a constant 1 for a damper
+//                              whose sign is smooth: never located). It must be linear in the state (rates
+//                              of positions are) and must not read the states whose rate the signs change,
 //                              so that its rate along the flow is surface(dxdt), whatever the signs.
 // Each step is first tried with the signs held; if a deflection rate ends it with the opposite sign, the
 // trial followed the old branch smoothly past the switch, so the zero of its cubic Hermite interpolant is
